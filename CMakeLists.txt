@@ -1,0 +1,91 @@
+cmake_minimum_required(VERSION 3.22)
+project(tactigrasp VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(TG_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(TG_BUILD_BENCH "Build the benchmarks in bench/" ON)
+
+# ---- dependencies (Debian packages, see cmake/install-deps.sh) ----------------------
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(fcl REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+find_library(LIBSVM_LIBRARY NAMES svm REQUIRED)
+find_path(LIBSVM_INCLUDE_DIR NAMES libsvm/svm.h REQUIRED)
+add_library(tg_libsvm INTERFACE)
+target_link_libraries(tg_libsvm INTERFACE ${LIBSVM_LIBRARY})
+target_include_directories(tg_libsvm SYSTEM INTERFACE ${LIBSVM_INCLUDE_DIR})
+
+set(TG_WARNINGS -Wall -Wextra -Wpedantic)
+
+# tg_module(NAME DEPS ...): a static library from src/NAME/*.cpp with the public headers
+# in include/tactigrasp/NAME/. Modules may only depend on those before them (DESIGN.md).
+set(TG_MODULES "")
+function(tg_module name)
+  cmake_parse_arguments(M "" "" "DEPS" ${ARGN})
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
+  add_library(tg_${name} STATIC ${srcs})
+  target_include_directories(tg_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+    PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(tg_${name} PUBLIC ${M_DEPS})
+  target_compile_options(tg_${name} PRIVATE ${TG_WARNINGS})
+  set_target_properties(tg_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set(TG_MODULES ${TG_MODULES} tg_${name} PARENT_SCOPE)
+endfunction()
+
+tg_module(core      DEPS Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+tg_module(geometry  DEPS tg_core)
+tg_module(hand      DEPS tg_geometry ${urdfdom_LIBRARIES})
+tg_module(collision DEPS tg_hand fcl)
+tg_module(sim       DEPS tg_collision)
+tg_module(quality   DEPS tg_core)
+# CGAL is a private dependency of geometry (mesh I/O) so its heavy headers stay there.
+target_link_libraries(tg_geometry PRIVATE CGAL::CGAL)
+target_include_directories(tg_hand SYSTEM PUBLIC ${urdfdom_INCLUDE_DIRS})
+
+add_library(tactigrasp INTERFACE)
+target_link_libraries(tactigrasp INTERFACE ${TG_MODULES})
+add_library(tactigrasp::tactigrasp ALIAS tactigrasp)
+
+# ---- the command-line tool -----------------------------------------------------------
+file(GLOB cli_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
+add_executable(tactigrasp_cli ${cli_srcs})
+set_target_properties(tactigrasp_cli PROPERTIES OUTPUT_NAME tactigrasp)
+target_link_libraries(tactigrasp_cli PRIVATE tactigrasp::tactigrasp CLI11::CLI11)
+target_include_directories(tactigrasp_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(tactigrasp_cli PRIVATE ${TG_WARNINGS})
+target_compile_definitions(tactigrasp_cli PRIVATE TG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+if(TG_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+if(TG_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+install(TARGETS tactigrasp_cli RUNTIME DESTINATION bin)
+install(DIRECTORY include/ DESTINATION include)

@@ -1,0 +1,19 @@
+# Google Benchmark programs: bench/<name>.cpp -> build/bin/bench_<name>.
+function(tg_bench name)
+  cmake_parse_arguments(B "" "" "DEPS" ${ARGN})
+  add_executable(bench_${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
+  target_link_libraries(bench_${name} PRIVATE tactigrasp::tactigrasp benchmark::benchmark ${B_DEPS})
+  target_compile_options(bench_${name} PRIVATE ${TG_WARNINGS})
+  target_compile_definitions(bench_${name} PRIVATE TG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
+
+foreach(b autograsp)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${b}.cpp)
+    tg_bench(${b})
+  endif()
+endforeach()
+# Qhull is a bench-only baseline; the library never links it.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/quality.cpp)
+  find_package(Qhull REQUIRED)
+  tg_bench(quality DEPS Qhull::qhull_r CGAL::CGAL)
+endif()

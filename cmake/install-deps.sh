@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# The one list of system packages tactigrasp needs (Debian 12). Idempotent: installs only
+# what is missing. Runs as root, or through sudo otherwise.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  libeigen3-dev          # Eigen 3.4
+  libceres-dev           # Ceres 2.1 (quadric patch fits)
+  libnlopt-cxx-dev       # NLopt 2.7, C++ API (planner)
+  libfcl-dev libccd-dev  # FCL 0.7 + libccd (collision)
+  libcgal-dev libgmp-dev libmpfr-dev libboost-dev  # CGAL 5.5 (mesh I/O, test oracles)
+  libode-dev             # ODE 0.16, double precision (lift-and-shake)
+  libsvm-dev             # libsvm 3.24 (stability classifier)
+  libsqlite3-dev sqlite3 # SQLite 3 (datasets, experience database)
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  liburdfdom-dev         # urdfdom (hand descriptions)
+  libnanoflann-dev       # k-d trees
+  libomp-dev             # OpenMP
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libqhull-dev           # bench-only baseline; the library never links it
+  libcgal-demo           # real meshes (bunny, elephant, ...) for tests and benchmarks
+  python3-matplotlib     # plots in bench/
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,129 @@
+#pragma once
+// HandModel: a hand read from a URDF (links, collision shapes, joints, limits, <mimic>
+// coupling) plus a hand YAML for what URDF cannot say (DOFs, breakaway, eigengrasps,
+// tactile pads and cells, virtual contacts, approach direction). The root link is the
+// palm; every pose here is in the palm frame unless named otherwise. The palm frame has
+// z along the approach direction, out of the palm surface.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "tactigrasp/core/pose.hpp"
+#include "tactigrasp/geometry/trimesh.hpp"
+
+namespace tg::hand {
+
+/// A collision primitive attached to a link.
+struct Shape {
+  enum class Type { box, cylinder, sphere, mesh };
+  Type type = Type::box;
+  Vec3 box_size = Vec3::Zero();  ///< full extents (URDF <box size>), metres
+  double radius = 0.0;           ///< cylinder and sphere
+  double length = 0.0;           ///< cylinder, along the shape's z
+  geometry::TriMesh mesh;        ///< type mesh: vertices in the shape frame, scaled
+  Pose T_link_shape = Pose::Identity();
+};
+
+struct Link {
+  std::string name;
+  int parent_joint = -1;  ///< index into HandModel::joints; -1 for the palm (root)
+  std::vector<Shape> collision;
+  double mass = 0.0;      ///< kg, from URDF <inertial>, 0 if absent
+};
+
+struct Joint {
+  enum class Type { revolute, prismatic };
+  std::string name;
+  Type type = Type::revolute;
+  int parent_link = -1;
+  int child_link = -1;
+  Pose T_parent_joint = Pose::Identity();  ///< URDF <origin>: joint frame in the parent link frame
+  Vec3 axis = Vec3::UnitZ();               ///< unit, in the joint frame
+  double lower = 0.0, upper = 0.0;         ///< limits, rad or m
+  int dof = -1;                            ///< the DOF that drives it
+  /// q = ratio * dof_value + offset; 1 and 0 for the DOF's leader joint, else URDF <mimic>.
+  double ratio = 1.0, offset = 0.0;
+};
+
+struct Dof {
+  std::string name;
+  std::vector<int> joints;        ///< driven joints, from the palm outward
+  double lower = 0.0, upper = 0.0;  ///< DOF value limits (the leader joint's)
+  bool closes = false;            ///< autograsp moves it toward `upper` (flexions, jaws)
+  double breakaway_torque = 0.0;  ///< N·m (Barrett TorqueSwitch); 0: no breakaway
+  double default_value = 0.0;
+};
+
+/// One tactile sensor cell: a box in its link's frame.
+struct TactileCell {
+  int index = -1;                  ///< global index (Barrett: 0..95)
+  int pad = -1;                    ///< index into HandModel::pads
+  int link = -1;
+  Eigen::AlignedBox3d box;         ///< in the link frame, metres
+  Pose T_link_cell = Pose::Identity();  ///< centre of the sensing face; z = outward normal
+};
+
+struct TactilePad {
+  std::string name;   ///< "palm", "f1", ...
+  int link = -1;
+  std::vector<int> cells;  ///< indices into HandModel::cells
+};
+
+/// GraspIt!-style virtual contact (planner energies), in its link's frame.
+struct VirtualContact {
+  int link = -1;
+  Vec3 point = Vec3::Zero();
+  Vec3 normal = Vec3::UnitZ();  ///< unit, out of the link surface
+};
+
+struct Eigengrasps {
+  Eigen::VectorXd origin;          ///< DOF values at zero amplitude
+  Eigen::MatrixXd directions;      ///< one unit eigengrasp per row (rows x num_dofs)
+  double amplitude_min = -4.0, amplitude_max = 4.0;
+  /// dof = origin + directions^T * a, then clamped to the DOF limits.
+  Eigen::VectorXd dofs_from_amplitudes(const Eigen::VectorXd& a) const;
+};
+
+/// Joint state: DOF values plus joints held by breakaway or contact. A joint whose
+/// `frozen_joints` entry is NaN follows its DOF; otherwise it stays at that value.
+struct HandState {
+  Eigen::VectorXd dofs;
+  Eigen::VectorXd frozen_joints;
+};
+
+/// Forward kinematics of every link and joint, in the palm frame.
+struct Kinematics {
+  std::vector<Pose> T_palm_link;   ///< per link
+  std::vector<Pose> T_palm_joint;  ///< per joint: the joint frame after its motion
+};
+
+class HandModel {
+ public:
+  /// Reads DIR/hand.yaml and the URDF it names; tg::Error names file and field.
+  static HandModel load(const std::string& dir);
+
+  std::string name;
+  std::vector<Link> links;   ///< links[0] is the palm
+  std::vector<Joint> joints;
+  std::vector<Dof> dofs;
+  std::vector<TactilePad> pads;
+  std::vector<TactileCell> cells;
+  std::vector<VirtualContact> virtual_contacts;
+  Eigengrasps eigengrasps;
+  Vec3 approach_direction = Vec3::UnitZ();  ///< in the palm frame
+
+  int num_dofs() const { return static_cast<int>(dofs.size()); }
+  int num_joints() const { return static_cast<int>(joints.size()); }
+  int link_index(const std::string& name) const;   ///< throws tg::Error if unknown
+  int joint_index(const std::string& name) const;  ///< throws tg::Error if unknown
+
+  /// State with the given DOF values (clamped to limits) and nothing frozen.
+  HandState state_from_dofs(const Eigen::VectorXd& dof_values) const;
+  /// Joint values of a state: coupling, frozen joints, joint limits.
+  Eigen::VectorXd joint_values(const HandState& state) const;
+  Kinematics forward_kinematics(const Eigen::VectorXd& joint_values) const;
+  /// Pose of a tactile cell (T_palm_cell) under given kinematics.
+  Pose cell_pose(const Kinematics& k, int cell) const;
+};
+
+}  // namespace tg::hand

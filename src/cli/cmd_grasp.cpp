@@ -1,0 +1,5 @@
+// Placeholder until the module lands (replaced in this session).
+#include "cli/commands.hpp"
+namespace tg::cli {
+void add_grasp_commands(CLI::App&) {}
+}  // namespace tg::cli

@@ -1,0 +1,13 @@
+#pragma once
+// Each module's subcommands register themselves on the CLI11 app here; main.cpp calls
+// these in order. Handlers print JSON/text on stdout and throw tg::Error for bad input.
+#include <CLI/CLI.hpp>
+
+namespace tg::cli {
+
+void add_hand_commands(CLI::App& app);
+void add_objects_commands(CLI::App& app);
+void add_grasp_commands(CLI::App& app);     // grasp, demo
+void add_quality_commands(CLI::App& app);   // wrench-quality, quality
+
+}  // namespace tg::cli

@@ -1,0 +1,35 @@
+// tactigrasp: the command-line tool. Exit codes: 0 ok, 2 bad input (tg::Error or a
+// CLI parse error), 1 internal failure.
+#include <cstdio>
+#include <exception>
+
+#include "cli/commands.hpp"
+#include "tactigrasp/core/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"tactigrasp: grasp planning under pose uncertainty with tactile feedback"};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "Print help for every subcommand");
+  tg::cli::add_hand_commands(app);
+  tg::cli::add_objects_commands(app);
+  tg::cli::add_grasp_commands(app);
+  tg::cli::add_quality_commands(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    std::fprintf(stderr, "run '%s --help' for usage\n", argv[0]);
+    return 2;
+  } catch (const tg::Error& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "internal error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

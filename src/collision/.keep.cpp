@@ -1,0 +1,1 @@
+// module collision: implementation lands with its issue

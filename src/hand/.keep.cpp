@@ -1,0 +1,1 @@
+// module hand: implementation lands with its issue

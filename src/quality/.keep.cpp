@@ -1,0 +1,1 @@
+// module quality: implementation lands with its issue

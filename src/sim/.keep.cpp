@@ -1,0 +1,1 @@
+// module sim: implementation lands with its issue

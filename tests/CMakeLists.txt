@@ -1,0 +1,24 @@
+# One GoogleTest executable per module: tests/<module>/*.cpp -> test_<module>.
+# Tests find models/ and fixtures through TG_SOURCE_DIR.
+function(tg_module_tests module)
+  cmake_parse_arguments(T "" "" "DEPS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(test_${module} ${srcs})
+  target_link_libraries(test_${module} PRIVATE tactigrasp::tactigrasp GTest::gtest_main ${T_DEPS})
+  target_compile_options(test_${module} PRIVATE ${TG_WARNINGS})
+  target_compile_definitions(test_${module} PRIVATE TG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TG_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  target_include_directories(test_${module} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
+  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+tg_module_tests(core)
+tg_module_tests(geometry DEPS CGAL::CGAL)
+tg_module_tests(hand)
+tg_module_tests(collision)
+tg_module_tests(sim)
+tg_module_tests(quality DEPS CGAL::CGAL)
+tg_module_tests(cli)

@@ -59,6 +59,7 @@ tg_module(hand      DEPS tg_geometry ${urdfdom_LIBRARIES})
 tg_module(collision DEPS tg_hand fcl)
 tg_module(sim       DEPS tg_collision)
 tg_module(quality   DEPS tg_core)
+tg_module(physics   DEPS tg_sim PkgConfig::ODE)
 # CGAL is a private dependency of geometry (mesh I/O) so its heavy headers stay there.
 target_link_libraries(tg_geometry PRIVATE CGAL::CGAL)
 target_include_directories(tg_hand SYSTEM PUBLIC ${urdfdom_INCLUDE_DIRS})

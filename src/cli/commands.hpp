@@ -9,5 +9,6 @@ void add_hand_commands(CLI::App& app);
 void add_objects_commands(CLI::App& app);
 void add_grasp_commands(CLI::App& app);     // grasp, demo
 void add_quality_commands(CLI::App& app);   // wrench-quality, quality
+void add_lift_commands(CLI::App& app);      // lift
 
 }  // namespace tg::cli

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   tg::cli::add_objects_commands(app);
   tg::cli::add_grasp_commands(app);
   tg::cli::add_quality_commands(app);
+  tg::cli::add_lift_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

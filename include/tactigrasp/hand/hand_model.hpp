@@ -80,12 +80,15 @@ struct Eigengrasps {
   Eigen::VectorXd origin;          ///< DOF values at zero amplitude
   Eigen::MatrixXd directions;      ///< one unit eigengrasp per row (rows x num_dofs)
   double amplitude_min = -4.0, amplitude_max = 4.0;
+  Eigen::VectorXd dof_lower, dof_upper;  ///< the hand's DOF limits (empty: no clamping)
+  int num_eigengrasps() const { return static_cast<int>(directions.rows()); }
   /// dof = origin + directions^T * a, then clamped to the DOF limits.
   Eigen::VectorXd dofs_from_amplitudes(const Eigen::VectorXd& a) const;
 };
 
 /// Joint state: DOF values plus joints held by breakaway or contact. A joint whose
 /// `frozen_joints` entry is NaN follows its DOF; otherwise it stays at that value.
+/// `frozen_joints` has num_joints entries, or none (nothing frozen).
 struct HandState {
   Eigen::VectorXd dofs;
   Eigen::VectorXd frozen_joints;
@@ -102,6 +105,10 @@ class HandModel {
   /// Reads DIR/hand.yaml and the URDF it names; tg::Error names file and field.
   static HandModel load(const std::string& dir);
 
+  std::string urdf_file;     ///< path of the URDF read
+  std::string yaml_file;     ///< path of the hand YAML read
+  int palm_link = 0;         ///< always 0: links are in depth-first order from the palm
+
   std::string name;
   std::vector<Link> links;   ///< links[0] is the palm
   std::vector<Joint> joints;
@@ -116,12 +123,25 @@ class HandModel {
   int num_joints() const { return static_cast<int>(joints.size()); }
   int link_index(const std::string& name) const;   ///< throws tg::Error if unknown
   int joint_index(const std::string& name) const;  ///< throws tg::Error if unknown
+  int dof_index(const std::string& name) const;    ///< throws tg::Error if unknown
+  int pad_index(const std::string& name) const;    ///< throws tg::Error if unknown
+  /// Links carrying a tactile pad other than the palm's, i.e. the fingertips (Barrett:
+  /// f1_distal, f2_distal, f3_distal; gripper: both jaws).
+  std::vector<int> fingertip_links() const;
+  Eigen::VectorXd dof_lower() const;
+  Eigen::VectorXd dof_upper() const;
+  Eigen::VectorXd default_dofs() const;
 
   /// State with the given DOF values (clamped to limits) and nothing frozen.
   HandState state_from_dofs(const Eigen::VectorXd& dof_values) const;
   /// Joint values of a state: coupling, frozen joints, joint limits.
   Eigen::VectorXd joint_values(const HandState& state) const;
+  /// Links are ordered so that joint j moves link j + 1 and every parent comes first;
+  /// T_palm_link[child] = T_palm_link[parent] * T_parent_joint * motion(q_j).
   Kinematics forward_kinematics(const Eigen::VectorXd& joint_values) const;
+  Kinematics forward_kinematics(const HandState& state) const {
+    return forward_kinematics(joint_values(state));
+  }
   /// Pose of a tactile cell (T_palm_cell) under given kinematics.
   Pose cell_pose(const Kinematics& k, int cell) const;
 };

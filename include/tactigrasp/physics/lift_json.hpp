@@ -1,0 +1,16 @@
+#pragma once
+// JSON form of lift-test options and results (CLI output, isolated runs). Lengths in
+// metres and angles in radians as in the structs, plus *_mm / *_deg copies for people.
+#include <nlohmann/json.hpp>
+
+#include "tactigrasp/physics/lift_test.hpp"
+
+namespace tg::physics {
+
+nlohmann::json to_json(const LiftOptions& options);
+/// The trace is included only with `with_trace` (it can be long; --record writes CSV).
+nlohmann::json to_json(const LiftResult& result, bool with_trace = false);
+/// Inverse of to_json(result, true); throws tg::Error on a malformed document.
+LiftResult lift_result_from_json(const nlohmann::json& j);
+
+}  // namespace tg::physics

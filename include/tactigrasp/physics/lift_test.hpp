@@ -1,0 +1,214 @@
+#pragma once
+// physics::run_lift_test: the dynamic lift-and-shake check of Dang & Allen 2014, Sec. 5.2.4,
+// in ODE 0.16 (double precision). After a grasp has been executed (palm pose plus joint
+// state, e.g. from sim::autograsp) the hand squeezes with bounded torques, lifts, shakes
+// about its approach axis and holds; the object's motion relative to the palm gives the
+// paper's score.
+//
+// Scene (world z up, table plane z = table_height):
+//   object  an ODE trimesh body; its body frame sits at the centre of mass (the mesh is
+//           shifted by -COM, as ODE requires), mass and inertia from `LiftObject::mass`
+//           (geometry::compute_mass_properties: catalog mass or a density).
+//   hand    one body per link, its frame at the link's centre of mass; each collision
+//           shape becomes the ODE primitive of the same kind and size (box -> box,
+//           cylinder -> cylinder, sphere -> sphere, mesh -> its bounding box). Link
+//           masses from the URDF (links without one get link_density). The palm is
+//           kinematic and follows the protocol's trajectory by velocity tracking.
+//   joints  revolute -> hinge, prismatic -> slider, created at the executed joint values,
+//           with the URDF limits as stops and a torque-limited velocity motor each.
+// Actuation per DOF with `closes`:
+//   leader joint   motor velocity squeeze_speed toward `upper`, limit = the DOF's squeeze
+//                  torque (N m) or force (N); the motor delivers exactly that limit while
+//                  blocked, so the squeeze force is N = torque / lever.
+//   mimic joints   coupled rigidly: a velocity servo with coupling_factor times the
+//                  leader's limit keeps
+//                  q = ratio * q_leader + offset + d, where d is the joint's offset at the
+//                  executed state (breakaway already taken). As with a gear train, the
+//                  contact forces are then bounded by the leader's limit through the chain
+//                  (a parallel jaw presses with the DOF's force on each jaw); a follower
+//                  limited to the leader's torque would let the pair drift.
+//   breakaway      (Dof::breakaway_torque > 0, the Barrett TorqueSwitch) once the leader is
+//                  blocked (moves slower than 5 % of squeeze_speed) while its torque limit
+//                  is >= breakaway_torque, its mimic joints decouple and close on their
+//                  own at squeeze_speed with the same limit, as the distal link does after
+//                  the clutch slips. With a limit below breakaway_torque the clutch never
+//                  slips and the coupling stays rigid.
+// Non-closing DOFs (spread) are position-held at their executed values (hold_torque).
+//
+// Protocol (phases in this order): settle (hand holds its pose, object settles), squeeze
+// (motors close), lift (palm rises lift_height along world +z, minimum-jerk profile),
+// shake (palm rotates shake_angle * sin(2 pi n t / T) about its approach axis through the
+// palm origin), hold. Score (paper's rule): 0 if the object fell (no hand contact at the
+// end, or it rose less than drop_fraction * lift_height); 0.5 if, after lift-off (start of
+// the lift phase), it moved relative to the palm by more than slip_distance or slip_angle
+// at any time but stayed; 1 otherwise.
+//
+// Numerics follow the measured set-up (shared reference ode-lift-test-facts.md): QuickStep,
+// 50 iterations, 1 ms steps, soft finger contacts with dContactApprox1 (mu a Coulomb
+// coefficient), table contacts collided into a large buffer and culled to a few spread-out
+// points, ODE's random generator seeded per test, auto-disable off, metres.
+//
+// Failure handling: ODE's error and debug handlers are replaced (once per process) by one
+// that throws; run_lift_test catches it and returns LiftStatus::ode_error. Non-finite or
+// exploding states (any body faster than max_speed) stop the run with
+// LiftStatus::diverged. ODE can still abort() from code paths that bypass its handlers;
+// run_lift_test_isolated runs the test in a forked child so that such an abort becomes
+// LiftStatus::crashed instead of taking the caller down.
+//
+// Threads: ODE's random seed and its handlers are process-global, so concurrent
+// run_lift_test calls in one process are not deterministic; run tests in parallel as
+// separate processes (run_lift_test_isolated forks one per call).
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "tactigrasp/core/pose.hpp"
+#include "tactigrasp/geometry/mass_properties.hpp"
+#include "tactigrasp/geometry/trimesh.hpp"
+#include "tactigrasp/hand/hand_model.hpp"
+
+namespace tg::physics {
+
+struct LiftOptions {
+  // Contacts. Finger contacts are soft: soft_erp = h kp / (h kp + kd), soft_cfm = 1 / (h kp + kd).
+  double mu = 1.0;                 ///< hand-object Coulomb coefficient (rubber on wood)
+  double table_mu = 0.5;           ///< object-table and hand-table coefficient
+  double contact_stiffness = 1e5;  ///< kp, N/m per contact point (working range 5e3-1e5)
+  double contact_damping = 20;     ///< kd, N s/m per contact point
+  int link_contacts = 16;          ///< contacts per link shape-object pair
+  int table_contacts = 8;          ///< object-table contacts kept after culling
+  int table_contact_buffer = 1024; ///< object-table contacts collided before culling
+
+  // Integrator
+  double time_step = 1e-3;         ///< s (2 ms still fine, 5 ms slips)
+  int iterations = 50;             ///< QuickStep iterations
+  double erp = 0.2;
+  double cfm = 1e-5;
+  double surface_layer = 1e-4;     ///< m, dWorldSetContactSurfaceLayer
+  double gravity = 9.81;           ///< m/s^2 along world -z
+  double table_height = 0.0;       ///< m; the table plane z = table_height
+  bool table = true;               ///< false: no table (object starts in the hand)
+  std::uint64_t seed = 1;          ///< ODE's generator (QuickStep's constraint order)
+
+  // Actuation
+  double squeeze_torque = 1.0;     ///< N m per closing revolute DOF
+  double squeeze_force = 10.0;     ///< N per closing prismatic DOF
+  /// Per-DOF override (N m or N by the leader joint's type); empty: the two above.
+  Eigen::VectorXd squeeze_limits;
+  double squeeze_speed = 0.5;      ///< rad/s or m/s closing target of the leader motors
+  double hold_torque = 10.0;       ///< N m or N holding non-closing DOFs (spread)
+  double coupling_factor = 10.0;   ///< mimic joints' servo limit / their leader's limit (> 1)
+  double servo_time = 0.02;        ///< s, time constant of the position servos
+  double link_density = 1000.0;    ///< kg/m^3 for links without a URDF mass
+
+  // Protocol, seconds and metres
+  double settle_time = 0.2;
+  double squeeze_time = 0.5;
+  double lift_height = 0.15;
+  double lift_time = 1.0;
+  double shake_angle = 1.0471975511965976;  ///< rad (60 deg) amplitude about the approach axis
+  double shake_time = 2.0;
+  int shake_cycles = 1;            ///< full periods of the sine within shake_time
+  double hold_time = 0.5;
+
+  // Scoring
+  double slip_distance = 2e-3;     ///< m (2 mm): "moved" beyond this
+  double slip_angle = 0.03490658503988659;  ///< rad (2 deg)
+  double drop_fraction = 0.5;      ///< fell if the object rose less than this * lift_height
+
+  // Safety and output
+  double max_speed = 20.0;         ///< m/s; any body faster than this: diverged
+  double record_interval = 0.0;    ///< s; > 0 records the trace every this often
+
+  void validate() const;           ///< throws tg::Error naming the field
+  double total_time() const {
+    return settle_time + squeeze_time + lift_time + shake_time + hold_time;
+  }
+};
+
+/// The object to lift: its mesh in the object frame (closed and outward), its mass
+/// properties (mass, centre of mass, inertia about it, in object axes) and its pose.
+struct LiftObject {
+  geometry::TriMesh mesh;
+  geometry::MassProperties mass;
+  Pose T_world_object = Pose::Identity();
+};
+
+/// mesh + compute_mass_properties(mesh, {mass_kg or, if <= 0, density}) at the pose.
+LiftObject make_lift_object(const geometry::TriMesh& mesh, double mass_kg, double density = 1000.0,
+                            const Pose& T_world_object = Pose::Identity());
+
+enum class LiftStatus {
+  ok,         ///< the protocol ran to the end; the score is meaningful
+  diverged,   ///< NaN or a body faster than max_speed: stopped, score 0
+  ode_error,  ///< ODE reported an error through its handler: stopped, score 0
+  crashed,    ///< (isolated runs) the child process died, e.g. ODE abort()
+};
+const char* status_name(LiftStatus s);
+
+enum class LiftPhase { settle, squeeze, lift, shake, hold };
+const char* phase_name(LiftPhase p);
+
+/// Force of one hand link on the object, summed over its contact points (newtons).
+struct LinkForce {
+  int link = -1;
+  std::string name;
+  double normal_squeeze = 0.0;  ///< normal force at the end of the squeeze
+  double normal_end = 0.0;      ///< normal force at the end of the test
+  double normal_peak = 0.0;     ///< largest normal force after lift-off
+};
+
+/// One recorded sample; the pose is T_palm_object (the object frame in the palm frame).
+struct TracePoint {
+  double time = 0.0;
+  LiftPhase phase = LiftPhase::settle;
+  Vec3 position = Vec3::Zero();
+  Eigen::Vector4d quaternion_wxyz = Eigen::Vector4d(1, 0, 0, 0);
+  double slip_distance = 0.0;   ///< m, relative to the pose at lift-off (0 before)
+  double slip_angle = 0.0;      ///< rad
+  double object_height = 0.0;   ///< world z of the centre of mass
+  int hand_contacts = 0;
+  double normal_force = 0.0;    ///< sum over links, N
+};
+
+struct LiftResult {
+  LiftStatus status = LiftStatus::ok;
+  std::string message;
+  double score = 0.0;            ///< 0, 0.5 or 1
+  bool fell = false;
+  bool moved = false;
+  double peak_slip_distance = 0.0;  ///< m, after lift-off
+  double peak_slip_angle = 0.0;     ///< rad, after lift-off
+  double rise = 0.0;                ///< m, object COM height gained from lift-off to the end
+  int final_hand_contacts = 0;
+  std::vector<LinkForce> forces;    ///< links that touched the object at some point
+  double normal_force_squeeze = 0.0;  ///< sum over links, end of squeeze
+  double normal_force_end = 0.0;
+  /// Per DOF: the leader motor's delivered torque (or force) about its axis at the end of
+  /// the squeeze, from joint feedback; equals the limit when the joint is blocked.
+  Eigen::VectorXd delivered;
+  std::vector<int> breakaway_joints;  ///< joints that decoupled during the test
+  double simulated_time = 0.0;   ///< s
+  double wall_time = 0.0;        ///< s
+  int steps = 0;
+  std::vector<TracePoint> trace;  ///< when record_interval > 0
+};
+
+/// Runs the protocol on an executed grasp: T_world_palm and `state` as sim::autograsp left
+/// them (state.dofs sized num_dofs; frozen joints respected). Throws tg::Error only for
+/// invalid options, a state of the wrong size or an object without positive mass; every
+/// simulation failure is a status.
+LiftResult run_lift_test(const hand::HandModel& hand, const LiftObject& object, const Pose& T_world_palm,
+                         const hand::HandState& state, const LiftOptions& options = {});
+
+/// The same in a forked child process; an abort or crash there gives LiftStatus::crashed.
+/// Input errors are checked in the caller first (same tg::Error as run_lift_test).
+LiftResult run_lift_test_isolated(const hand::HandModel& hand, const LiftObject& object, const Pose& T_world_palm,
+                                  const hand::HandState& state, const LiftOptions& options = {});
+
+/// Writes the trace as CSV: time,phase,x,y,z,qw,qx,qy,qz,slip_mm,slip_deg,object_height,
+/// hand_contacts,normal_force. Throws tg::Error naming the file if it cannot be written.
+void write_trace_csv(const LiftResult& result, const std::string& path);
+
+}  // namespace tg::physics

@@ -1,0 +1,388 @@
+// tactigrasp lift: execute a grasp (sim::autograsp) and run the ODE lift-and-shake test.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <omp.h>
+
+#include "cli/commands.hpp"
+#include "tactigrasp/collision/world.hpp"
+#include "tactigrasp/core/error.hpp"
+#include "tactigrasp/core/progress.hpp"
+#include "tactigrasp/core/yaml.hpp"
+#include "tactigrasp/geometry/objects.hpp"
+#include "tactigrasp/hand/hand_model.hpp"
+#include "tactigrasp/physics/lift_json.hpp"
+#include "tactigrasp/physics/lift_test.hpp"
+#include "tactigrasp/physics/pinch.hpp"
+#include "tactigrasp/sim/autograsp.hpp"
+#include "tactigrasp/sim/placement.hpp"
+
+namespace tg::cli {
+namespace {
+
+using nlohmann::json;
+
+// What to grasp and how: a grasp file, or a palm placed on one side of the object.
+struct GraspRequest {
+  std::string object;
+  std::string grasp_file;
+  std::vector<double> direction{1, 0, 0};
+  std::vector<double> centre;
+  std::vector<double> dofs;
+  double roll_deg = 0;
+  double scale_to = 0;
+};
+
+struct LiftArgs {
+  std::string hand_dir, catalog = std::string(TG_SOURCE_DIR) + "/models/objects/objects.yaml";
+  GraspRequest grasp;
+  std::string record;
+  double mu = -1;  // < 0: the catalog's friction
+  double squeeze_torque = physics::LiftOptions{}.squeeze_torque;
+  double squeeze_force = physics::LiftOptions{}.squeeze_force;
+  double lift_height = physics::LiftOptions{}.lift_height;
+  double shake_deg = physics::LiftOptions{}.shake_angle * 180.0 / M_PI;
+  double record_interval = 0.01;
+  std::uint64_t seed = 1;
+  bool in_process = false;
+  bool as_json = false;
+};
+
+Vec3 vec3(const std::vector<double>& v, const std::string& name) {
+  if (v.size() != 3) throw Error(name + ": expected 3 numbers");
+  return Vec3(v[0], v[1], v[2]);
+}
+
+json vec_json(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+struct ExecutedGrasp {
+  geometry::ResolvedObject object;
+  Pose T_world_object = Pose::Identity();
+  sim::AutograspResult autograsp;
+  /// A grasp that could not be executed (approach missed, in collision) has nothing to lift.
+  bool executed() const {
+    return autograsp.status == sim::AutograspStatus::ok || autograsp.status == sim::AutograspStatus::no_contact ||
+           autograsp.status == sim::AutograspStatus::failsafe;
+  }
+  physics::LiftObject lift_object() const { return {object.mesh, object.mass, T_world_object}; }
+};
+
+ExecutedGrasp execute_grasp(const hand::HandModel& hand, const GraspRequest& g, const std::string& catalog,
+                            const std::string& where) {
+  ExecutedGrasp e;
+  geometry::ResolveOptions ro;
+  ro.catalog_path = std::filesystem::exists(catalog) ? catalog : "";
+  ro.scale_to = g.scale_to;
+  e.object = geometry::resolve_object(g.object, ro);
+  for (const auto& w : e.object.warnings)
+    std::fprintf(stderr, "warning: %s: %s\n", e.object.info.file.c_str(), w.c_str());
+  // The object stands on the table (z = 0): catalog meshes already do, others are lowered.
+  const auto box = e.object.mesh.bounding_box();
+  e.T_world_object = Pose(Eigen::Translation3d(0, 0, -box.min().z()));
+
+  sim::GraspSpec grasp;
+  if (!g.grasp_file.empty()) {
+    grasp = sim::load_grasp_file(g.grasp_file, hand);
+  } else {
+    grasp.dofs = hand.default_dofs();
+    if (!g.dofs.empty()) {
+      if (static_cast<int>(g.dofs.size()) != hand.num_dofs())
+        throw Error(where + "dofs: expected " + std::to_string(hand.num_dofs()) + " values for " + hand.name +
+                    ", got " + std::to_string(g.dofs.size()));
+      grasp.dofs = Eigen::Map<const Eigen::VectorXd>(g.dofs.data(), static_cast<Eigen::Index>(g.dofs.size()));
+    }
+    const Vec3 centre = g.centre.empty() ? Vec3(box.center()) : vec3(g.centre, where + "centre");
+    grasp.T_object_palm = sim::palm_pose_from_direction(hand, hand.state_from_dofs(grasp.dofs), e.object.mesh, centre,
+                                                        vec3(g.direction, where + "direction"), g.roll_deg * M_PI / 180.0);
+  }
+  collision::World world(hand, e.object.mesh);
+  world.set_object_pose(e.T_world_object);
+  world.set_table(Vec3::UnitZ(), 0.0);
+  e.autograsp = sim::autograsp(hand, world, e.T_world_object * grasp.T_object_palm, hand.state_from_dofs(grasp.dofs));
+  return e;
+}
+
+json grasp_json(const ExecutedGrasp& e) {
+  const auto& ag = e.autograsp;
+  json j = {{"object", {{"name", e.object.info.name}, {"file", e.object.info.file}, {"mass_kg", e.object.mass.mass},
+                        {"triangles", e.object.mesh.num_faces()}, {"friction", e.object.info.friction}}},
+            {"autograsp", {{"status", sim::status_name(ag.status)}, {"message", ag.message},
+                           {"links_in_contact", ag.links_in_contact}, {"contacts", ag.contacts.size()},
+                           {"palm_position", vec_json(ag.T_world_palm.translation())}, {"seconds", ag.seconds}}}};
+  j["autograsp"]["dofs"] = std::vector<double>(ag.state.dofs.data(), ag.state.dofs.data() + ag.state.dofs.size());
+  return j;
+}
+
+void run_lift(const LiftArgs& a) {
+  const hand::HandModel hand = hand::HandModel::load(a.hand_dir);
+  const ExecutedGrasp e = execute_grasp(hand, a.grasp, a.catalog, "--");
+  const auto& ag = e.autograsp;
+
+  physics::LiftOptions lo;
+  lo.mu = a.mu >= 0 ? a.mu : e.object.info.friction;
+  lo.squeeze_torque = a.squeeze_torque;
+  lo.squeeze_force = a.squeeze_force;
+  lo.lift_height = a.lift_height;
+  lo.shake_angle = a.shake_deg * M_PI / 180.0;
+  lo.seed = a.seed;
+  lo.record_interval = a.record.empty() ? 0.0 : a.record_interval;
+  lo.validate();
+
+  json out = grasp_json(e);
+  out["hand"] = hand.name;
+  out["options"] = physics::to_json(lo);
+  physics::LiftResult r;
+  if (e.executed()) {
+    const physics::LiftObject lift = e.lift_object();
+    r = a.in_process ? physics::run_lift_test(hand, lift, ag.T_world_palm, ag.state, lo)
+                     : physics::run_lift_test_isolated(hand, lift, ag.T_world_palm, ag.state, lo);
+    out["lift"] = physics::to_json(r);
+    if (!a.record.empty()) {
+      physics::write_trace_csv(r, a.record);
+      out["record"] = a.record;
+    }
+  } else {
+    out["lift"] = nullptr;
+    std::fprintf(stderr, "warning: autograsp %s (%s): no lift test\n", sim::status_name(ag.status), ag.message.c_str());
+  }
+
+  if (a.as_json) {
+    std::cout << out.dump(2) << "\n";
+    return;
+  }
+  std::printf("%s on %s: autograsp %s, %zu links in contact\n", hand.name.c_str(), e.object.info.name.c_str(),
+              sim::status_name(ag.status), ag.links_in_contact.size());
+  if (!e.executed()) return;
+  std::printf("lift: %s, score %.1f (%s)\n  peak slip %.2f mm, %.2f deg; rise %.1f mm\n"
+              "  normal force %.2f N after squeeze, %.2f N at the end\n  %.2f s simulated in %.3f s wall\n",
+              physics::status_name(r.status), r.score, r.message.c_str(), r.peak_slip_distance * 1e3,
+              r.peak_slip_angle * 180.0 / M_PI, r.rise * 1e3, r.normal_force_squeeze, r.normal_force_end,
+              r.simulated_time, r.wall_time);
+}
+
+// Spec keys that set LiftOptions fields (angles in degrees).
+void apply_option(physics::LiftOptions& o, const std::string& key, const YamlNode& v) {
+  const double x = v.as_finite();
+  if (key == "mu") o.mu = x;
+  else if (key == "table_mu") o.table_mu = x;
+  else if (key == "squeeze_torque") o.squeeze_torque = x;
+  else if (key == "squeeze_force") o.squeeze_force = x;
+  else if (key == "squeeze_speed") o.squeeze_speed = x;
+  else if (key == "settle_time") o.settle_time = x;
+  else if (key == "squeeze_time") o.squeeze_time = x;
+  else if (key == "lift_height") o.lift_height = x;
+  else if (key == "lift_time") o.lift_time = x;
+  else if (key == "shake_deg") o.shake_angle = x * M_PI / 180.0;
+  else if (key == "shake_time") o.shake_time = x;
+  else if (key == "hold_time") o.hold_time = x;
+  else if (key == "slip_mm") o.slip_distance = x * 1e-3;
+  else if (key == "slip_deg") o.slip_angle = x * M_PI / 180.0;
+  else if (key == "time_step") o.time_step = x;
+  else if (key == "iterations") o.iterations = v.as<int>("an integer");
+  else v.fail("unknown lift option (mu, table_mu, squeeze_torque, squeeze_force, squeeze_speed, settle_time, "
+              "squeeze_time, lift_height, lift_time, shake_deg, shake_time, hold_time, slip_mm, slip_deg, "
+              "time_step, iterations)");
+}
+
+struct BatchRun {
+  GraspRequest grasp;
+  physics::LiftOptions options;
+  bool mu_given = false;
+};
+
+// lift-batch: every run's grasp is executed here (serially), then the lift tests run in
+// forked children, `jobs` at a time; run i's ODE seed is seed + i unless it gives one, so
+// the results do not depend on the number of jobs.
+void run_batch(const std::string& spec_path, int jobs, const std::string& csv_path) {
+  const YamlNode spec = load_yaml_file(spec_path);
+  const std::filesystem::path dir = std::filesystem::path(spec_path).parent_path();
+  auto resolve = [&](const std::string& p) {
+    return std::filesystem::path(p).is_absolute() || dir.empty() ? p : (dir / p).string();
+  };
+  const hand::HandModel hand = hand::HandModel::load(resolve(spec["hand"].as<std::string>("a folder")));
+  const std::string catalog = spec.has("catalog") ? resolve(spec["catalog"].as<std::string>())
+                                                  : std::string(TG_SOURCE_DIR) + "/models/objects/objects.yaml";
+  physics::LiftOptions base;
+  bool base_mu = false;
+  if (spec.has("options")) {
+    const YamlNode opts = spec["options"];
+    for (const auto& k : opts.keys()) apply_option(base, k, opts[k]);
+    base_mu = opts.has("mu");
+  }
+  const std::uint64_t seed = spec.get<std::uint64_t>("seed", 1);
+  const YamlNode runs = spec["runs"];
+  std::vector<BatchRun> batch(runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const YamlNode r = runs[i];
+    BatchRun& b = batch[i];
+    b.grasp.object = r["object"].as<std::string>("a catalog name or mesh file");
+    if (r.has("grasp")) b.grasp.grasp_file = resolve(r["grasp"].as<std::string>());
+    if (r.has("direction")) b.grasp.direction = r["direction"].as_numbers(3);
+    if (r.has("centre")) b.grasp.centre = r["centre"].as_numbers(3);
+    if (r.has("dofs")) b.grasp.dofs = r["dofs"].as_numbers();
+    b.grasp.roll_deg = r.has("roll_deg") ? r["roll_deg"].as_finite() : 0.0;
+    b.grasp.scale_to = r.has("scale_to") ? r["scale_to"].as_finite() : 0.0;
+    b.options = base;
+    b.options.seed = r.has("seed") ? r["seed"].as<std::uint64_t>("an integer") : seed + i;
+    b.mu_given = base_mu;
+    for (const char* k : {"mu", "squeeze_torque", "squeeze_force", "lift_height", "shake_deg"}) {
+      if (!r.has(k)) continue;
+      apply_option(b.options, k, r[k]);
+      if (std::string(k) == "mu") b.mu_given = true;
+    }
+    try {
+      b.options.validate();
+    } catch (const Error& e) {
+      r.fail(e.what());
+    }
+  }
+
+  std::vector<ExecutedGrasp> grasps(batch.size());
+  {
+    Progress progress("autograsp", batch.size());
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+      grasps[i] = execute_grasp(hand, batch[i].grasp, catalog, spec_path + ": runs[" + std::to_string(i) + "].");
+      if (!batch[i].mu_given) batch[i].options.mu = grasps[i].object.info.friction;
+      progress.advance();
+    }
+  }
+  std::vector<physics::LiftResult> results(batch.size());
+  {
+    Progress progress("lift", batch.size());
+#pragma omp parallel for schedule(dynamic) num_threads(jobs)
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+      if (grasps[i].executed())
+        results[i] = physics::run_lift_test_isolated(hand, grasps[i].lift_object(), grasps[i].autograsp.T_world_palm,
+                                                     grasps[i].autograsp.state, batch[i].options);
+      progress.advance();
+    }
+  }
+
+  json out = {{"hand", hand.name}, {"spec", spec_path}, {"jobs", jobs}, {"runs", json::array()}};
+  double score_sum = 0;
+  int lifted = 0;
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    json j = grasp_json(grasps[i]);
+    j["index"] = i;
+    j["options"] = physics::to_json(batch[i].options);
+    j["lift"] = grasps[i].executed() ? physics::to_json(results[i]) : json(nullptr);
+    if (grasps[i].executed()) {
+      score_sum += results[i].score;
+      ++lifted;
+    }
+    out["runs"].push_back(j);
+  }
+  out["lifted"] = lifted;
+  out["mean_score"] = lifted ? score_sum / lifted : 0.0;
+  if (!csv_path.empty()) {
+    std::ofstream csv(csv_path);
+    if (!csv) throw Error(csv_path + ": cannot open for writing");
+    csv << "index,object,autograsp,status,score,peak_slip_mm,peak_slip_deg,rise_m,normal_force_end,seed,wall_time\n";
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+      const auto& r = results[i];
+      csv << i << ',' << grasps[i].object.info.name << ',' << sim::status_name(grasps[i].autograsp.status) << ','
+          << (grasps[i].executed() ? physics::status_name(r.status) : "not_lifted") << ',' << r.score << ','
+          << r.peak_slip_distance * 1e3 << ',' << r.peak_slip_angle * 180.0 / M_PI << ',' << r.rise << ','
+          << r.normal_force_end << ',' << batch[i].options.seed << ',' << r.wall_time << '\n';
+    }
+    if (!csv) throw Error(csv_path + ": write failed");
+    out["csv"] = csv_path;
+  }
+  std::cout << out.dump(2) << "\n";
+}
+
+// The 24-case analytic pinch table of issue 7 and, optionally, the critical force per case.
+void run_pinch(const std::string& hand_dir, bool critical, double tolerance) {
+  const hand::HandModel hand = hand::HandModel::load(hand_dir);
+  const physics::LiftOptions lo;
+  const double mg = physics::kPinchMass * lo.gravity;
+  json cases = json::array();
+  int agree = 0, total = 0;
+  for (const char* object : {"cube", "cylinder"}) {
+    for (double mu : {1.0, 0.5, 0.2, 0.05}) {
+      for (double force : {2.0, 5.0, 10.0}) {
+        const physics::PinchCase c = physics::run_pinch_case(hand, object, mu, force, lo);
+        agree += c.agrees();
+        ++total;
+        std::fprintf(stderr, "%-8s mu %.2f N %4.1f: 2muN/mg %.2f expect %-4s score %.1f slip %6.2f mm %s\n", object, mu,
+                     force, 2 * mu * force / mg, c.expected_hold ? "hold" : "fall", c.result.score,
+                     c.result.peak_slip_distance * 1e3, c.agrees() ? "agrees" : "DISAGREES");
+        cases.push_back({{"object", object}, {"mu", mu}, {"force", force}, {"expected_hold", c.expected_hold},
+                         {"agrees", c.agrees()}, {"lift", physics::to_json(c.result)}});
+      }
+    }
+  }
+  json out = {{"hand", hand.name}, {"mass_kg", physics::kPinchMass}, {"agree", agree}, {"cases_total", total},
+              {"cases", cases}, {"options", physics::to_json(lo)}};
+  if (critical) {
+    json crit = json::array();
+    for (const char* object : {"cube", "cylinder"}) {
+      for (double mu : {1.0, 0.5, 0.2}) {
+        const double analytic = mg / (2 * mu);
+        const double n = physics::critical_pinch_force(hand, object, mu, 0.5 * analytic, 2.0 * analytic,
+                                                       tolerance * analytic, lo);
+        std::fprintf(stderr, "%-8s mu %.2f: critical N %.3f, mg/(2mu) %.3f, ratio %.3f\n", object, mu, n, analytic,
+                     n / analytic);
+        crit.push_back({{"object", object}, {"mu", mu}, {"critical_force", n}, {"analytic", analytic},
+                        {"ratio", n / analytic}});
+      }
+    }
+    out["critical"] = crit;
+  }
+  std::cout << out.dump(2) << "\n";
+}
+
+}  // namespace
+
+void add_lift_commands(CLI::App& app) {
+  auto pinch_hand = std::make_shared<std::string>(std::string(TG_SOURCE_DIR) + "/models/hands/parallel_jaw");
+  auto critical = std::make_shared<bool>(false);
+  auto tolerance = std::make_shared<double>(0.01);
+  auto* pinch = app.add_subcommand("lift-pinch", "Validate the lift test on the analytic two-finger pinch (24 cases)");
+  pinch->add_option("--hand", *pinch_hand, "Parallel-jaw hand folder")->capture_default_str();
+  pinch->add_flag("--critical", *critical, "Also bisect the critical squeeze force per object and mu");
+  pinch->add_option("--tolerance", *tolerance, "Bisection tolerance, fraction of mg/(2 mu)")->capture_default_str();
+  pinch->callback([=] { run_pinch(*pinch_hand, *critical, *tolerance); });
+
+  auto a = std::make_shared<LiftArgs>();
+  auto* cmd = app.add_subcommand("lift", "Execute a grasp and run the ODE lift-and-shake test (paper Sec. 5.2.4)");
+  cmd->add_option("--hand", a->hand_dir, "Hand folder (hand.yaml + URDF)")->required();
+  cmd->add_option("--object", a->grasp.object, "Catalog name or mesh file")->required();
+  cmd->add_option("--catalog", a->catalog, "Object catalog YAML")->capture_default_str();
+  cmd->add_option("--grasp", a->grasp.grasp_file, "Grasp YAML (palm pose in the object frame + DOFs)");
+  cmd->add_option("--direction", a->grasp.direction, "Approach from this side: palm on centre + s*d (object frame)")
+      ->delimiter(',')
+      ->excludes("--grasp");
+  cmd->add_option("--centre", a->grasp.centre, "Point approached, object frame (default: bbox centre)")
+      ->delimiter(',')
+      ->excludes("--grasp");
+  cmd->add_option("--roll", a->grasp.roll_deg, "Roll about the approach direction, degrees")->excludes("--grasp");
+  cmd->add_option("--scale-to", a->grasp.scale_to, "Scale a mesh so its largest side is this many metres");
+  cmd->add_option("--dofs", a->grasp.dofs, "Starting DOF values (comma-separated)")->delimiter(',')->excludes("--grasp");
+  cmd->add_option("--squeeze-torque", a->squeeze_torque, "Closing torque per revolute DOF, N m")->capture_default_str();
+  cmd->add_option("--squeeze-force", a->squeeze_force, "Closing force per prismatic DOF, N")->capture_default_str();
+  cmd->add_option("--mu", a->mu, "Hand-object friction coefficient (default: the object's catalog friction)");
+  cmd->add_option("--lift-height", a->lift_height, "Lift height, m")->capture_default_str();
+  cmd->add_option("--shake", a->shake_deg, "Shake amplitude about the approach axis, degrees")->capture_default_str();
+  cmd->add_option("--seed", a->seed, "ODE random seed")->capture_default_str();
+  cmd->add_option("--record", a->record, "Write the object pose relative to the palm over time (CSV)");
+  cmd->add_option("--record-interval", a->record_interval, "Seconds between recorded samples")->capture_default_str();
+  cmd->add_flag("--in-process", a->in_process, "Run ODE in this process (default: a forked child, crash-safe)");
+  cmd->add_flag("--json", a->as_json, "JSON output");
+  cmd->callback([a] { run_lift(*a); });
+
+  auto spec = std::make_shared<std::string>();
+  auto jobs = std::make_shared<int>(std::max(1, omp_get_num_procs()));
+  auto csv = std::make_shared<std::string>();
+  auto* batch = app.add_subcommand("lift-batch", "Run many lift tests from a YAML spec, in parallel processes");
+  batch->add_option("--spec", *spec, "Batch spec YAML (see README)")->required()->check(CLI::ExistingFile);
+  batch->add_option("--jobs", *jobs, "Tests run at once (default: the cores)")->capture_default_str()->check(CLI::PositiveNumber);
+  batch->add_option("--csv", *csv, "Also write one summary line per run (CSV)");
+  batch->callback([=] { run_batch(*spec, *jobs, *csv); });
+}
+
+}  // namespace tg::cli

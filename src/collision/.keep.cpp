@@ -1,1 +1,0 @@
-// module collision: implementation lands with its issue

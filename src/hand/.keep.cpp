@@ -1,1 +1,0 @@
-// module hand: implementation lands with its issue

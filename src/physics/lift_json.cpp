@@ -1,0 +1,127 @@
+#include "tactigrasp/physics/lift_json.hpp"
+
+#include <cmath>
+
+#include "tactigrasp/core/error.hpp"
+
+namespace tg::physics {
+namespace {
+
+using nlohmann::json;
+
+constexpr double kDeg = 180.0 / M_PI;
+
+LiftStatus status_from(const std::string& s) {
+  for (LiftStatus v : {LiftStatus::ok, LiftStatus::diverged, LiftStatus::ode_error, LiftStatus::crashed})
+    if (s == status_name(v)) return v;
+  throw Error("lift result JSON: unknown status '" + s + "'");
+}
+
+LiftPhase phase_from(const std::string& s) {
+  for (LiftPhase v : {LiftPhase::settle, LiftPhase::squeeze, LiftPhase::lift, LiftPhase::shake, LiftPhase::hold})
+    if (s == phase_name(v)) return v;
+  throw Error("lift result JSON: unknown phase '" + s + "'");
+}
+
+}  // namespace
+
+json to_json(const LiftOptions& o) {
+  json limits = json::array();
+  for (Eigen::Index i = 0; i < o.squeeze_limits.size(); ++i) limits.push_back(o.squeeze_limits[i]);
+  return {{"mu", o.mu}, {"table_mu", o.table_mu}, {"contact_stiffness", o.contact_stiffness},
+          {"contact_damping", o.contact_damping}, {"link_contacts", o.link_contacts},
+          {"table_contacts", o.table_contacts}, {"table_contact_buffer", o.table_contact_buffer},
+          {"time_step", o.time_step}, {"iterations", o.iterations}, {"erp", o.erp}, {"cfm", o.cfm},
+          {"surface_layer", o.surface_layer}, {"gravity", o.gravity}, {"table", o.table},
+          {"table_height", o.table_height}, {"seed", o.seed}, {"squeeze_torque", o.squeeze_torque},
+          {"squeeze_force", o.squeeze_force}, {"squeeze_limits", limits}, {"squeeze_speed", o.squeeze_speed},
+          {"hold_torque", o.hold_torque}, {"coupling_factor", o.coupling_factor}, {"servo_time", o.servo_time}, {"link_density", o.link_density},
+          {"settle_time", o.settle_time}, {"squeeze_time", o.squeeze_time}, {"lift_height", o.lift_height},
+          {"lift_time", o.lift_time}, {"shake_angle", o.shake_angle}, {"shake_angle_deg", o.shake_angle * kDeg},
+          {"shake_time", o.shake_time}, {"shake_cycles", o.shake_cycles}, {"hold_time", o.hold_time},
+          {"slip_distance", o.slip_distance}, {"slip_angle", o.slip_angle}, {"drop_fraction", o.drop_fraction},
+          {"max_speed", o.max_speed}, {"record_interval", o.record_interval}};
+}
+
+json to_json(const LiftResult& r, bool with_trace) {
+  json j;
+  j["status"] = status_name(r.status);
+  j["message"] = r.message;
+  j["score"] = r.score;
+  j["fell"] = r.fell;
+  j["moved"] = r.moved;
+  j["peak_slip_distance"] = r.peak_slip_distance;
+  j["peak_slip_mm"] = r.peak_slip_distance * 1e3;
+  j["peak_slip_angle"] = r.peak_slip_angle;
+  j["peak_slip_deg"] = r.peak_slip_angle * kDeg;
+  j["rise"] = r.rise;
+  j["final_hand_contacts"] = r.final_hand_contacts;
+  j["normal_force_squeeze"] = r.normal_force_squeeze;
+  j["normal_force_end"] = r.normal_force_end;
+  j["forces"] = json::array();
+  for (const auto& f : r.forces)
+    j["forces"].push_back({{"link", f.link}, {"name", f.name}, {"normal_squeeze", f.normal_squeeze},
+                           {"normal_end", f.normal_end}, {"normal_peak", f.normal_peak}});
+  j["delivered"] = json::array();
+  for (Eigen::Index i = 0; i < r.delivered.size(); ++i) j["delivered"].push_back(r.delivered[i]);
+  j["breakaway_joints"] = r.breakaway_joints;
+  j["simulated_time"] = r.simulated_time;
+  j["wall_time"] = r.wall_time;
+  j["steps"] = r.steps;
+  if (with_trace) {
+    j["trace"] = json::array();
+    for (const auto& p : r.trace)
+      j["trace"].push_back({p.time, phase_name(p.phase), p.position.x(), p.position.y(), p.position.z(),
+                            p.quaternion_wxyz[0], p.quaternion_wxyz[1], p.quaternion_wxyz[2], p.quaternion_wxyz[3],
+                            p.slip_distance, p.slip_angle, p.object_height, p.hand_contacts, p.normal_force});
+  }
+  return j;
+}
+
+LiftResult lift_result_from_json(const json& j) {
+  try {
+    LiftResult r;
+    r.status = status_from(j.at("status").get<std::string>());
+    r.message = j.at("message").get<std::string>();
+    r.score = j.at("score").get<double>();
+    r.fell = j.at("fell").get<bool>();
+    r.moved = j.at("moved").get<bool>();
+    r.peak_slip_distance = j.at("peak_slip_distance").get<double>();
+    r.peak_slip_angle = j.at("peak_slip_angle").get<double>();
+    r.rise = j.at("rise").get<double>();
+    r.final_hand_contacts = j.at("final_hand_contacts").get<int>();
+    r.normal_force_squeeze = j.at("normal_force_squeeze").get<double>();
+    r.normal_force_end = j.at("normal_force_end").get<double>();
+    for (const auto& f : j.at("forces"))
+      r.forces.push_back({f.at("link").get<int>(), f.at("name").get<std::string>(), f.at("normal_squeeze").get<double>(),
+                          f.at("normal_end").get<double>(), f.at("normal_peak").get<double>()});
+    const auto& d = j.at("delivered");
+    r.delivered.resize(static_cast<Eigen::Index>(d.size()));
+    for (std::size_t i = 0; i < d.size(); ++i) r.delivered[static_cast<Eigen::Index>(i)] = d[i].get<double>();
+    r.breakaway_joints = j.at("breakaway_joints").get<std::vector<int>>();
+    r.simulated_time = j.at("simulated_time").get<double>();
+    r.wall_time = j.at("wall_time").get<double>();
+    r.steps = j.at("steps").get<int>();
+    if (j.contains("trace")) {
+      for (const auto& t : j.at("trace")) {
+        TracePoint p;
+        p.time = t.at(0).get<double>();
+        p.phase = phase_from(t.at(1).get<std::string>());
+        p.position = Vec3(t.at(2).get<double>(), t.at(3).get<double>(), t.at(4).get<double>());
+        p.quaternion_wxyz = Eigen::Vector4d(t.at(5).get<double>(), t.at(6).get<double>(), t.at(7).get<double>(),
+                                            t.at(8).get<double>());
+        p.slip_distance = t.at(9).get<double>();
+        p.slip_angle = t.at(10).get<double>();
+        p.object_height = t.at(11).get<double>();
+        p.hand_contacts = t.at(12).get<int>();
+        p.normal_force = t.at(13).get<double>();
+        r.trace.push_back(p);
+      }
+    }
+    return r;
+  } catch (const json::exception& e) {
+    throw Error(std::string("lift result JSON: ") + e.what());
+  }
+}
+
+}  // namespace tg::physics

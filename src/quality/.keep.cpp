@@ -1,1 +1,0 @@
-// module quality: implementation lands with its issue

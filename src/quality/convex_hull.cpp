@@ -1,0 +1,335 @@
+#include "tactigrasp/quality/convex_hull.hpp"
+
+#include <cfloat>
+#include <climits>
+#include <cmath>
+#include <functional>
+#include <queue>
+#include <tuple>
+
+#include "quality/hull_engine.hpp"
+#include "tactigrasp/core/error.hpp"
+#include "tactigrasp/core/rng.hpp"
+
+namespace tg::quality {
+
+const char* to_string(HullStatus s) {
+  switch (s) {
+    case HullStatus::ok: return "ok";
+    case HullStatus::lower_dimensional: return "lower_dimensional";
+    case HullStatus::invalid_input: return "invalid_input";
+    case HullStatus::failed: return "failed";
+  }
+  return "unknown";
+}
+
+void HullOptions::validate() const {
+  if (!(distance_tolerance >= 0.0) || !std::isfinite(distance_tolerance))
+    throw Error("hull options: distance_tolerance must be finite and >= 0");
+  if (!(dimension_tolerance >= 0.0) || !(dimension_tolerance < 1.0))
+    throw Error("hull options: dimension_tolerance must be in [0, 1)");
+  if (max_joggles < 0 || max_joggles > 10)
+    throw Error("hull options: max_joggles must be in [0, 10]");
+}
+
+namespace {
+
+// The input scaled by an exact power of two so that max |coordinate| is in [1, 2): the
+// hull is then immune to overflow and underflow, and results scale back exactly.
+struct Prepared {
+  std::string problem;
+  std::vector<double> data;
+  int exponent = 0;
+  double max_abs = 0.0;  // of the scaled data
+  double tol = 0.0;      // scaled distance tolerance
+};
+
+template <int D>
+Prepared prepare(const double* p, std::size_t n, const HullOptions& o) {
+  Prepared r;
+  try {
+    o.validate();
+  } catch (const Error& e) {
+    r.problem = e.what();
+    return r;
+  }
+  if (n == 0) {
+    r.problem = "no points";
+    return r;
+  }
+  if (n > static_cast<std::size_t>(INT_MAX / D)) {
+    r.problem = "too many points";
+    return r;
+  }
+  double m = 0.0;
+  for (std::size_t i = 0; i < D * n; ++i) {
+    if (!std::isfinite(p[i])) {
+      r.problem = "coordinate " + std::to_string(i % D) + " of point " +
+                  std::to_string(i / D) + " is NaN or infinite";
+      return r;
+    }
+    m = std::max(m, std::abs(p[i]));
+  }
+  r.exponent = m > 0.0 ? std::ilogb(m) : 0;
+  r.data.resize(D * n);
+  for (std::size_t i = 0; i < D * n; ++i) r.data[i] = std::ldexp(p[i], -r.exponent);
+  r.max_abs = std::ldexp(m, -r.exponent);
+  r.tol = o.distance_tolerance > 0.0 ? std::ldexp(o.distance_tolerance, -r.exponent)
+                                     : 100.0 * D * DBL_EPSILON * r.max_abs;
+  return r;
+}
+
+// Runs `attempt(points, tol)` on the input, then on joggled copies while it reports a
+// numerical failure. Returns the number of joggles used, or -1 if every attempt failed.
+template <int D, class Attempt>
+int with_joggle(const double* pts, std::size_t n, const HullOptions& o, double max_abs,
+                double tol, Attempt&& attempt) {
+  if (attempt(pts, tol)) return 0;
+  std::vector<double> copy(pts, pts + D * n);
+  double scale = 1e-11;
+  for (int j = 1; j <= o.max_joggles; ++j, scale *= 100.0) {
+    Rng rng(0x9e3779b97f4a7c15ULL + static_cast<std::uint64_t>(j));
+    const double amp = scale * max_abs;
+    for (std::size_t i = 0; i < copy.size(); ++i) copy[i] = pts[i] + amp * rng.uniform(-1.0, 1.0);
+    // The tolerance stays at roundoff level: the joggle's job is to lift near-coplanar
+    // points clear of it (as Qhull's QJ).
+    if (attempt(copy.data(), tol)) return j;
+  }
+  return -1;
+}
+
+template <int D>
+HullFacet<D> export_facet(const typename detail::HullEngine<D>::Facet& f) {
+  HullFacet<D> h;
+  h.vertices = f.v;
+  for (int k = 0; k < D; ++k) h.normal[k] = f.n[k];
+  h.offset = f.b;
+  return h;
+}
+
+template <int D>
+bool quickhull(detail::HullEngine<D>& h, int n) {
+  const auto& F = h.facets();
+  const std::vector<int> initial = h.alive_facets();
+  for (int i = 0; i < n; ++i)
+    if (!h.vertex_flags()[i]) h.assign(i, initial);
+  std::vector<int> stack, pending;
+  for (int fid : initial)
+    if (!F[fid].outside.empty()) stack.push_back(fid);
+  while (!stack.empty()) {
+    const int fid = stack.back();
+    stack.pop_back();
+    if (!F[fid].alive || F[fid].outside.empty()) continue;
+    const int apex = F[fid].far;
+    if (!h.insert(apex, fid)) return false;
+    pending.clear();
+    for (int v : h.visible())
+      for (int i : F[v].outside)
+        if (i != apex) pending.push_back(i);
+    h.release_visible();
+    for (int i : pending) h.assign(i, h.new_facets());
+    for (int nf : h.new_facets())
+      if (!F[nf].outside.empty()) stack.push_back(nf);
+  }
+  return true;
+}
+
+constexpr bool kOwnFarthest = 0;
+
+constexpr double factorial(int d) { return d <= 1 ? 1.0 : d * factorial(d - 1); }
+
+}  // namespace
+
+template <int D>
+HullResult<D> convex_hull(const double* points, std::size_t n, const HullOptions& options) {
+  HullResult<D> r;
+  const Prepared pre = prepare<D>(points, n, options);
+  if (!pre.problem.empty()) {
+    r.message = pre.problem;
+    return r;
+  }
+  const double tol = pre.tol;
+  std::string why;
+  const int ni = static_cast<int>(n);
+  const int joggles = with_joggle<D>(pre.data.data(), n, options, pre.max_abs, tol,
+                                     [&](const double* p, double t) {
+    detail::HullEngine<D> h(p, ni, t);
+    const int dim = h.init(options.dimension_tolerance * pre.max_abs);
+    if (dim < 0) {
+      why = "degenerate initial simplex";
+      return false;
+    }
+    r.affine_dimension = dim;
+    r.tolerance = t;
+    if (dim < D) {
+      r.status = HullStatus::lower_dimensional;
+      r.message = "the points span an affine subspace of dimension " + std::to_string(dim);
+      return true;
+    }
+    if (!quickhull(h, ni)) {
+      why = h.failure();
+      return false;
+    }
+    r.status = HullStatus::ok;
+    r.facets.clear();
+    r.vertices.clear();
+    r.volume = 0.0;
+    r.origin_distance = std::numeric_limits<double>::infinity();
+    r.facet_count = 0;
+    const auto& c = h.centre();
+    for (const auto& f : h.facets()) {
+      if (!f.alive) continue;
+      ++r.facet_count;
+      double hc = f.b;
+      for (int k = 0; k < D; ++k) hc -= f.n[k] * c[k];
+      r.volume += f.cross_norm * hc;
+      r.origin_distance = std::min(r.origin_distance, f.b);
+      if (options.keep_facets) r.facets.push_back(export_facet<D>(f));
+    }
+    r.volume /= factorial(D);
+    // Inserted points can be buried by later insertions: take vertices from the facets.
+    std::vector<char> on(n, 0);
+    for (const auto& f : h.facets())
+      if (f.alive)
+        for (int v : f.v) on[v] = 1;
+    for (int i = 0; i < ni; ++i)
+      if (on[i]) r.vertices.push_back(i);
+    return true;
+  });
+  if (joggles < 0) {
+    r = HullResult<D>{};
+    r.status = HullStatus::failed;
+    r.tolerance = std::ldexp(tol, pre.exponent);
+    r.message = "numerical failure after joggling: " + why;
+    return r;
+  }
+  r.joggles = joggles;
+  const int e = pre.exponent;
+  r.tolerance = std::ldexp(r.tolerance, e);
+  r.origin_distance = std::ldexp(r.origin_distance, e);
+  r.volume = std::ldexp(r.volume, D * e);
+  for (auto& f : r.facets) f.offset = std::ldexp(f.offset, e);
+  return r;
+}
+
+template <int D>
+NearestFacetResult<D> nearest_facet(const double* points, std::size_t n,
+                                    const HullOptions& options) {
+  NearestFacetResult<D> r;
+  const Prepared pre = prepare<D>(points, n, options);
+  if (!pre.problem.empty()) {
+    r.message = pre.problem;
+    return r;
+  }
+  const double tol = pre.tol;
+  std::string why;
+  const int ni = static_cast<int>(n);
+  const int joggles = with_joggle<D>(pre.data.data(), n, options, pre.max_abs, tol,
+                                     [&](const double* p, double t) {
+    detail::HullEngine<D> h(p, ni, t);
+    const int dim = h.init(options.dimension_tolerance * pre.max_abs);
+    if (dim < 0) {
+      why = "degenerate initial simplex";
+      return false;
+    }
+    r.affine_dimension = dim;
+    r.tolerance = t;
+    if (dim < D) {
+      r.status = HullStatus::lower_dimensional;
+      r.message = "the points span an affine subspace of dimension " + std::to_string(dim);
+      return true;
+    }
+    const auto& F = h.facets();
+    using Item = std::tuple<double, int, std::uint32_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+    const std::vector<int> initial = h.alive_facets();
+    for (int fid : initial) heap.emplace(F[fid].b, fid, F[fid].gen);
+    // Points outside the current polytope Q, partitioned over its facets as in Quickhull.
+    // Points inside Q are below every facet of Q, so only these need support queries.
+    std::vector<int> live, pending;
+    std::vector<char> dead(n, 0);
+    for (int i = 0; i < ni; ++i) {
+      if (!h.vertex_flags()[i] && h.assign(i, initial))
+        live.push_back(i);
+      else
+        dead[i] = 1;
+    }
+    std::size_t built = heap.size(), inserted = 0;
+    while (!heap.empty()) {
+      const auto [b, fid, gen] = heap.top();
+      heap.pop();
+      const auto& f = F[fid];
+      if (!f.alive || f.gen != gen) continue;
+      int apex = -1;
+      if (kOwnFarthest && !f.outside.empty()) {
+        apex = f.far;
+      } else {
+        double best = f.b + t;
+        for (std::size_t q = 0; q < live.size();) {
+          const int i = live[q];
+          if (dead[i]) {
+            live[q] = live.back();
+            live.pop_back();
+            continue;
+          }
+          const double* x = p + static_cast<std::ptrdiff_t>(D) * i;
+          double s = 0.0;
+          for (int k = 0; k < D; ++k) s += f.n[k] * x[k];
+          if (s > best) {
+            best = s;
+            apex = i;
+          }
+          ++q;
+        }
+      }
+      if (apex < 0) {
+        r.status = HullStatus::ok;
+        r.origin_distance = f.b;
+        r.facet = export_facet<D>(f);
+        r.facets_built = built;
+        r.insertions = inserted;
+        return true;
+      }
+      if (!h.insert(apex, fid)) {
+        why = h.failure();
+        return false;
+      }
+      dead[apex] = 1;
+      pending.clear();
+      for (int v : h.visible())
+        for (int i : F[v].outside)
+          if (i != apex) pending.push_back(i);
+      h.release_visible();
+      for (int i : pending)
+        if (!h.assign(i, h.new_facets())) dead[i] = 1;
+      ++inserted;
+      built += h.new_facets().size();
+      for (int nf : h.new_facets()) heap.emplace(F[nf].b, nf, F[nf].gen);
+    }
+    return false;
+  });
+  if (joggles < 0) {
+    r = NearestFacetResult<D>{};
+    r.status = HullStatus::failed;
+    r.tolerance = std::ldexp(tol, pre.exponent);
+    r.message = "numerical failure after joggling: " + why;
+    return r;
+  }
+  r.joggles = joggles;
+  r.tolerance = std::ldexp(r.tolerance, pre.exponent);
+  r.origin_distance = std::ldexp(r.origin_distance, pre.exponent);
+  r.facet.offset = std::ldexp(r.facet.offset, pre.exponent);
+  return r;
+}
+
+#define TG_INSTANTIATE_HULL(D)                                                          \
+  template HullResult<D> convex_hull<D>(const double*, std::size_t, const HullOptions&); \
+  template NearestFacetResult<D> nearest_facet<D>(const double*, std::size_t,           \
+                                                  const HullOptions&);
+TG_INSTANTIATE_HULL(3)
+TG_INSTANTIATE_HULL(4)
+TG_INSTANTIATE_HULL(5)
+TG_INSTANTIATE_HULL(6)
+#undef TG_INSTANTIATE_HULL
+
+}  // namespace tg::quality

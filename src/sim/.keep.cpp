@@ -1,1 +1,0 @@
-// module sim: implementation lands with its issue

@@ -107,6 +107,24 @@ HullFacet<D> export_facet(const typename detail::HullEngine<D>::Facet& f) {
   return h;
 }
 
+// Inserts `apex` through its visible facet `fid` and hands the points that were outside
+// the removed facets to the new ones; `now_inside(i)` hears of each point that no new
+// facet sees. Returns false on a numerical failure.
+template <int D, class NowInside>
+bool insert_point(detail::HullEngine<D>& h, int apex, int fid, std::vector<int>& pending,
+                  NowInside&& now_inside) {
+  if (!h.insert(apex, fid)) return false;
+  const auto& F = h.facets();
+  pending.clear();
+  for (int v : h.visible())
+    for (int i : F[v].outside)
+      if (i != apex) pending.push_back(i);
+  h.release_visible();
+  for (int i : pending)
+    if (!h.assign(i, h.new_facets())) now_inside(i);
+  return true;
+}
+
 template <int D>
 bool quickhull(detail::HullEngine<D>& h, int n) {
   const auto& F = h.facets();
@@ -120,38 +138,30 @@ bool quickhull(detail::HullEngine<D>& h, int n) {
     const int fid = stack.back();
     stack.pop_back();
     if (!F[fid].alive || F[fid].outside.empty()) continue;
-    const int apex = F[fid].far;
-    if (!h.insert(apex, fid)) return false;
-    pending.clear();
-    for (int v : h.visible())
-      for (int i : F[v].outside)
-        if (i != apex) pending.push_back(i);
-    h.release_visible();
-    for (int i : pending) h.assign(i, h.new_facets());
+    if (!insert_point(h, F[fid].far, fid, pending, [](int) {})) return false;
     for (int nf : h.new_facets())
       if (!F[nf].outside.empty()) stack.push_back(nf);
   }
   return true;
 }
 
-constexpr bool kOwnFarthest = 0;
-
 constexpr double factorial(int d) { return d <= 1 ? 1.0 : d * factorial(d - 1); }
 
-}  // namespace
-
-template <int D>
-HullResult<D> convex_hull(const double* points, std::size_t n, const HullOptions& options) {
-  HullResult<D> r;
+// The frame both searches share: check and scale the input, build the initial simplex,
+// report lower-dimensional input, and rerun on joggled copies while `search(h, p, t, why)`
+// reports a numerical failure. Scales the common fields of `r` back to input units and
+// returns the scaling exponent (or INT_MIN when `r` is final: bad input or failure).
+template <int D, class Result, class Search>
+int run_search(const double* points, std::size_t n, const HullOptions& options, Result& r,
+               Search&& search) {
   const Prepared pre = prepare<D>(points, n, options);
   if (!pre.problem.empty()) {
     r.message = pre.problem;
-    return r;
+    return INT_MIN;
   }
-  const double tol = pre.tol;
   std::string why;
   const int ni = static_cast<int>(n);
-  const int joggles = with_joggle<D>(pre.data.data(), n, options, pre.max_abs, tol,
+  const int joggles = with_joggle<D>(pre.data.data(), n, options, pre.max_abs, pre.tol,
                                      [&](const double* p, double t) {
     detail::HullEngine<D> h(p, ni, t);
     const int dim = h.init(options.dimension_tolerance * pre.max_abs);
@@ -166,6 +176,29 @@ HullResult<D> convex_hull(const double* points, std::size_t n, const HullOptions
       r.message = "the points span an affine subspace of dimension " + std::to_string(dim);
       return true;
     }
+    return search(h, p, t, why);
+  });
+  if (joggles < 0) {
+    r = Result{};
+    r.status = HullStatus::failed;
+    r.tolerance = std::ldexp(pre.tol, pre.exponent);
+    r.message = "numerical failure after joggling: " + why;
+    return INT_MIN;
+  }
+  r.joggles = joggles;
+  r.tolerance = std::ldexp(r.tolerance, pre.exponent);
+  r.origin_distance = std::ldexp(r.origin_distance, pre.exponent);
+  return pre.exponent;
+}
+
+}  // namespace
+
+template <int D>
+HullResult<D> convex_hull(const double* points, std::size_t n, const HullOptions& options) {
+  HullResult<D> r;
+  const int ni = static_cast<int>(n);
+  const int e = run_search<D>(points, n, options, r,
+                              [&](detail::HullEngine<D>& h, const double*, double, std::string& why) {
     if (!quickhull(h, ni)) {
       why = h.failure();
       return false;
@@ -196,17 +229,7 @@ HullResult<D> convex_hull(const double* points, std::size_t n, const HullOptions
       if (on[i]) r.vertices.push_back(i);
     return true;
   });
-  if (joggles < 0) {
-    r = HullResult<D>{};
-    r.status = HullStatus::failed;
-    r.tolerance = std::ldexp(tol, pre.exponent);
-    r.message = "numerical failure after joggling: " + why;
-    return r;
-  }
-  r.joggles = joggles;
-  const int e = pre.exponent;
-  r.tolerance = std::ldexp(r.tolerance, e);
-  r.origin_distance = std::ldexp(r.origin_distance, e);
+  if (e == INT_MIN) return r;
   r.volume = std::ldexp(r.volume, D * e);
   for (auto& f : r.facets) f.offset = std::ldexp(f.offset, e);
   return r;
@@ -216,29 +239,9 @@ template <int D>
 NearestFacetResult<D> nearest_facet(const double* points, std::size_t n,
                                     const HullOptions& options) {
   NearestFacetResult<D> r;
-  const Prepared pre = prepare<D>(points, n, options);
-  if (!pre.problem.empty()) {
-    r.message = pre.problem;
-    return r;
-  }
-  const double tol = pre.tol;
-  std::string why;
   const int ni = static_cast<int>(n);
-  const int joggles = with_joggle<D>(pre.data.data(), n, options, pre.max_abs, tol,
-                                     [&](const double* p, double t) {
-    detail::HullEngine<D> h(p, ni, t);
-    const int dim = h.init(options.dimension_tolerance * pre.max_abs);
-    if (dim < 0) {
-      why = "degenerate initial simplex";
-      return false;
-    }
-    r.affine_dimension = dim;
-    r.tolerance = t;
-    if (dim < D) {
-      r.status = HullStatus::lower_dimensional;
-      r.message = "the points span an affine subspace of dimension " + std::to_string(dim);
-      return true;
-    }
+  const int e = run_search<D>(points, n, options, r,
+                              [&](detail::HullEngine<D>& h, const double* p, double t, std::string& why) {
     const auto& F = h.facets();
     using Item = std::tuple<double, int, std::uint32_t>;
     std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
@@ -260,27 +263,25 @@ NearestFacetResult<D> nearest_facet(const double* points, std::size_t n,
       heap.pop();
       const auto& f = F[fid];
       if (!f.alive || f.gen != gen) continue;
+      // Support query along the facet normal over the live points: a point beyond the
+      // facet means it is not a hull facet yet.
       int apex = -1;
-      if (kOwnFarthest && !f.outside.empty()) {
-        apex = f.far;
-      } else {
-        double best = f.b + t;
-        for (std::size_t q = 0; q < live.size();) {
-          const int i = live[q];
-          if (dead[i]) {
-            live[q] = live.back();
-            live.pop_back();
-            continue;
-          }
-          const double* x = p + static_cast<std::ptrdiff_t>(D) * i;
-          double s = 0.0;
-          for (int k = 0; k < D; ++k) s += f.n[k] * x[k];
-          if (s > best) {
-            best = s;
-            apex = i;
-          }
-          ++q;
+      double best = f.b + t;
+      for (std::size_t q = 0; q < live.size();) {
+        const int i = live[q];
+        if (dead[i]) {
+          live[q] = live.back();
+          live.pop_back();
+          continue;
         }
+        const double* x = p + static_cast<std::ptrdiff_t>(D) * i;
+        double s = 0.0;
+        for (int k = 0; k < D; ++k) s += f.n[k] * x[k];
+        if (s > best) {
+          best = s;
+          apex = i;
+        }
+        ++q;
       }
       if (apex < 0) {
         r.status = HullStatus::ok;
@@ -290,35 +291,19 @@ NearestFacetResult<D> nearest_facet(const double* points, std::size_t n,
         r.insertions = inserted;
         return true;
       }
-      if (!h.insert(apex, fid)) {
+      if (!insert_point(h, apex, fid, pending, [&](int i) { dead[i] = 1; })) {
         why = h.failure();
         return false;
       }
       dead[apex] = 1;
-      pending.clear();
-      for (int v : h.visible())
-        for (int i : F[v].outside)
-          if (i != apex) pending.push_back(i);
-      h.release_visible();
-      for (int i : pending)
-        if (!h.assign(i, h.new_facets())) dead[i] = 1;
       ++inserted;
       built += h.new_facets().size();
       for (int nf : h.new_facets()) heap.emplace(F[nf].b, nf, F[nf].gen);
     }
     return false;
   });
-  if (joggles < 0) {
-    r = NearestFacetResult<D>{};
-    r.status = HullStatus::failed;
-    r.tolerance = std::ldexp(tol, pre.exponent);
-    r.message = "numerical failure after joggling: " + why;
-    return r;
-  }
-  r.joggles = joggles;
-  r.tolerance = std::ldexp(r.tolerance, pre.exponent);
-  r.origin_distance = std::ldexp(r.origin_distance, pre.exponent);
-  r.facet.offset = std::ldexp(r.facet.offset, pre.exponent);
+  if (e == INT_MIN) return r;
+  r.facet.offset = std::ldexp(r.facet.offset, e);
   return r;
 }
 

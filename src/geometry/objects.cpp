@@ -428,7 +428,9 @@ ResolvedObject resolve_object(const std::string& name_or_file, const ResolveOpti
   if (entry) {
     out.info = *entry;
     out.from_catalog = true;
-  } else if (is_file) {
+  } else if (is_file || std::filesystem::path(name_or_file).has_extension() ||
+             name_or_file.find('/') != std::string::npos) {
+    // Looks like a path: let load_mesh say what is wrong with it.
     out.info.name = std::filesystem::path(name_or_file).stem().string();
     out.info.file = name_or_file;
     out.info.friction = options.default_friction;

@@ -166,6 +166,7 @@ std::pair<std::size_t, std::size_t> remove_flat_faces(const std::vector<Vec3>& v
     return e1.cross(e2).norm() <= 1e-12 * longest;
   };
   for (int pass = 0; pass < 64; ++pass) {
+    if (std::none_of(faces.begin(), faces.end(), flat)) break;
     const EdgeMap em = edge_map(faces);
     std::vector<char> touched(faces.size(), 0), drop(faces.size(), 0);
     std::vector<Face> added;

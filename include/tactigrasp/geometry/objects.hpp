@@ -83,7 +83,8 @@ struct ResolvedObject {
   Eigen::Matrix4d T_object_file = Eigen::Matrix4d::Identity();
 };
 
-/// A catalog name gives its mesh and metadata; anything else is read as a mesh file
+/// A catalog name gives its mesh and metadata; an existing file, or anything that looks
+/// like a path (has an extension or a slash), is read as a mesh file
 /// (mass from default_density). Scaling keeps the density, so a catalog object's mass
 /// scales with the cube of the factor. Throws tg::Error for unknown names or bad files.
 ResolvedObject resolve_object(const std::string& name_or_file, const ResolveOptions& options);

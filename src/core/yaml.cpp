@@ -1,5 +1,6 @@
 #include "tactigrasp/core/yaml.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -57,6 +58,19 @@ void YamlNode::fail(const std::string& message) const {
   const int line = node_.Mark().line;
   throw Error(file_ + (line >= 0 ? ":" + std::to_string(line + 1) : std::string()) + ": field '" +
               (path_.empty() ? std::string("<root>") : path_) + "': " + message + shown);
+}
+
+void YamlNode::check_keys(const std::vector<std::string>& allowed) const {
+  if (!node_.IsMap()) fail("expected a map");
+  for (const auto& kv : node_) {
+    const std::string key = kv.first.as<std::string>();
+    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    throw Error(file_ + ":" + std::to_string(kv.first.Mark().line + 1) + ": field '" +
+                (path_.empty() ? std::string("<root>") : path_) + "': unknown field '" + key +
+                "' (expected one of: " + list + ")");
+  }
 }
 
 YamlNode load_yaml_string(const std::string& text, const std::string& name) {

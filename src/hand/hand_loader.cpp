@@ -12,15 +12,6 @@
 namespace tg::hand {
 namespace {
 
-void check_keys(const YamlNode& n, const std::set<std::string>& allowed) {
-  for (const auto& k : n.keys())
-    if (!allowed.count(k)) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      n.fail("unknown field '" + k + "' (expected " + list + ")");
-    }
-}
-
 Vec3 vec3(const YamlNode& n) {
   const auto v = n.as_numbers(3);
   return Vec3(v[0], v[1], v[2]);
@@ -54,7 +45,7 @@ std::vector<std::pair<double, double>> columns(const YamlNode& n) {
     for (std::size_t i = 0; i < n.size(); ++i) out.push_back(range(n[i]));
     return out;
   }
-  check_keys(n, {"count", "pitch", "width", "centre"});
+  n.check_keys({"count", "pitch", "width", "centre"});
   const int count = n["count"].as<int>();
   const double pitch = n["pitch"].as_finite(), width = n["width"].as_finite();
   const double centre = n.has("centre") ? n["centre"].as_finite() : 0.0;
@@ -73,7 +64,7 @@ void read_dofs(HandModel& h, const YamlNode& list, const std::vector<detail::Mim
   std::vector<int> leader_dof(h.joints.size(), -1);
   for (std::size_t d = 0; d < list.size(); ++d) {
     const YamlNode n = list[d];
-    check_keys(n, {"name", "joint", "closes", "breakaway_torque", "default"});
+    n.check_keys({"name", "joint", "closes", "breakaway_torque", "default"});
     Dof dof;
     dof.name = n["name"].as<std::string>();
     for (const auto& other : h.dofs)
@@ -124,7 +115,7 @@ void read_dofs(HandModel& h, const YamlNode& list, const std::vector<detail::Mim
 }
 
 void read_eigengrasps(HandModel& h, const YamlNode& n) {
-  check_keys(n, {"origin", "directions", "amplitude_range"});
+  n.check_keys({"origin", "directions", "amplitude_range"});
   const auto nd = static_cast<std::size_t>(h.num_dofs());
   const auto origin = n["origin"].as_numbers(nd);
   Eigengrasps& e = h.eigengrasps;
@@ -142,7 +133,7 @@ void read_eigengrasps(HandModel& h, const YamlNode& n) {
 }
 
 void read_pad(HandModel& h, const YamlNode& n) {
-  check_keys(n, {"name", "link", "normal", "u_axis", "v_axis", "height", "depth", "v", "rows", "num_cells"});
+  n.check_keys({"name", "link", "normal", "u_axis", "v_axis", "height", "depth", "v", "rows", "num_cells"});
   TactilePad pad;
   pad.name = n["name"].as<std::string>();
   for (const auto& other : h.pads)
@@ -159,7 +150,7 @@ void read_pad(HandModel& h, const YamlNode& n) {
   const int pad_index = static_cast<int>(h.pads.size());
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const YamlNode row = rows[r];
-    check_keys(row, {"u", "v", "height", "tilt"});
+    row.check_keys({"u", "v", "height", "tilt"});
     const auto [u0, u1] = range(row["u"]);
     const auto cols = columns(row.has("v") ? row["v"] : n["v"]);
     const double height = row.has("height") ? row["height"].as_finite() : pad_height;
@@ -195,7 +186,7 @@ void read_pad(HandModel& h, const YamlNode& n) {
 void read_virtual_contacts(HandModel& h, const YamlNode& list) {
   for (std::size_t i = 0; i < list.size(); ++i) {
     const YamlNode n = list[i];
-    check_keys(n, {"link", "point", "normal"});
+    n.check_keys({"link", "point", "normal"});
     VirtualContact vc;
     vc.link = link_in(h, n["link"]);
     vc.point = vec3(n["point"]);
@@ -213,7 +204,7 @@ HandModel HandModel::load(const std::string& dir) {
   if (!fs::is_regular_file(h.yaml_file))
     throw Error(h.yaml_file + ": no hand.yaml (--hand names a directory with hand.yaml and its URDF)");
   const YamlNode doc = load_yaml_file(h.yaml_file);
-  check_keys(doc, {"name", "urdf", "palm_link", "approach_direction", "dofs", "eigengrasps", "tactile_pads",
+  doc.check_keys({"name", "urdf", "palm_link", "approach_direction", "dofs", "eigengrasps", "tactile_pads",
                    "virtual_contacts"});
   h.urdf_file = (fs::path(dir) / doc["urdf"].as<std::string>()).string();
   if (!fs::is_regular_file(h.urdf_file)) doc["urdf"].fail("cannot open URDF file " + h.urdf_file);

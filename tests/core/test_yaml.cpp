@@ -52,3 +52,10 @@ TEST(Pose, RpyComposesAsZyx) {
   EXPECT_TRUE(T.matrix().isApprox(U.matrix(), 1e-12));
   EXPECT_NEAR(tg::rotation_angle(tg::make_pose(tg::Vec3::Zero(), tg::Vec3(1, 1, 0), 0.7)), 0.7, 1e-12);
 }
+
+TEST(Yaml, UnknownKeyNamesItsOwnLine) {
+  auto doc = load_yaml_string("hand:\n  name: x\n\n  palm_lnik: p\n", "h.yaml");
+  const std::string m = message_of([&] { doc["hand"].check_keys({"name", "palm_link"}); });
+  EXPECT_NE(m.find("h.yaml:4:"), std::string::npos) << m;
+  EXPECT_NE(m.find("'palm_lnik'"), std::string::npos) << m;
+}

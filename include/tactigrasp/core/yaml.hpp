@@ -46,6 +46,9 @@ class YamlNode {
   std::vector<double> as_numbers(std::size_t n = 0) const;
 
   [[noreturn]] void fail(const std::string& message) const;
+  /// Throws naming the line of the first key of this map not in `allowed` (catches
+  /// misspelt optional fields, which would otherwise be ignored silently).
+  void check_keys(const std::vector<std::string>& allowed) const;
   const std::string& path() const { return path_; }
   const std::string& file() const { return file_; }
   const YAML::Node& raw() const { return node_; }

@@ -209,13 +209,11 @@ HullResult<D> convex_hull(const double* points, std::size_t n, const HullOptions
     r.volume = 0.0;
     r.origin_distance = std::numeric_limits<double>::infinity();
     r.facet_count = 0;
-    const auto& c = h.centre();
-    for (const auto& f : h.facets()) {
+    for (int fid = 0; fid < static_cast<int>(h.facets().size()); ++fid) {
+      const auto& f = h.facets()[fid];
       if (!f.alive) continue;
       ++r.facet_count;
-      double hc = f.b;
-      for (int k = 0; k < D; ++k) hc -= f.n[k] * c[k];
-      r.volume += f.cross_norm * hc;
+      r.volume += h.cone_det(fid);
       r.origin_distance = std::min(r.origin_distance, f.b);
       if (options.keep_facets) r.facets.push_back(export_facet<D>(f));
     }

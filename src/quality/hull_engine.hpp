@@ -5,7 +5,8 @@
 // Robustness scheme: a point counts as beyond a facet only when it is more than `tol`
 // above it, so duplicate, near-duplicate and coplanar points are absorbed consistently
 // and exactly coplanar facets come out triangulated (as Qhull's "Qt"). Hyperplanes come
-// from full-pivot elimination and are oriented by an interior point (the centroid of the
+// from elimination, or for new facets from the two normals at their horizon ridge when
+// that is exact to roundoff, and are oriented by an interior point (the centroid of the
 // initial simplex) that stays strictly inside for the whole run. Every topological
 // invariant of an insertion (a hole in the visible region, a sub-ridge not shared by
 // exactly two new facets, a degenerate new facet) is checked; on violation the insertion
@@ -30,7 +31,6 @@ class HullEngine {
     double b = 0.0;           // outward unit normal n, plane n.x = b
     std::array<int, D> v{};   // vertex point indices, ascending
     std::array<int, D> nb{};  // nb[i]: facet across the ridge without v[i]
-    double cross_norm = 0.0;  // |generalised cross product of the edges| = (D-1)! * area
     std::uint32_t gen = 0;
     bool alive = false;
     int far = -1;             // farthest outside point (Quickhull mode)
@@ -39,7 +39,11 @@ class HullEngine {
   };
 
   /// `pts` holds n points of D contiguous doubles; it must outlive the engine.
-  HullEngine(const double* pts, int n, double tol) : p_(pts), n_(n), tol_(tol) {}
+  HullEngine(const double* pts, int n, double tol) : p_(pts), n_(n), tol_(tol) {
+    double m = 0.0;
+    for (int i = 0; i < D * n; ++i) m = std::max(m, std::abs(pts[i]));
+    residual_ = kResidual * m;
+  }
 
   double tol() const { return tol_; }
   const std::vector<Facet>& facets() const { return f_; }
@@ -132,14 +136,13 @@ class HullEngine {
     visible_.clear();
     visible_.push_back(seed);
     marks_[seed].visible = stamp_;
-    marks_[seed].tested = stamp_;
+    apex_dist(seed, apex);
     for (std::size_t q = 0; q < visible_.size(); ++q) {
       const Facet& f = f_[visible_[q]];
       for (int i = 0; i < D; ++i) {
         Marks& m = marks_[f.nb[i]];
         if (m.tested == stamp_) continue;
-        m.tested = stamp_;
-        if (dist(f_[f.nb[i]], apex) > tol_) {
+        if (apex_dist(f.nb[i], apex) > tol_) {
           m.visible = stamp_;
           visible_.push_back(f.nb[i]);
         }
@@ -178,7 +181,8 @@ class HullEngine {
             cand.apex_slot = c;
             cand.f.v[c++] = apex;
           }
-          if (!plane(cand.f)) return fail("degenerate new facet");
+          if (!rotated_plane(cand.f, fid, gid, apex) && !plane(cand.f))
+            return fail("degenerate new facet");
           if (++horizon_count(gid) == D) {
             grow = gid;
             break;
@@ -186,7 +190,7 @@ class HullEngine {
         }
       }
       if (grow < 0) break;
-      if (grown >= kMaxGrow || !(dist(f_[grow], apex) > -kCoplanar * tol_))
+      if (grown >= kMaxGrow || !(apex_dist(grow, apex) > -kCoplanar * tol_))
         return fail("a degenerate horizon");
       marks_[grow].visible = stamp_;
       marks_[grow].tested = stamp_;
@@ -198,7 +202,6 @@ class HullEngine {
       nf.v = cand.f.v;
       nf.n = cand.f.n;
       nf.b = cand.f.b;
-      nf.cross_norm = cand.f.cross_norm;
       nf.nb[cand.apex_slot] = cand.across;
       Facet& g = f_[cand.across];
       int back = -1;
@@ -211,14 +214,17 @@ class HullEngine {
       if (back < 0) return fail("broken adjacency");
       g.nb[back] = nid;
       new_.push_back(nid);
-      for (int k = 0; k < D; ++k) {
-        if (k == cand.apex_slot) continue;
-        Link l;
-        l.facet = nid;
-        l.slot = k;
-        for (int j = 0, m = 0; j < D; ++j) {
-          if (j != k && j != cand.apex_slot) l.key[m++] = nf.v[j];
-        }
+      // Sub-ridge t is the horizon ridge (nf.v without the apex, ascending) without its
+      // vertex t; consecutive keys differ in one entry.
+      std::array<int, D - 1> ridge;
+      for (int j = 0, m = 0; j < D; ++j)
+        if (j != cand.apex_slot) ridge[m++] = nf.v[j];
+      Link l;
+      l.facet = nid;
+      for (int k = 0; k < D - 2; ++k) l.key[k] = ridge[k + 1];
+      for (int t = 0; t < D - 1; ++t) {
+        if (t > 0) l.key[t - 1] = ridge[t - 1];
+        l.slot = t < cand.apex_slot ? t : t + 1;
         links_.push_back(l);
       }
     }
@@ -239,7 +245,7 @@ class HullEngine {
           break;
         }
         Link& o = links_[e];
-        if (o.key != links_[q].key) continue;
+        if (!same_key(o.key, links_[q].key)) continue;
         if (o.slot < 0) return fail("a sub-ridge shared by three new facets");
         f_[o.facet].nb[o.slot] = links_[q].facet;
         f_[links_[q].facet].nb[links_[q].slot] = o.facet;
@@ -291,6 +297,34 @@ class HullEngine {
     return false;
   }
 
+  /// |det(v_1 - c, ..., v_D - c)| for the facet's vertices v and the interior point c:
+  /// D! times the volume of the cone from c over the facet (Gaussian elimination with
+  /// partial pivoting).
+  double cone_det(int fid) const {
+    double a[D][D];
+    for (int j = 0; j < D; ++j) {
+      const double* x = point(f_[fid].v[j]);
+      for (int k = 0; k < D; ++k) a[j][k] = x[k] - centre_[k];
+    }
+    double det = 1.0;
+    for (int r = 0; r < D; ++r) {
+      int br = r;
+      for (int i = r + 1; i < D; ++i)
+        if (std::abs(a[i][r]) > std::abs(a[br][r])) br = i;
+      if (br != r)
+        for (int k = r; k < D; ++k) std::swap(a[r][k], a[br][k]);
+      const double p = a[r][r];
+      if (p == 0.0) return 0.0;
+      det *= p;
+      const double inv = 1.0 / p;
+      for (int i = r + 1; i < D; ++i) {
+        const double m = a[i][r] * inv;
+        for (int k = r + 1; k < D; ++k) a[i][k] -= m * a[r][k];
+      }
+    }
+    return std::abs(det);
+  }
+
   std::vector<int> alive_facets() const {
     std::vector<int> out;
     for (int i = 0; i < static_cast<int>(f_.size()); ++i)
@@ -305,22 +339,38 @@ class HullEngine {
     std::uint32_t tested = 0;   // visibility tested in insertion `tested`
     std::uint32_t counted = 0;  // `horizon` is valid in horizon attempt `counted`
     int horizon = 0;            // ridges this facet shares with the visible region
+    double d = 0.0;             // distance of the apex above the facet, when tested
   };
 
+  // The plane and vertices of a facet, without the bookkeeping (cheap to build).
+  struct Plane {
+    std::array<double, D> n{};
+    double b = 0.0;
+    std::array<int, D> v{};
+  };
   struct Candidate {
-    Facet f;
+    Plane f;
     int apex_slot = -1;
     int from = -1;    // the visible facet of the horizon ridge
     int across = -1;  // the non-visible facet of the horizon ridge
   };
   static constexpr int kMaxGrow = 64;
   static constexpr double kCoplanar = 1000.0;
+  // Largest vertex residual accepted from rotated_plane(), relative to max |coordinate|:
+  // about what elimination leaves.
+  static constexpr double kResidual = 1.0 * D * std::numeric_limits<double>::epsilon();
 
   struct Link {
     std::array<int, D - 2> key;
     int facet;
     int slot;
   };
+
+  static bool same_key(const std::array<int, D - 2>& a, const std::array<int, D - 2>& b) {
+    for (int k = 0; k < D - 2; ++k)
+      if (a[k] != b[k]) return false;
+    return true;
+  }
 
   bool fail(const char* why) {
     failure_ = why;
@@ -345,6 +395,53 @@ class HullEngine {
     return id;
   }
 
+  double apex_dist(int fid, int apex) {
+    Marks& m = marks_[fid];
+    if (m.tested != stamp_) {
+      m.tested = stamp_;
+      m.d = dist(f_[fid], apex);
+    }
+    return m.d;
+  }
+
+  // The new facet through horizon ridge (visible `from`, hidden `across`) and the apex:
+  // its normal lies in the span of the two old normals (both are orthogonal to the
+  // ridge), d_from * n_across - d_across * n_from is the combination through the apex.
+  // Cheaper than elimination; accepted only when every vertex lies on the plane to
+  // roundoff, so errors cannot accumulate over generations. An apex within tol of
+  // `across` (nearly coplanar facets, as on box wrench sets) goes to elimination: the
+  // rotated normals there led to inconsistent horizons and joggling.
+  bool rotated_plane(Plane& nf, int from, int across, int apex) {
+    const double df = apex_dist(from, apex), dg = apex_dist(across, apex);
+    if (!(df > tol_) || !(dg < -tol_)) return false;
+    const Facet& f = f_[from];
+    const Facet& g = f_[across];
+    double n[D], nn = 0.0;
+    for (int k = 0; k < D; ++k) {
+      n[k] = df * g.n[k] - dg * f.n[k];
+      nn += n[k] * n[k];
+    }
+    nn = std::sqrt(nn);
+    if (!(nn > 0.0)) return false;
+    const double inv = 1.0 / nn;
+    double c = 0.0;
+    for (int k = 0; k < D; ++k) {
+      n[k] *= inv;
+      c += n[k] * centre_[k];
+    }
+    const double b = (df * g.b - dg * f.b) * inv;
+    if (!(b - c > tol_)) return false;
+    for (int j = 0; j < D; ++j) {
+      const double* x = point(nf.v[j]);
+      double s = -b;
+      for (int k = 0; k < D; ++k) s += n[k] * x[k];
+      if (!(std::abs(s) <= residual_)) return false;
+    }
+    for (int k = 0; k < D; ++k) nf.n[k] = n[k];
+    nf.b = b;
+    return true;
+  }
+
   int& horizon_count(int gid) {
     Marks& m = marks_[gid];
     if (m.counted != hstamp_) {
@@ -360,9 +457,9 @@ class HullEngine {
   }
 
   // Hyperplane through the facet's vertices: null vector of the (D-1) x D edge matrix by
-  // elimination with full pivoting; |cross| = |product of pivots| * |null vector| with its
-  // free component 1.
-  bool plane(Facet& f) const {
+  // elimination with pivoting over columns.
+  template <class F>
+  bool plane(F& f) const {
     double a[D - 1][D];
     const double* o = point(f.v[0]);
     for (int r = 0; r < D - 1; ++r) {
@@ -371,7 +468,6 @@ class HullEngine {
     }
     int col[D];
     for (int k = 0; k < D; ++k) col[k] = k;
-    double piv_prod = 1.0;
     for (int r = 0; r < D - 1; ++r) {
       // Pivot on the largest entry of row r (partial pivoting over columns).
       int bc = r;
@@ -386,7 +482,6 @@ class HullEngine {
       if (!(bv > 0.0)) return false;
       std::swap(col[r], col[bc]);
       const double p = a[r][col[r]];
-      piv_prod *= std::abs(p);
       for (int i = r + 1; i < D - 1; ++i) {
         const double m = a[i][col[r]] / p;
         if (m == 0.0) continue;
@@ -417,13 +512,13 @@ class HullEngine {
     }
     if (!(b - c > tol_)) return false;  // the interior point must be strictly inside
     f.b = b;
-    f.cross_norm = piv_prod * nn;
-    return std::isfinite(f.cross_norm);
+    return true;
   }
 
   const double* p_;
   int n_;
   double tol_;
+  double residual_ = 0.0;
   std::array<double, D> centre_{};
   std::vector<Facet> f_;
   std::vector<Marks> marks_;

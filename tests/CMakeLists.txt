@@ -23,3 +23,8 @@ tg_module_tests(sim)
 tg_module_tests(quality DEPS CGAL::CGAL)
 tg_module_tests(physics)
 tg_module_tests(cli)
+
+# The CLI tests run the tactigrasp binary.
+if(TARGET test_cli)
+  add_dependencies(test_cli tactigrasp_cli)
+endif()

@@ -5,9 +5,9 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/grasp_options.hpp"
 #include "tactigrasp/collision/world.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/geometry/objects.hpp"
@@ -20,9 +20,6 @@ namespace tg::cli {
 namespace {
 
 using nlohmann::json;
-
-const std::string kDefaultHand = std::string(TG_SOURCE_DIR) + "/models/hands/barrett_bh8_280";
-const std::string kDefaultCatalog = std::string(TG_SOURCE_DIR) + "/models/objects/objects.yaml";
 
 json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
@@ -37,43 +34,6 @@ json pose_json(const Pose& T) {
   return {{"position", vec(T.translation())},
           {"orientation_xyzw", json::array({q.x(), q.y(), q.z(), q.w()})},
           {"matrix", matrix(T.matrix())}};
-}
-
-Vec3 parse_vec3(const std::string& text, const std::string& option) {
-  std::stringstream ss(text);
-  std::string item;
-  std::vector<double> v;
-  while (std::getline(ss, item, ',')) {
-    try {
-      std::size_t used = 0;
-      v.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw Error(option + ": '" + item + "' is not a number (expected dx,dy,dz)");
-    }
-  }
-  if (v.size() != 3) throw Error(option + ": expected three comma-separated numbers dx,dy,dz, got '" + text + "'");
-  const Vec3 d(v[0], v[1], v[2]);
-  if (!d.allFinite() || d.norm() == 0) throw Error(option + ": the direction must be finite and non-zero");
-  return d;
-}
-
-struct Scene {
-  hand::HandModel hand;
-  geometry::ResolvedObject object;
-};
-
-Scene load_scene(const std::string& hand_dir, const std::string& object, const std::string& catalog,
-                 double scale_to) {
-  Scene s{hand::HandModel::load(hand_dir), {}};
-  geometry::ResolveOptions ro;
-  ro.catalog_path = std::filesystem::exists(catalog) ? catalog : "";
-  ro.scale_to = scale_to;
-  ro.recentre = scale_to > 0;
-  ro.validate();
-  s.object = geometry::resolve_object(object, ro);
-  for (const auto& w : s.object.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  return s;
 }
 
 json result_json(const Scene& s, const sim::AutograspResult& r, const Pose& T_start) {
@@ -128,48 +88,18 @@ std::string link_names(const hand::HandModel& h, const std::vector<int>& links) 
   return out.empty() ? "-" : out;
 }
 
-struct GraspArgs {
-  std::string hand = kDefaultHand;
-  std::string object;
-  std::string catalog = kDefaultCatalog;
-  double scale_to = 0;
-  std::string approach_dir;
-  double roll = 0;
-  double spread = std::numeric_limits<double>::quiet_NaN();
-  std::string grasp_file;
-  bool no_approach = false;
+struct GraspCommandArgs {
+  GraspArgs grasp;
   bool json = false;
 };
 
-void run_grasp(const GraspArgs& a) {
-  if (!a.grasp_file.empty() && !a.approach_dir.empty())
-    throw Error("--grasp and --approach-dir both give the palm pose; use one");
-  if (!(a.scale_to >= 0) || !std::isfinite(a.scale_to)) throw Error("--scale-to: expected a length >= 0 in metres");
-  const Scene s = load_scene(a.hand, a.object, a.catalog, a.scale_to);
+void run_grasp(const GraspCommandArgs& args) {
+  const GraspRun e = execute_grasp(args.grasp);
+  const Scene& s = e.scene;
   const auto& h = s.hand;
-
-  sim::GraspSpec g;
-  g.dofs = h.default_dofs();
-  if (!a.grasp_file.empty()) g = sim::load_grasp_file(a.grasp_file, h);
-  if (!std::isnan(a.spread)) {
-    const int d = h.dof_index("spread");
-    if (a.spread < h.dofs[d].lower || a.spread > h.dofs[d].upper)
-      throw Error("--spread: " + std::to_string(a.spread) + " is outside [" + std::to_string(h.dofs[d].lower) + ", " +
-                  std::to_string(h.dofs[d].upper) + "]");
-    g.dofs[d] = a.spread;
-  }
-  const hand::HandState start = h.state_from_dofs(g.dofs);
-  if (a.grasp_file.empty()) {
-    const Vec3 dir = a.approach_dir.empty() ? Vec3::UnitX() : parse_vec3(a.approach_dir, "--approach-dir");
-    g.T_object_palm = sim::palm_pose_from_direction(h, start, s.object.mesh, s.object.mass.center_of_mass, dir, a.roll);
-  }
-
-  collision::World world(h, s.object.mesh);
-  sim::AutograspOptions opt;
-  opt.approach = !a.no_approach;
-  const auto r = sim::autograsp(h, world, g.T_object_palm, start, opt);
-  if (a.json) {
-    std::cout << result_json(s, r, g.T_object_palm).dump(2) << "\n";
+  const auto& r = e.result;
+  if (args.json) {
+    std::cout << result_json(s, r, e.T_start).dump(2) << "\n";
     return;
   }
   std::printf("%s on %s (%zu triangles): %s - %s\n", h.name.c_str(), s.object.info.name.c_str(),
@@ -228,20 +158,9 @@ void run_demo(const DemoArgs& a) {
 }  // namespace
 
 void add_grasp_commands(CLI::App& app) {
-  auto ga = std::make_shared<GraspArgs>();
+  auto ga = std::make_shared<GraspCommandArgs>();
   auto* grasp = app.add_subcommand("grasp", "Place the hand, approach to contact and close (GraspIt!-style autograsp)");
-  grasp->add_option("--hand", ga->hand, "Hand directory (hand.yaml + URDF)")->capture_default_str();
-  grasp->add_option("--object", ga->object, "Catalog name or mesh file (OFF, OBJ, PLY, STL)")->required();
-  grasp->add_option("--catalog", ga->catalog, "Object catalog YAML")->capture_default_str();
-  grasp->add_option("--scale-to", ga->scale_to,
-                    "Scale the mesh so its largest bounding-box side is L metres and recentre it at its centre of mass");
-  grasp->add_option("--approach-dir", ga->approach_dir,
-                    "dx,dy,dz: palm outside the object on the ray from its centre of mass along d, approaching "
-                    "toward the centre (default 1,0,0)");
-  grasp->add_option("--roll", ga->roll, "Roll of the palm about the approach direction, rad")->capture_default_str();
-  grasp->add_option("--spread", ga->spread, "Spread DOF value, rad (hands with a DOF named 'spread')");
-  grasp->add_option("--grasp", ga->grasp_file, "Grasp YAML: palm pose in the object frame and DOF values");
-  grasp->add_flag("--no-approach", ga->no_approach, "Close from the given palm pose without approaching");
+  add_grasp_options(*grasp, ga->grasp);
   grasp->add_flag("--json", ga->json, "JSON on stdout (default: a short summary)");
   grasp->callback([ga] { run_grasp(*ga); });
 

@@ -1,6 +1,7 @@
 // tactigrasp lift: execute a grasp (sim::autograsp) and run the ODE lift-and-shake test.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -90,10 +91,9 @@ ExecutedGrasp execute_grasp(const hand::HandModel& hand, const GraspRequest& g, 
   } else {
     grasp.dofs = hand.default_dofs();
     if (!g.dofs.empty()) {
-      if (static_cast<int>(g.dofs.size()) != hand.num_dofs())
-        throw Error(where + "dofs: expected " + std::to_string(hand.num_dofs()) + " values for " + hand.name +
-                    ", got " + std::to_string(g.dofs.size()));
       grasp.dofs = Eigen::Map<const Eigen::VectorXd>(g.dofs.data(), static_cast<Eigen::Index>(g.dofs.size()));
+      if (const std::string problem = hand.dof_values_problem(grasp.dofs); !problem.empty())
+        throw Error(where + "dofs: " + problem);
     }
     const Vec3 centre = g.centre.empty() ? Vec3(box.center()) : vec3(g.centre, where + "centre");
     grasp.T_object_palm = sim::palm_pose_from_direction(hand, hand.state_from_dofs(grasp.dofs), e.object.mesh, centre,
@@ -365,7 +365,16 @@ void add_lift_commands(CLI::App& app) {
   cmd->add_option("--dofs", a->grasp.dofs, "Starting DOF values (comma-separated)")->delimiter(',')->excludes("--grasp");
   cmd->add_option("--squeeze-torque", a->squeeze_torque, "Closing torque per revolute DOF, N m")->capture_default_str();
   cmd->add_option("--squeeze-force", a->squeeze_force, "Closing force per prismatic DOF, N")->capture_default_str();
-  cmd->add_option("--mu", a->mu, "Hand-object friction coefficient (default: the object's catalog friction)");
+  cmd->add_option("--mu", a->mu, "Hand-object friction coefficient (default: the object's catalog friction)")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            char* end = nullptr;
+            const double v = std::strtod(text.c_str(), &end);
+            return (end != text.c_str() && *end == '\0' && std::isfinite(v) && v >= 0)
+                       ? std::string()
+                       : "must be a finite number >= 0, got '" + text + "'";
+          },
+          "MU >= 0"));
   cmd->add_option("--lift-height", a->lift_height, "Lift height, m")->capture_default_str();
   cmd->add_option("--shake", a->shake_deg, "Shake amplitude about the approach axis, degrees")->capture_default_str();
   cmd->add_option("--seed", a->seed, "ODE random seed")->capture_default_str();

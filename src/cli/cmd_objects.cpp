@@ -91,7 +91,9 @@ void add_objects_commands(CLI::App& app) {
   info->add_option("object", *target, "Catalog name or mesh file (OFF, OBJ, PLY, STL); none: list the catalog");
   info->add_option("--catalog", *catalog, "Object catalog YAML")->capture_default_str();
   info->add_option("--scale-to", *scale_to, "Scale so the largest bbox side is L metres, recentred at the COM");
-  info->add_option("--units", *units, "Units of a mesh file: m, cm, mm, in")->capture_default_str();
+  info->add_option("--units", *units, "Units of a mesh file: m, cm, mm, in")
+      ->check(CLI::IsMember({"m", "cm", "mm", "in"}))
+      ->capture_default_str();
   info->add_flag("--json", *as_json, "JSON output");
   info->callback([=] {
     if (target->empty()) {

@@ -1,14 +1,20 @@
 // `tactigrasp wrench-quality FILE... [--epsilon-only] [--json]`: epsilon and volume of
 // wrench sets read from files (format in tactigrasp/quality/wrench_io.hpp).
-// The grasp-level `quality` subcommand needs the grasp simulation and is added with it.
+// `tactigrasp quality --object ... [grasp options] --json`: execute a grasp (as
+// `tactigrasp grasp`) and evaluate its contacts.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/grasp_options.hpp"
+#include "tactigrasp/core/error.hpp"
 #include "tactigrasp/quality/quality.hpp"
 #include "tactigrasp/quality/wrench_io.hpp"
 
@@ -61,6 +67,76 @@ void run_wrench_quality(const WrenchQualityArgs& a) {
   if (a.json) std::cout << all.dump(2) << '\n';
 }
 
+// Soft contacts until issue 5's contact model supplies each contact's ellipse: a nominal
+// fingertip ellipse with 5 mm semi-axes, e_tau = (3 pi / 16) * 5 mm = 2.95 mm.
+constexpr double kNominalEllipse = 0.005;
+
+struct GraspQualityArgs {
+  GraspArgs grasp;
+  std::string model = "point";
+  std::optional<double> mu;  // unset: the object's catalog friction
+  int cone_edges = quality::WrenchOptions{}.cone_edges;
+  std::string dump;
+  bool json = false;
+};
+
+nlohmann::json vec_json(const Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+
+void run_grasp_quality(const GraspQualityArgs& a) {
+  if (a.mu && !(*a.mu >= 0 && std::isfinite(*a.mu)))
+    throw Error("--mu: expected a finite coefficient >= 0, got " + std::to_string(*a.mu));
+  if (a.cone_edges < 3) throw Error("--cone-edges: expected at least 3 edges, got " + std::to_string(a.cone_edges));
+  const GraspRun e = execute_grasp(a.grasp);
+  const auto& obj = e.scene.object;
+
+  quality::Contact prototype;
+  prototype.mu = a.mu.value_or(obj.info.friction);
+  prototype.model = a.model == "soft" ? quality::ContactModel::soft : quality::ContactModel::point;
+  if (prototype.model == quality::ContactModel::soft) prototype.ellipse = std::make_pair(kNominalEllipse, kNominalEllipse);
+  const auto contacts = quality_contacts(e.result.contacts, Pose::Identity(), prototype);
+  quality::WrenchOptions wo = object_wrench_options(obj);
+  wo.cone_edges = a.cone_edges;
+  wo.validate();
+
+  const quality::WrenchSetResult ws = quality::build_wrench_set(contacts, wo);
+  quality::QualityResult q;
+  if (contacts.empty()) {
+    q.message = "the grasp has no contacts on the object";
+  } else if (ws.status != quality::WrenchStatus::ok) {
+    q.message = ws.message;
+  } else {
+    q = quality::evaluate(ws.wrenches);
+    if (!a.dump.empty()) quality::write_wrench_file(a.dump, ws.wrenches);
+  }
+
+  nlohmann::json j = quality_json(q);
+  if (contacts.empty()) j["status"] = "no_contacts";
+  j["object"] = obj.info.name;
+  j["hand"] = e.scene.hand.name;
+  j["grasp_status"] = sim::status_name(e.result.status);
+  j["contact_model"] = quality::to_string(prototype.model);
+  j["mu"] = prototype.mu;
+  j["cone_edges"] = wo.cone_edges;
+  if (prototype.model == quality::ContactModel::soft)
+    j["torsion"] = quality::torsion_from_ellipse(kNominalEllipse, kNominalEllipse);
+  j["gws"] = quality::to_string(wo.type);
+  j["torque_center"] = vec_json(wo.torque_center);
+  j["torque_scale"] = wo.torque_scale;
+  j["wrenches"] = ws.wrenches.cols();
+  if (!a.dump.empty() && ws.status == quality::WrenchStatus::ok && !contacts.empty()) j["wrench_file"] = a.dump;
+  j["frame"] = "object";
+  nlohmann::json cs = nlohmann::json::array();
+  for (const auto& c : contacts) cs.push_back({{"position", vec_json(c.position)}, {"normal", vec_json(c.normal)}});
+  j["contacts"] = cs;
+  if (a.json) {
+    std::cout << j.dump(2) << '\n';
+    return;
+  }
+  std::printf("%s on %s: grasp %s, %zu contacts, epsilon %.6g, volume %.6g, %s\n", e.scene.hand.name.c_str(),
+              obj.info.name.c_str(), sim::status_name(e.result.status), contacts.size(), q.epsilon, q.volume,
+              j["status"].get<std::string>().c_str());
+}
+
 }  // namespace
 
 void add_quality_commands(CLI::App& app) {
@@ -73,6 +149,24 @@ void add_quality_commands(CLI::App& app) {
                "Compute epsilon only, without the whole hull (volume is null)");
   wq->add_flag("--json", args->json, "Print a JSON array with one object per file");
   wq->callback([args] { run_wrench_quality(*args); });
+
+  auto ga = std::make_shared<GraspQualityArgs>();
+  CLI::App* gq = app.add_subcommand(
+      "quality", "Execute a grasp (options as in 'grasp') and compute the epsilon and volume of its L1 wrench space");
+  add_grasp_options(*gq, ga->grasp);
+  gq->add_option("--contact-model", ga->model,
+                 "point: 'cone-edges' friction-cone edges per contact; soft: GraspIt!'s 20 friction-ellipsoid "
+                 "directions with a nominal 5 mm x 5 mm contact ellipse (e_tau = 2.95 mm) until per-contact "
+                 "ellipses are available")
+      ->check(CLI::IsMember({"point", "soft"}))
+      ->capture_default_str();
+  gq->add_option_function<double>(
+      "--mu", [a = ga.get()](double v) { a->mu = v; },
+      "Friction coefficient (default: the object's catalog friction, 1.0 for a mesh file)");
+  gq->add_option("--cone-edges", ga->cone_edges, "Friction-cone edges for point contacts")->capture_default_str();
+  gq->add_option("--dump-wrenches", ga->dump, "Write the wrench set (wrench-quality format)");
+  gq->add_flag("--json", ga->json, "JSON on stdout (default: one summary line)");
+  gq->callback([ga] { run_grasp_quality(*ga); });
 }
 
 }  // namespace tg::cli

@@ -10,5 +10,6 @@ void add_objects_commands(CLI::App& app);
 void add_grasp_commands(CLI::App& app);     // grasp, demo
 void add_quality_commands(CLI::App& app);   // wrench-quality, quality
 void add_lift_commands(CLI::App& app);      // lift
+void add_experiment_commands(CLI::App& app);  // experiment lift-vs-quality
 
 }  // namespace tg::cli

@@ -6,6 +6,19 @@
 #include "cli/commands.hpp"
 #include "tactigrasp/core/error.hpp"
 
+namespace {
+
+bool is_command(const CLI::App& app, const char* name) {
+  try {
+    app.get_subcommand(name);
+    return true;
+  } catch (const CLI::OptionNotFound&) {
+    return false;
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"tactigrasp: grasp planning under pose uncertainty with tactile feedback"};
   app.require_subcommand(1);
@@ -15,6 +28,7 @@ int main(int argc, char** argv) {
   tg::cli::add_grasp_commands(app);
   tg::cli::add_quality_commands(app);
   tg::cli::add_lift_commands(app);
+  tg::cli::add_experiment_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -22,7 +36,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+    if (argc > 1 && argv[1][0] != '-' && !is_command(app, argv[1]))
+      std::fprintf(stderr, "error: unknown command '%s'\n", argv[1]);
+    else
+      std::fprintf(stderr, "error: %s\n", e.what());
     std::fprintf(stderr, "run '%s --help' for usage\n", argv[0]);
     return 2;
   } catch (const tg::Error& e) {

@@ -1,5 +1,8 @@
 #include "tactigrasp/hand/hand_model.hpp"
 
+#include <cmath>
+#include <sstream>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -62,6 +65,20 @@ Eigen::VectorXd HandModel::default_dofs() const {
   Eigen::VectorXd v(num_dofs());
   for (int d = 0; d < num_dofs(); ++d) v[d] = dofs[d].default_value;
   return v;
+}
+
+std::string HandModel::dof_values_problem(const Eigen::VectorXd& v) const {
+  if (v.size() != num_dofs())
+    return "expected " + std::to_string(num_dofs()) + " DOF values for " + name + ", got " +
+           std::to_string(v.size());
+  for (int d = 0; d < num_dofs(); ++d)
+    if (!std::isfinite(v[d]) || v[d] < dofs[d].lower - 1e-9 || v[d] > dofs[d].upper + 1e-9) {
+      std::ostringstream msg;
+      msg << "DOF '" << dofs[d].name << "' = " << v[d] << " is outside its limits [" << dofs[d].lower
+          << ", " << dofs[d].upper << "]";
+      return msg.str();
+    }
+  return "";
 }
 
 HandState HandModel::state_from_dofs(const Eigen::VectorXd& dof_values) const {

@@ -70,13 +70,7 @@ Eigen::VectorXd read_dofs(const YamlNode& node, const hand::HandModel& hand) {
   } else {
     node.fail("expected a list of DOF values or a map {dof_name: value}");
   }
-  for (int d = 0; d < hand.num_dofs(); ++d)
-    if (dofs[d] < hand.dofs[d].lower - 1e-9 || dofs[d] > hand.dofs[d].upper + 1e-9) {
-      std::ostringstream msg;
-      msg << "DOF '" << hand.dofs[d].name << "' = " << dofs[d] << " is outside its limits ["
-          << hand.dofs[d].lower << ", " << hand.dofs[d].upper << "]";
-      node.fail(msg.str());
-    }
+  if (const std::string problem = hand.dof_values_problem(dofs); !problem.empty()) node.fail(problem);
   return dofs;
 }
 

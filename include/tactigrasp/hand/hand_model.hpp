@@ -132,6 +132,9 @@ class HandModel {
   Eigen::VectorXd dof_upper() const;
   Eigen::VectorXd default_dofs() const;
 
+  /// Empty when `dof_values` has one finite value per DOF within its limits (1e-9 slack);
+  /// otherwise what is wrong, e.g. "DOF 'f1' = 100 is outside its limits [0, 2.443]".
+  std::string dof_values_problem(const Eigen::VectorXd& dof_values) const;
   /// State with the given DOF values (clamped to limits) and nothing frozen.
   HandState state_from_dofs(const Eigen::VectorXd& dof_values) const;
   /// Joint values of a state: coupling, frozen joints, joint limits.

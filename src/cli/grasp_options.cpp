@@ -1,0 +1,122 @@
+#include "cli/grasp_options.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "tactigrasp/collision/world.hpp"
+#include "tactigrasp/core/error.hpp"
+#include "tactigrasp/sim/placement.hpp"
+
+namespace tg::cli {
+
+const std::string kDefaultHand = std::string(TG_SOURCE_DIR) + "/models/hands/barrett_bh8_280";
+const std::string kDefaultCatalog = std::string(TG_SOURCE_DIR) + "/models/objects/objects.yaml";
+
+namespace {
+
+Vec3 parse_vec3(const std::string& text, const std::string& option) {
+  std::stringstream ss(text);
+  std::string item;
+  std::vector<double> v;
+  while (std::getline(ss, item, ',')) {
+    try {
+      std::size_t used = 0;
+      v.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw Error(option + ": '" + item + "' is not a number (expected dx,dy,dz)");
+    }
+  }
+  if (v.size() != 3) throw Error(option + ": expected three comma-separated numbers dx,dy,dz, got '" + text + "'");
+  const Vec3 d(v[0], v[1], v[2]);
+  if (!d.allFinite() || d.norm() == 0) throw Error(option + ": the direction must be finite and non-zero");
+  return d;
+}
+
+}  // namespace
+
+Scene load_scene(const std::string& hand_dir, const std::string& object, const std::string& catalog,
+                 double scale_to) {
+  Scene s{hand::HandModel::load(hand_dir), {}};
+  geometry::ResolveOptions ro;
+  ro.catalog_path = std::filesystem::exists(catalog) ? catalog : "";
+  ro.scale_to = scale_to;
+  ro.recentre = scale_to > 0;
+  ro.validate();
+  s.object = geometry::resolve_object(object, ro);
+  for (const auto& w : s.object.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  return s;
+}
+
+void add_grasp_options(CLI::App& cmd, GraspArgs& a) {
+  cmd.add_option("--hand", a.hand, "Hand directory (hand.yaml + URDF)")->capture_default_str();
+  cmd.add_option("--object", a.object, "Catalog name or mesh file (OFF, OBJ, PLY, STL)")->required();
+  cmd.add_option("--catalog", a.catalog, "Object catalog YAML")->capture_default_str();
+  cmd.add_option("--scale-to", a.scale_to,
+                 "Scale the mesh so its largest bounding-box side is L metres and recentre it at its centre of mass");
+  cmd.add_option("--approach-dir", a.approach_dir,
+                 "dx,dy,dz: palm outside the object on the ray from its centre of mass along d, approaching "
+                 "toward the centre (default 1,0,0)");
+  cmd.add_option("--roll", a.roll, "Roll of the palm about the approach direction, rad")->capture_default_str();
+  cmd.add_option_function<double>(
+      "--spread", [&a](double v) { a.spread = v; }, "Spread DOF value, rad (hands with a DOF named 'spread')");
+  cmd.add_option("--grasp", a.grasp_file, "Grasp YAML: palm pose in the object frame and DOF values");
+  cmd.add_flag("--no-approach", a.no_approach, "Close from the given palm pose without approaching");
+}
+
+GraspRun execute_grasp(const GraspArgs& a) {
+  if (!a.grasp_file.empty() && !a.approach_dir.empty())
+    throw Error("--grasp and --approach-dir both give the palm pose; use one");
+  if (!(a.scale_to >= 0) || !std::isfinite(a.scale_to)) throw Error("--scale-to: expected a length >= 0 in metres");
+  GraspRun e{load_scene(a.hand, a.object, a.catalog, a.scale_to), Pose::Identity(), {}};
+  const auto& h = e.scene.hand;
+  const auto& obj = e.scene.object;
+
+  sim::GraspSpec g;
+  g.dofs = h.default_dofs();
+  if (!a.grasp_file.empty()) g = sim::load_grasp_file(a.grasp_file, h);
+  if (a.spread) {
+    const int d = h.dof_index("spread");
+    if (!(*a.spread >= h.dofs[d].lower && *a.spread <= h.dofs[d].upper))
+      throw Error("--spread: " + std::to_string(*a.spread) + " is outside [" + std::to_string(h.dofs[d].lower) + ", " +
+                  std::to_string(h.dofs[d].upper) + "]");
+    g.dofs[d] = *a.spread;
+  }
+  const hand::HandState start = h.state_from_dofs(g.dofs);
+  if (a.grasp_file.empty()) {
+    const Vec3 dir = a.approach_dir.empty() ? Vec3::UnitX() : parse_vec3(a.approach_dir, "--approach-dir");
+    g.T_object_palm = sim::palm_pose_from_direction(h, start, obj.mesh, obj.mass.center_of_mass, dir, a.roll);
+  }
+  e.T_start = g.T_object_palm;
+
+  collision::World world(h, obj.mesh);
+  sim::AutograspOptions opt;
+  opt.approach = !a.no_approach;
+  e.result = sim::autograsp(h, world, g.T_object_palm, start, opt);
+  return e;
+}
+
+std::vector<quality::Contact> quality_contacts(std::span<const sim::Contact> contacts, const Pose& T_world_object,
+                                               const quality::Contact& prototype) {
+  const Pose T_object_world = T_world_object.inverse();
+  std::vector<quality::Contact> out;
+  for (const auto& c : contacts) {
+    if (c.body != collision::Body::object) continue;
+    quality::Contact q = prototype;
+    q.position = T_object_world * c.point;
+    q.normal = (T_object_world.linear() * c.object_normal).normalized();
+    out.push_back(q);
+  }
+  return out;
+}
+
+quality::WrenchOptions object_wrench_options(const geometry::ResolvedObject& object) {
+  quality::WrenchOptions w;
+  w.torque_center = object.mass.center_of_mass;
+  w.torque_scale = quality::torque_scale_from_vertices(object.mesh.vertices, w.torque_center);
+  return w;
+}
+
+}  // namespace tg::cli

@@ -1,0 +1,73 @@
+#pragma once
+// Shared by `grasp`, `demo` and `quality`: the grasp options (what to grasp and how), loading
+// the hand and object, running sim::autograsp, and the conversion of the resulting sim
+// contacts to quality contacts. The conversion lives here, not in a library, because
+// DESIGN.md's DAG lets neither sim depend on quality nor quality on sim; it moves to the
+// pipeline module once one exists.
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "tactigrasp/core/pose.hpp"
+#include "tactigrasp/geometry/objects.hpp"
+#include "tactigrasp/hand/hand_model.hpp"
+#include "tactigrasp/quality/wrench_set.hpp"
+#include "tactigrasp/sim/autograsp.hpp"
+
+namespace tg::cli {
+
+extern const std::string kDefaultHand;     ///< models/hands/barrett_bh8_280
+extern const std::string kDefaultCatalog;  ///< models/objects/objects.yaml
+
+struct Scene {
+  hand::HandModel hand;
+  geometry::ResolvedObject object;
+};
+
+/// Loads the hand and resolves the object (catalog name or mesh; scale_to > 0 scales and
+/// recentres it); warnings go to stderr.
+Scene load_scene(const std::string& hand_dir, const std::string& object, const std::string& catalog,
+                 double scale_to);
+
+/// The options of `tactigrasp grasp` that say what to grasp and how.
+struct GraspArgs {
+  std::string hand = kDefaultHand;
+  std::string object;
+  std::string catalog = kDefaultCatalog;
+  double scale_to = 0;
+  std::string approach_dir;
+  double roll = 0;
+  std::optional<double> spread;  ///< unset: the hand's default
+  std::string grasp_file;
+  bool no_approach = false;
+};
+
+/// Registers the GraspArgs options (--hand, --object, --catalog, --scale-to, --approach-dir,
+/// --roll, --spread, --grasp, --no-approach) on `cmd`, bound to `args`.
+void add_grasp_options(CLI::App& cmd, GraspArgs& args);
+
+/// A grasp executed in the object frame (the object at the World's origin, no table).
+struct GraspRun {
+  Scene scene;
+  Pose T_start = Pose::Identity();  ///< palm pose before the approach (object frame)
+  sim::AutograspResult result;
+};
+
+/// Validates the options, places the palm (grasp file or approach direction) and runs
+/// sim::autograsp. Throws tg::Error for bad options or files.
+GraspRun execute_grasp(const GraspArgs& args);
+
+/// The contacts of an executed grasp on the object as quality contacts: positions and the
+/// object's outward normals mapped to the object frame (T_world_object maps it to the
+/// world the contacts are in); table contacts are dropped. mu, model, torsion and ellipse
+/// come from `prototype`.
+std::vector<quality::Contact> quality_contacts(std::span<const sim::Contact> contacts, const Pose& T_world_object,
+                                               const quality::Contact& prototype);
+
+/// Wrench options for an object: torque centre its centre of mass, torque scale rho the
+/// largest COM-to-vertex distance (quality::torque_scale_from_vertices).
+quality::WrenchOptions object_wrench_options(const geometry::ResolvedObject& object);
+
+}  // namespace tg::cli

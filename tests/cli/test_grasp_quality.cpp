@@ -1,0 +1,89 @@
+// `tactigrasp quality` end to end: the grasp's sim contacts become quality contacts in the
+// object frame (positions on the surface, outward normals), with the COM as torque centre
+// and the largest COM-vertex distance as torque scale.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <sys/wait.h>
+
+namespace {
+
+struct CliRun {
+  int exit_code = -1;
+  std::string out;
+};
+
+CliRun run_cli(const std::string& args) {
+  const std::string cmd = std::string(TG_BINARY_DIR) + "/bin/tactigrasp " + args + " 2>/dev/null";
+  CliRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+// The catalog sphere: 70 mm diameter, standing on z = 0, so its centre is (0, 0, 0.035).
+constexpr double kRadius = 0.035;
+
+TEST(GraspQuality, BarrettOnSphereIsForceClosureWithRadiusAsTorqueScale) {
+  const CliRun r = run_cli("quality --object sphere --approach-dir 1,0,0 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_GT(j["epsilon"].get<double>(), 0.0);
+  EXPECT_GT(j["volume"].get<double>(), 0.0);
+  EXPECT_NEAR(j["torque_scale"].get<double>(), kRadius, 1e-6);
+  const Eigen::Vector3d c(j["torque_center"][0], j["torque_center"][1], j["torque_center"][2]);
+  EXPECT_NEAR((c - Eigen::Vector3d(0, 0, kRadius)).norm(), 0.0, 1e-6);
+  ASSERT_GE(j["contacts"].size(), 3u);
+  EXPECT_EQ(j["points"].get<std::size_t>(), 8 * j["contacts"].size());
+  for (const auto& k : j["contacts"]) {
+    const Eigen::Vector3d p(k["position"][0], k["position"][1], k["position"][2]);
+    const Eigen::Vector3d n(k["normal"][0], k["normal"][1], k["normal"][2]);
+    // On the tessellated sphere (5120 faces: chord sag < 0.2 mm) with the outward normal.
+    EXPECT_NEAR((p - c).norm(), kRadius, 2e-4);
+    EXPECT_NEAR(n.norm(), 1.0, 1e-9);
+    EXPECT_GT(n.dot((p - c).normalized()), 0.99);
+  }
+}
+
+TEST(GraspQuality, DumpedWrenchesGiveTheSameEpsilon) {
+  const auto file = std::filesystem::temp_directory_path() / "tg_test_grasp_quality_wrenches.txt";
+  const CliRun q = run_cli("quality --object sphere --approach-dir 0,1,0 --mu 0.5 --cone-edges 6 --dump-wrenches " +
+                    file.string() + " --json");
+  ASSERT_EQ(q.exit_code, 0) << q.out;
+  const auto jq = nlohmann::json::parse(q.out);
+  EXPECT_EQ(jq["mu"].get<double>(), 0.5);
+  EXPECT_EQ(jq["points"].get<std::size_t>(), 6 * jq["contacts"].size());
+  const CliRun w = run_cli("wrench-quality " + file.string() + " --json");
+  ASSERT_EQ(w.exit_code, 0) << w.out;
+  const auto jw = nlohmann::json::parse(w.out);
+  EXPECT_NEAR(jw[0]["epsilon"].get<double>(), jq["epsilon"].get<double>(), 1e-12);
+  EXPECT_EQ(jw[0]["points"], jq["points"]);
+  std::filesystem::remove(file);
+}
+
+TEST(GraspQuality, SoftContactsAndBadOptions) {
+  const CliRun soft = run_cli("quality --object sphere --contact-model soft --json");
+  ASSERT_EQ(soft.exit_code, 0) << soft.out;
+  const auto j = nlohmann::json::parse(soft.out);
+  EXPECT_EQ(j["contact_model"], "soft");
+  EXPECT_EQ(j["points"].get<std::size_t>(), 20 * j["contacts"].size());  // GraspIt!'s 20 directions
+  EXPECT_NEAR(j["torsion"].get<double>(), 3 * M_PI / 16 * 0.005, 1e-12);
+  EXPECT_EQ(run_cli("quality --object sphere --contact-model hard").exit_code, 2);
+  EXPECT_EQ(run_cli("quality --object sphere --cone-edges 2").exit_code, 2);
+  EXPECT_EQ(run_cli("quality --object sphere --mu -1").exit_code, 2);
+  EXPECT_EQ(run_cli("quality --object no_such_object").exit_code, 2);
+}
+
+}  // namespace

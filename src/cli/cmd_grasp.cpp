@@ -1,7 +1,6 @@
 // tactigrasp grasp | demo: place the hand, approach, close (sim::autograsp), report.
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -13,6 +12,7 @@
 #include "tactigrasp/geometry/objects.hpp"
 #include "tactigrasp/geometry/primitives.hpp"
 #include "tactigrasp/hand/hand_model.hpp"
+#include "tactigrasp/quality/quality.hpp"
 #include "tactigrasp/sim/autograsp.hpp"
 #include "tactigrasp/sim/placement.hpp"
 
@@ -118,16 +118,7 @@ struct DemoArgs {
 };
 
 void run_demo(const DemoArgs& a) {
-  Scene s{hand::HandModel::load(a.hand), {}};
-  const bool have_catalog = std::filesystem::exists(a.catalog);
-  if (have_catalog || a.object != "snapple_bottle") {
-    s = load_scene(a.hand, a.object, a.catalog, 0.0);
-  } else {
-    // No catalog yet: a bottle-sized cylinder stands in for the Snapple bottle.
-    s.object.info.name = "cylinder (r 32 mm, h 200 mm; no object catalog found)";
-    s.object.mesh = geometry::make_cylinder(0.032, 0.2, 96);
-    s.object.mass.center_of_mass = Vec3::Zero();
-  }
+  const Scene s = load_scene(a.hand, a.object, a.catalog, 0.0);
   const auto& h = s.hand;
   const Vec3 com = s.object.mass.center_of_mass;
   const std::vector<std::pair<std::string, Vec3>> directions = {
@@ -135,22 +126,34 @@ void run_demo(const DemoArgs& a) {
       {"diagonal +x+y", Vec3(1, 1, 0)},   {"top +z", Vec3::UnitZ()},   {"oblique +x+z", Vec3(1, 0, 1)}};
   collision::World world(h, s.object.mesh);
   const hand::HandState open = h.state_from_dofs(h.default_dofs());
+  // Quality as the paper labels grasps: point contacts, the object's friction, L1 GWS.
+  quality::Contact prototype;
+  prototype.mu = s.object.info.friction;
+  const quality::WrenchOptions wrench_options = object_wrench_options(s.object);
   json all = json::array();
-  if (!a.json)
-    std::printf("tactigrasp demo: %s grasps %s (%zu triangles) from %zu directions\n\n", h.name.c_str(),
+  if (!a.json) {
+    std::printf("tactigrasp demo: %s grasps %s (%zu triangles) from %zu directions\n", h.name.c_str(),
                 s.object.info.name.c_str(), s.object.mesh.num_faces(), directions.size());
-  if (!a.json) std::printf("%-14s %-16s %8s  %7s  %s\n", "direction", "status", "contacts", "time ms", "links in contact");
+    std::printf("quality: L1 GWS, point contacts, mu %.2f; stable (Eq. 9) iff epsilon > 0.07 and volume > 0.1\n\n",
+                prototype.mu);
+    std::printf("%-14s %-8s %8s %8s %8s %7s  %s\n", "direction", "status", "contacts", "epsilon", "volume",
+                "time ms", "links in contact");
+  }
   for (const auto& [label, d] : directions) {
     const Pose T = sim::palm_pose_from_direction(h, open, s.object.mesh, com, d, 0.0);
     const auto r = sim::autograsp(h, world, T, open);
+    const auto q = quality::evaluate(quality_contacts(r.contacts, Pose::Identity(), prototype), wrench_options);
     if (a.json) {
       json j = result_json(s, r, T);
       j["direction"] = label;
+      j["epsilon"] = q.epsilon;
+      j["volume"] = q.volume;
+      j["quality_status"] = quality::to_string(q.status);
       all.push_back(j);
       continue;
     }
-    std::printf("%-14s %-16s %8zu  %7.2f  %s\n", label.c_str(), sim::status_name(r.status), r.contacts.size(),
-                1e3 * r.seconds, link_names(h, r.links_in_contact).c_str());
+    std::printf("%-14s %-8s %8zu %8.3f %8.3f %7.2f  %s\n", label.c_str(), sim::status_name(r.status), r.contacts.size(),
+                q.epsilon, q.volume, 1e3 * r.seconds, link_names(h, r.links_in_contact).c_str());
   }
   if (a.json) std::cout << all.dump(2) << "\n";
 }

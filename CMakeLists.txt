@@ -58,7 +58,7 @@ tg_module(geometry  DEPS tg_core)
 tg_module(hand      DEPS tg_geometry ${urdfdom_LIBRARIES})
 tg_module(collision DEPS tg_hand fcl)
 tg_module(sim       DEPS tg_collision)
-tg_module(quality   DEPS tg_core)
+tg_module(quality   DEPS tg_sim)  # wrench sets alone need only core; grasp_contacts uses sim
 tg_module(physics   DEPS tg_sim PkgConfig::ODE)
 # CGAL is a private dependency of geometry (mesh I/O) so its heavy headers stay there.
 target_link_libraries(tg_geometry PRIVATE CGAL::CGAL)

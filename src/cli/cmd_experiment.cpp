@@ -24,6 +24,7 @@
 #include "tactigrasp/core/progress.hpp"
 #include "tactigrasp/core/rng.hpp"
 #include "tactigrasp/physics/lift_test.hpp"
+#include "tactigrasp/quality/grasp_contacts.hpp"
 #include "tactigrasp/quality/quality.hpp"
 #include "tactigrasp/sim/placement.hpp"
 
@@ -116,7 +117,7 @@ void run_lift_vs_quality(const LiftVsQualityArgs& a) {
         s.grasp = sim::autograsp(hand, world, po.T_world_object * T_object_palm, start);
         quality::Contact proto;
         proto.mu = 1.0;
-        const auto contacts = quality_contacts(s.grasp.contacts, po.T_world_object, proto);
+        const auto contacts = quality::contacts_from_grasp(s.grasp.contacts, po.T_world_object, proto);
         const auto st = s.grasp.status;
         if (st == sim::AutograspStatus::in_collision_at_start || st == sim::AutograspStatus::approach_missed) {
           ++skipped[sim::status_name(st)];
@@ -127,7 +128,7 @@ void run_lift_vs_quality(const LiftVsQualityArgs& a) {
           continue;
         }
         s.contacts = contacts.size();
-        s.grasp_quality = quality::evaluate(contacts, object_wrench_options(po.object));
+        s.grasp_quality = quality::evaluate(contacts, quality::object_wrench_options(po.object.mesh, po.object.mass.center_of_mass));
         samples[k] = std::move(s);
         break;
       }

@@ -12,6 +12,7 @@
 #include "tactigrasp/geometry/objects.hpp"
 #include "tactigrasp/geometry/primitives.hpp"
 #include "tactigrasp/hand/hand_model.hpp"
+#include "tactigrasp/quality/grasp_contacts.hpp"
 #include "tactigrasp/quality/quality.hpp"
 #include "tactigrasp/sim/autograsp.hpp"
 #include "tactigrasp/sim/placement.hpp"
@@ -129,7 +130,7 @@ void run_demo(const DemoArgs& a) {
   // Quality as the paper labels grasps: point contacts, the object's friction, L1 GWS.
   quality::Contact prototype;
   prototype.mu = s.object.info.friction;
-  const quality::WrenchOptions wrench_options = object_wrench_options(s.object);
+  const quality::WrenchOptions wrench_options = quality::object_wrench_options(s.object.mesh, s.object.mass.center_of_mass);
   json all = json::array();
   if (!a.json) {
     std::printf("tactigrasp demo: %s grasps %s (%zu triangles) from %zu directions\n", h.name.c_str(),
@@ -142,7 +143,7 @@ void run_demo(const DemoArgs& a) {
   for (const auto& [label, d] : directions) {
     const Pose T = sim::palm_pose_from_direction(h, open, s.object.mesh, com, d, 0.0);
     const auto r = sim::autograsp(h, world, T, open);
-    const auto q = quality::evaluate(quality_contacts(r.contacts, Pose::Identity(), prototype), wrench_options);
+    const auto q = quality::evaluate(quality::contacts_from_grasp(r.contacts, Pose::Identity(), prototype), wrench_options);
     if (a.json) {
       json j = result_json(s, r, T);
       j["direction"] = label;

@@ -15,6 +15,7 @@
 #include "cli/commands.hpp"
 #include "cli/grasp_options.hpp"
 #include "tactigrasp/core/error.hpp"
+#include "tactigrasp/quality/grasp_contacts.hpp"
 #include "tactigrasp/quality/quality.hpp"
 #include "tactigrasp/quality/wrench_io.hpp"
 
@@ -93,8 +94,8 @@ void run_grasp_quality(const GraspQualityArgs& a) {
   prototype.mu = a.mu.value_or(obj.info.friction);
   prototype.model = a.model == "soft" ? quality::ContactModel::soft : quality::ContactModel::point;
   if (prototype.model == quality::ContactModel::soft) prototype.ellipse = std::make_pair(kNominalEllipse, kNominalEllipse);
-  const auto contacts = quality_contacts(e.result.contacts, Pose::Identity(), prototype);
-  quality::WrenchOptions wo = object_wrench_options(obj);
+  const auto contacts = quality::contacts_from_grasp(e.result.contacts, Pose::Identity(), prototype);
+  quality::WrenchOptions wo = quality::object_wrench_options(obj.mesh, obj.mass.center_of_mass);
   wo.cone_edges = a.cone_edges;
   wo.validate();
 

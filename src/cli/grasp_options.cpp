@@ -98,25 +98,4 @@ GraspRun execute_grasp(const GraspArgs& a) {
   return e;
 }
 
-std::vector<quality::Contact> quality_contacts(std::span<const sim::Contact> contacts, const Pose& T_world_object,
-                                               const quality::Contact& prototype) {
-  const Pose T_object_world = T_world_object.inverse();
-  std::vector<quality::Contact> out;
-  for (const auto& c : contacts) {
-    if (c.body != collision::Body::object) continue;
-    quality::Contact q = prototype;
-    q.position = T_object_world * c.point;
-    q.normal = (T_object_world.linear() * c.object_normal).normalized();
-    out.push_back(q);
-  }
-  return out;
-}
-
-quality::WrenchOptions object_wrench_options(const geometry::ResolvedObject& object) {
-  quality::WrenchOptions w;
-  w.torque_center = object.mass.center_of_mass;
-  w.torque_scale = quality::torque_scale_from_vertices(object.mesh.vertices, w.torque_center);
-  return w;
-}
-
 }  // namespace tg::cli

@@ -1,9 +1,6 @@
 #pragma once
-// Shared by `grasp`, `demo` and `quality`: the grasp options (what to grasp and how), loading
-// the hand and object, running sim::autograsp, and the conversion of the resulting sim
-// contacts to quality contacts. The conversion lives here, not in a library, because
-// DESIGN.md's DAG lets neither sim depend on quality nor quality on sim; it moves to the
-// pipeline module once one exists.
+// Shared by `grasp`, `demo`, `quality` and `experiment`: the grasp options (what to grasp
+// and how), loading the hand and object, and running sim::autograsp.
 #include <CLI/CLI.hpp>
 #include <optional>
 #include <span>
@@ -13,7 +10,6 @@
 #include "tactigrasp/core/pose.hpp"
 #include "tactigrasp/geometry/objects.hpp"
 #include "tactigrasp/hand/hand_model.hpp"
-#include "tactigrasp/quality/wrench_set.hpp"
 #include "tactigrasp/sim/autograsp.hpp"
 
 namespace tg::cli {
@@ -58,16 +54,5 @@ struct GraspRun {
 /// Validates the options, places the palm (grasp file or approach direction) and runs
 /// sim::autograsp. Throws tg::Error for bad options or files.
 GraspRun execute_grasp(const GraspArgs& args);
-
-/// The contacts of an executed grasp on the object as quality contacts: positions and the
-/// object's outward normals mapped to the object frame (T_world_object maps it to the
-/// world the contacts are in); table contacts are dropped. mu, model, torsion and ellipse
-/// come from `prototype`.
-std::vector<quality::Contact> quality_contacts(std::span<const sim::Contact> contacts, const Pose& T_world_object,
-                                               const quality::Contact& prototype);
-
-/// Wrench options for an object: torque centre its centre of mass, torque scale rho the
-/// largest COM-to-vertex distance (quality::torque_scale_from_vertices).
-quality::WrenchOptions object_wrench_options(const geometry::ResolvedObject& object);
 
 }  // namespace tg::cli

@@ -58,11 +58,9 @@ Eigen::VectorXd parse_dofs(const HandModel& h, const std::string& text) {
     while (used < parts[i].size() && std::isspace(static_cast<unsigned char>(parts[i][used]))) ++used;
     if (used == 0 || used != parts[i].size() || !std::isfinite(x))
       throw Error("--dofs: value " + std::to_string(i + 1) + " (" + d.name + ") '" + parts[i] + "' is not a number");
-    if (x < d.lower || x > d.upper)
-      throw Error("--dofs: " + d.name + " = " + parts[i] + " is outside its limits [" + std::to_string(d.lower) +
-                  ", " + std::to_string(d.upper) + "]");
     v[i] = x;
   }
+  if (const std::string problem = h.dof_values_problem(v); !problem.empty()) throw Error("--dofs: " + problem);
   return v;
 }
 

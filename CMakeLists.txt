@@ -43,6 +43,10 @@ set(TG_MODULES "")
 function(tg_module name)
   cmake_parse_arguments(M "" "" "DEPS" ${ARGN})
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
+  if(NOT srcs)
+    message(STATUS "module ${name}: no sources yet, skipped")
+    return()
+  endif()
   add_library(tg_${name} STATIC ${srcs})
   target_include_directories(tg_${name} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
@@ -60,6 +64,9 @@ tg_module(collision DEPS tg_hand fcl)
 tg_module(sim       DEPS tg_collision)
 tg_module(quality   DEPS tg_sim)  # wrench sets alone need only core; grasp_contacts uses sim
 tg_module(physics   DEPS tg_sim PkgConfig::ODE)
+# Learning labels grasps with the wrench-space quality, and the planner scores with it.
+tg_module(learning  DEPS tg_quality tg_libsvm SQLite::SQLite3)
+tg_module(planning  DEPS tg_quality NLopt::nlopt Ceres::ceres)
 # CGAL is a private dependency of geometry (mesh I/O) so its heavy headers stay there.
 target_link_libraries(tg_geometry PRIVATE CGAL::CGAL)
 target_include_directories(tg_hand SYSTEM PUBLIC ${urdfdom_INCLUDE_DIRS})

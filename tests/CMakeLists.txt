@@ -22,6 +22,8 @@ tg_module_tests(collision)
 tg_module_tests(sim)
 tg_module_tests(quality DEPS CGAL::CGAL)
 tg_module_tests(physics)
+tg_module_tests(learning)
+tg_module_tests(planning)
 tg_module_tests(cli)
 
 # The CLI tests run the tactigrasp binary.

@@ -11,5 +11,7 @@ void add_grasp_commands(CLI::App& app);     // grasp, demo
 void add_quality_commands(CLI::App& app);   // wrench-quality, quality
 void add_lift_commands(CLI::App& app);      // lift
 void add_experiment_commands(CLI::App& app);  // experiment lift-vs-quality
+void add_plan_commands(CLI::App& app);      // plan, bench planners
+void add_stability_commands(CLI::App& app); // dataset generate, stability train/eval/predict
 
 }  // namespace tg::cli

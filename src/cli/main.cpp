@@ -29,6 +29,8 @@ int main(int argc, char** argv) {
   tg::cli::add_quality_commands(app);
   tg::cli::add_lift_commands(app);
   tg::cli::add_experiment_commands(app);
+  tg::cli::add_plan_commands(app);
+  tg::cli::add_stability_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -10,6 +10,7 @@
 #include <omp.h>
 
 #include "cli/commands.hpp"
+#include "cli/grasp_options.hpp"
 #include "tactigrasp/collision/world.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/progress.hpp"
@@ -27,20 +28,8 @@ namespace {
 
 using nlohmann::json;
 
-// What to grasp and how: a grasp file, or a palm placed on one side of the object.
-struct GraspRequest {
-  std::string object;
-  std::string grasp_file;
-  std::vector<double> direction{1, 0, 0};
-  std::vector<double> centre;
-  std::vector<double> dofs;
-  double roll_deg = 0;
-  double scale_to = 0;
-};
-
 struct LiftArgs {
-  std::string hand_dir, catalog = std::string(TG_SOURCE_DIR) + "/models/objects/objects.yaml";
-  GraspRequest grasp;
+  GraspArgs grasp;
   std::string record;
   double mu = -1;  // < 0: the catalog's friction
   double squeeze_torque = physics::LiftOptions{}.squeeze_torque;
@@ -53,15 +42,10 @@ struct LiftArgs {
   bool as_json = false;
 };
 
-Vec3 vec3(const std::vector<double>& v, const std::string& name) {
-  if (v.size() != 3) throw Error(name + ": expected 3 numbers");
-  return Vec3(v[0], v[1], v[2]);
-}
-
 json vec_json(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 struct ExecutedGrasp {
-  geometry::ResolvedObject object;
+  Scene scene;
   Pose T_world_object = Pose::Identity();
   sim::AutograspResult autograsp;
   /// A grasp that could not be executed (approach missed, in collision) has nothing to lift.
@@ -69,47 +53,30 @@ struct ExecutedGrasp {
     return autograsp.status == sim::AutograspStatus::ok || autograsp.status == sim::AutograspStatus::no_contact ||
            autograsp.status == sim::AutograspStatus::failsafe;
   }
-  physics::LiftObject lift_object() const { return {object.mesh, object.mass, T_world_object}; }
+  physics::LiftObject lift_object() const { return {scene.object.mesh, scene.object.mass, T_world_object}; }
 };
 
-ExecutedGrasp execute_grasp(const hand::HandModel& hand, const GraspRequest& g, const std::string& catalog,
-                            const std::string& where) {
-  ExecutedGrasp e;
-  geometry::ResolveOptions ro;
-  ro.catalog_path = std::filesystem::exists(catalog) ? catalog : "";
-  ro.scale_to = g.scale_to;
-  e.object = geometry::resolve_object(g.object, ro);
-  for (const auto& w : e.object.warnings)
-    std::fprintf(stderr, "warning: %s: %s\n", e.object.info.file.c_str(), w.c_str());
-  // The object stands on the table (z = 0): catalog meshes already do, others are lowered.
-  const auto box = e.object.mesh.bounding_box();
-  e.T_world_object = Pose(Eigen::Translation3d(0, 0, -box.min().z()));
-
-  sim::GraspSpec grasp;
-  if (!g.grasp_file.empty()) {
-    grasp = sim::load_grasp_file(g.grasp_file, hand);
-  } else {
-    grasp.dofs = hand.default_dofs();
-    if (!g.dofs.empty()) {
-      grasp.dofs = Eigen::Map<const Eigen::VectorXd>(g.dofs.data(), static_cast<Eigen::Index>(g.dofs.size()));
-      if (const std::string problem = hand.dof_values_problem(grasp.dofs); !problem.empty())
-        throw Error(where + "dofs: " + problem);
-    }
-    const Vec3 centre = g.centre.empty() ? Vec3(box.center()) : vec3(g.centre, where + "centre");
-    grasp.T_object_palm = sim::palm_pose_from_direction(hand, hand.state_from_dofs(grasp.dofs), e.object.mesh, centre,
-                                                        vec3(g.direction, where + "direction"), g.roll_deg * M_PI / 180.0);
-  }
-  collision::World world(hand, e.object.mesh);
+// The grasp options' start pose, executed with the object standing on the table (z = 0):
+// the table is part of the lift protocol, so it also blocks the hand while closing.
+ExecutedGrasp execute_on_table(const GraspArgs& a) {
+  if (!(a.scale_to >= 0) || !std::isfinite(a.scale_to)) throw Error("--scale-to: expected a length >= 0 in metres");
+  ExecutedGrasp e{load_scene(a.hand, a.object, a.catalog, a.scale_to), Pose::Identity(), {}};
+  const hand::HandModel& hand = e.scene.hand;
+  const sim::GraspSpec grasp = start_grasp(a, e.scene);
+  e.T_world_object = Pose(Eigen::Translation3d(0, 0, -e.scene.object.mesh.bounding_box().min().z()));
+  collision::World world(hand, e.scene.object.mesh);
   world.set_object_pose(e.T_world_object);
   world.set_table(Vec3::UnitZ(), 0.0);
-  e.autograsp = sim::autograsp(hand, world, e.T_world_object * grasp.T_object_palm, hand.state_from_dofs(grasp.dofs));
+  sim::AutograspOptions opt;
+  opt.approach = !a.no_approach;
+  e.autograsp = sim::autograsp(hand, world, e.T_world_object * grasp.T_object_palm, hand.state_from_dofs(grasp.dofs), opt);
   return e;
 }
 
 json grasp_json(const ExecutedGrasp& e) {
   const auto& ag = e.autograsp;
-  json j = {{"object", {{"name", e.object.info.name}, {"file", e.object.info.file}, {"mass_kg", e.object.mass.mass},
-                        {"triangles", e.object.mesh.num_faces()}, {"friction", e.object.info.friction}}},
+  json j = {{"object", {{"name", e.scene.object.info.name}, {"file", e.scene.object.info.file}, {"mass_kg", e.scene.object.mass.mass},
+                        {"triangles", e.scene.object.mesh.num_faces()}, {"friction", e.scene.object.info.friction}}},
             {"autograsp", {{"status", sim::status_name(ag.status)}, {"message", ag.message},
                            {"links_in_contact", ag.links_in_contact}, {"contacts", ag.contacts.size()},
                            {"palm_position", vec_json(ag.T_world_palm.translation())}, {"seconds", ag.seconds}}}};
@@ -118,12 +85,12 @@ json grasp_json(const ExecutedGrasp& e) {
 }
 
 void run_lift(const LiftArgs& a) {
-  const hand::HandModel hand = hand::HandModel::load(a.hand_dir);
-  const ExecutedGrasp e = execute_grasp(hand, a.grasp, a.catalog, "--");
+  const ExecutedGrasp e = execute_on_table(a.grasp);
+  const hand::HandModel& hand = e.scene.hand;
   const auto& ag = e.autograsp;
 
   physics::LiftOptions lo;
-  lo.mu = a.mu >= 0 ? a.mu : e.object.info.friction;
+  lo.mu = a.mu >= 0 ? a.mu : e.scene.object.info.friction;
   lo.squeeze_torque = a.squeeze_torque;
   lo.squeeze_force = a.squeeze_force;
   lo.lift_height = a.lift_height;
@@ -154,7 +121,7 @@ void run_lift(const LiftArgs& a) {
     std::cout << out.dump(2) << "\n";
     return;
   }
-  std::printf("%s on %s: autograsp %s, %zu links in contact\n", hand.name.c_str(), e.object.info.name.c_str(),
+  std::printf("%s on %s: autograsp %s, %zu links in contact\n", hand.name.c_str(), e.scene.object.info.name.c_str(),
               sim::status_name(ag.status), ag.links_in_contact.size());
   if (!e.executed()) return;
   std::printf("lift: %s, score %.1f (%s)\n  peak slip %.2f mm, %.2f deg; rise %.1f mm\n"
@@ -183,13 +150,17 @@ void apply_option(physics::LiftOptions& o, const std::string& key, const YamlNod
   else if (key == "slip_deg") o.slip_angle = x * M_PI / 180.0;
   else if (key == "time_step") o.time_step = x;
   else if (key == "iterations") o.iterations = v.as<int>("an integer");
+  else if (key == "link_contacts") o.link_contacts = v.as<int>("an integer");
+  else if (key == "link_contact_buffer") o.link_contact_buffer = v.as<int>("an integer");
+  else if (key == "contact_stiffness") o.contact_stiffness = x;
+  else if (key == "contact_damping") o.contact_damping = x;
   else v.fail("unknown lift option (mu, table_mu, squeeze_torque, squeeze_force, squeeze_speed, settle_time, "
               "squeeze_time, lift_height, lift_time, shake_deg, shake_time, hold_time, slip_mm, slip_deg, "
-              "time_step, iterations)");
+              "time_step, iterations, link_contacts, link_contact_buffer, contact_stiffness, contact_damping)");
 }
 
 struct BatchRun {
-  GraspRequest grasp;
+  GraspArgs grasp;
   physics::LiftOptions options;
   bool mu_given = false;
 };
@@ -203,9 +174,9 @@ void run_batch(const std::string& spec_path, int jobs, const std::string& csv_pa
   auto resolve = [&](const std::string& p) {
     return std::filesystem::path(p).is_absolute() || dir.empty() ? p : (dir / p).string();
   };
-  const hand::HandModel hand = hand::HandModel::load(resolve(spec["hand"].as<std::string>("a folder")));
-  const std::string catalog = spec.has("catalog") ? resolve(spec["catalog"].as<std::string>())
-                                                  : std::string(TG_SOURCE_DIR) + "/models/objects/objects.yaml";
+  spec.check_keys({"hand", "catalog", "seed", "options", "runs"});
+  const std::string hand_dir = resolve(spec["hand"].as<std::string>("a folder"));
+  const std::string catalog = spec.has("catalog") ? resolve(spec["catalog"].as<std::string>()) : kDefaultCatalog;
   physics::LiftOptions base;
   bool base_mu = false;
   if (spec.has("options")) {
@@ -219,13 +190,21 @@ void run_batch(const std::string& spec_path, int jobs, const std::string& csv_pa
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const YamlNode r = runs[i];
     BatchRun& b = batch[i];
+    r.check_keys({"object", "grasp", "approach_dir", "roll", "spread", "scale_to", "no_approach", "seed", "mu",
+                  "squeeze_torque", "squeeze_force", "lift_height", "shake_deg"});
+    // The keys of the grasp options (`tactigrasp grasp --help`), without the dashes.
+    b.grasp.hand = hand_dir;
+    b.grasp.catalog = catalog;
     b.grasp.object = r["object"].as<std::string>("a catalog name or mesh file");
     if (r.has("grasp")) b.grasp.grasp_file = resolve(r["grasp"].as<std::string>());
-    if (r.has("direction")) b.grasp.direction = r["direction"].as_numbers(3);
-    if (r.has("centre")) b.grasp.centre = r["centre"].as_numbers(3);
-    if (r.has("dofs")) b.grasp.dofs = r["dofs"].as_numbers();
-    b.grasp.roll_deg = r.has("roll_deg") ? r["roll_deg"].as_finite() : 0.0;
-    b.grasp.scale_to = r.has("scale_to") ? r["scale_to"].as_finite() : 0.0;
+    if (r.has("approach_dir")) {
+      const auto d = r["approach_dir"].as_numbers(3);
+      b.grasp.approach_dir = std::to_string(d[0]) + "," + std::to_string(d[1]) + "," + std::to_string(d[2]);
+    }
+    if (r.has("roll")) b.grasp.roll = r["roll"].as_finite();
+    if (r.has("spread")) b.grasp.spread = r["spread"].as_finite();
+    if (r.has("scale_to")) b.grasp.scale_to = r["scale_to"].as_finite();
+    b.grasp.no_approach = r.get<bool>("no_approach", false);
     b.options = base;
     b.options.seed = r.has("seed") ? r["seed"].as<std::uint64_t>("an integer") : seed + i;
     b.mu_given = base_mu;
@@ -245,8 +224,12 @@ void run_batch(const std::string& spec_path, int jobs, const std::string& csv_pa
   {
     Progress progress("autograsp", batch.size());
     for (std::size_t i = 0; i < batch.size(); ++i) {
-      grasps[i] = execute_grasp(hand, batch[i].grasp, catalog, spec_path + ": runs[" + std::to_string(i) + "].");
-      if (!batch[i].mu_given) batch[i].options.mu = grasps[i].object.info.friction;
+      try {
+        grasps[i] = execute_on_table(batch[i].grasp);
+      } catch (const Error& e) {
+        throw Error(spec_path + ": runs[" + std::to_string(i) + "]: " + e.what());
+      }
+      if (!batch[i].mu_given) batch[i].options.mu = grasps[i].scene.object.info.friction;
       progress.advance();
     }
   }
@@ -256,13 +239,13 @@ void run_batch(const std::string& spec_path, int jobs, const std::string& csv_pa
 #pragma omp parallel for schedule(dynamic) num_threads(jobs)
     for (std::size_t i = 0; i < batch.size(); ++i) {
       if (grasps[i].executed())
-        results[i] = physics::run_lift_test_isolated(hand, grasps[i].lift_object(), grasps[i].autograsp.T_world_palm,
+        results[i] = physics::run_lift_test_isolated(grasps[i].scene.hand, grasps[i].lift_object(), grasps[i].autograsp.T_world_palm,
                                                      grasps[i].autograsp.state, batch[i].options);
       progress.advance();
     }
   }
 
-  json out = {{"hand", hand.name}, {"spec", spec_path}, {"jobs", jobs}, {"runs", json::array()}};
+  json out = {{"hand", grasps.empty() ? std::string() : grasps.front().scene.hand.name}, {"spec", spec_path}, {"jobs", jobs}, {"runs", json::array()}};
   double score_sum = 0;
   int lifted = 0;
   for (std::size_t i = 0; i < batch.size(); ++i) {
@@ -284,7 +267,7 @@ void run_batch(const std::string& spec_path, int jobs, const std::string& csv_pa
     csv << "index,object,autograsp,status,score,peak_slip_mm,peak_slip_deg,rise_m,normal_force_end,seed,wall_time\n";
     for (std::size_t i = 0; i < batch.size(); ++i) {
       const auto& r = results[i];
-      csv << i << ',' << grasps[i].object.info.name << ',' << sim::status_name(grasps[i].autograsp.status) << ','
+      csv << i << ',' << grasps[i].scene.object.info.name << ',' << sim::status_name(grasps[i].autograsp.status) << ','
           << (grasps[i].executed() ? physics::status_name(r.status) : "not_lifted") << ',' << r.score << ','
           << r.peak_slip_distance * 1e3 << ',' << r.peak_slip_angle * 180.0 / M_PI << ',' << r.rise << ','
           << r.normal_force_end << ',' << batch[i].options.seed << ',' << r.wall_time << '\n';
@@ -350,19 +333,7 @@ void add_lift_commands(CLI::App& app) {
 
   auto a = std::make_shared<LiftArgs>();
   auto* cmd = app.add_subcommand("lift", "Execute a grasp and run the ODE lift-and-shake test (paper Sec. 5.2.4)");
-  cmd->add_option("--hand", a->hand_dir, "Hand folder (hand.yaml + URDF)")->required();
-  cmd->add_option("--object", a->grasp.object, "Catalog name or mesh file")->required();
-  cmd->add_option("--catalog", a->catalog, "Object catalog YAML")->capture_default_str();
-  cmd->add_option("--grasp", a->grasp.grasp_file, "Grasp YAML (palm pose in the object frame + DOFs)");
-  cmd->add_option("--direction", a->grasp.direction, "Approach from this side: palm on centre + s*d (object frame)")
-      ->delimiter(',')
-      ->excludes("--grasp");
-  cmd->add_option("--centre", a->grasp.centre, "Point approached, object frame (default: bbox centre)")
-      ->delimiter(',')
-      ->excludes("--grasp");
-  cmd->add_option("--roll", a->grasp.roll_deg, "Roll about the approach direction, degrees")->excludes("--grasp");
-  cmd->add_option("--scale-to", a->grasp.scale_to, "Scale a mesh so its largest side is this many metres");
-  cmd->add_option("--dofs", a->grasp.dofs, "Starting DOF values (comma-separated)")->delimiter(',')->excludes("--grasp");
+  add_grasp_options(*cmd, a->grasp);
   cmd->add_option("--squeeze-torque", a->squeeze_torque, "Closing torque per revolute DOF, N m")->capture_default_str();
   cmd->add_option("--squeeze-force", a->squeeze_force, "Closing force per prismatic DOF, N")->capture_default_str();
   cmd->add_option("--mu", a->mu, "Hand-object friction coefficient (default: the object's catalog friction)")

@@ -66,14 +66,11 @@ void add_grasp_options(CLI::App& cmd, GraspArgs& a) {
   cmd.add_flag("--no-approach", a.no_approach, "Close from the given palm pose without approaching");
 }
 
-GraspRun execute_grasp(const GraspArgs& a) {
+sim::GraspSpec start_grasp(const GraspArgs& a, const Scene& scene) {
   if (!a.grasp_file.empty() && !a.approach_dir.empty())
     throw Error("--grasp and --approach-dir both give the palm pose; use one");
-  if (!(a.scale_to >= 0) || !std::isfinite(a.scale_to)) throw Error("--scale-to: expected a length >= 0 in metres");
-  GraspRun e{load_scene(a.hand, a.object, a.catalog, a.scale_to), Pose::Identity(), {}};
-  const auto& h = e.scene.hand;
-  const auto& obj = e.scene.object;
-
+  const auto& h = scene.hand;
+  const auto& obj = scene.object;
   sim::GraspSpec g;
   g.dofs = h.default_dofs();
   if (!a.grasp_file.empty()) g = sim::load_grasp_file(a.grasp_file, h);
@@ -89,9 +86,18 @@ GraspRun execute_grasp(const GraspArgs& a) {
     const Vec3 dir = a.approach_dir.empty() ? Vec3::UnitX() : parse_vec3(a.approach_dir, "--approach-dir");
     g.T_object_palm = sim::palm_pose_from_direction(h, start, obj.mesh, obj.mass.center_of_mass, dir, a.roll);
   }
+  return g;
+}
+
+GraspRun execute_grasp(const GraspArgs& a) {
+  if (!(a.scale_to >= 0) || !std::isfinite(a.scale_to)) throw Error("--scale-to: expected a length >= 0 in metres");
+  GraspRun e{load_scene(a.hand, a.object, a.catalog, a.scale_to), Pose::Identity(), {}};
+  const auto& h = e.scene.hand;
+  const sim::GraspSpec g = start_grasp(a, e.scene);
+  const hand::HandState start = h.state_from_dofs(g.dofs);
   e.T_start = g.T_object_palm;
 
-  collision::World world(h, obj.mesh);
+  collision::World world(h, e.scene.object.mesh);
   sim::AutograspOptions opt;
   opt.approach = !a.no_approach;
   e.result = sim::autograsp(h, world, g.T_object_palm, start, opt);

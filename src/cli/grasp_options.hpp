@@ -11,6 +11,7 @@
 #include "tactigrasp/geometry/objects.hpp"
 #include "tactigrasp/hand/hand_model.hpp"
 #include "tactigrasp/sim/autograsp.hpp"
+#include "tactigrasp/sim/placement.hpp"
 
 namespace tg::cli {
 
@@ -43,6 +44,10 @@ struct GraspArgs {
 /// Registers the GraspArgs options (--hand, --object, --catalog, --scale-to, --approach-dir,
 /// --roll, --spread, --grasp, --no-approach) on `cmd`, bound to `args`.
 void add_grasp_options(CLI::App& cmd, GraspArgs& args);
+
+/// The palm start pose (object frame) and DOFs the options give, before any motion: the
+/// grasp file, or the palm placed from --approach-dir/--roll; --spread overrides.
+sim::GraspSpec start_grasp(const GraspArgs& args, const Scene& scene);
 
 /// A grasp executed in the object frame (the object at the World's origin, no table).
 struct GraspRun {

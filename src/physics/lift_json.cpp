@@ -30,6 +30,7 @@ json to_json(const LiftOptions& o) {
   for (Eigen::Index i = 0; i < o.squeeze_limits.size(); ++i) limits.push_back(o.squeeze_limits[i]);
   return {{"mu", o.mu}, {"table_mu", o.table_mu}, {"contact_stiffness", o.contact_stiffness},
           {"contact_damping", o.contact_damping}, {"link_contacts", o.link_contacts},
+          {"link_contact_buffer", o.link_contact_buffer},
           {"table_contacts", o.table_contacts}, {"table_contact_buffer", o.table_contact_buffer},
           {"time_step", o.time_step}, {"iterations", o.iterations}, {"erp", o.erp}, {"cfm", o.cfm},
           {"surface_layer", o.surface_layer}, {"gravity", o.gravity}, {"table", o.table},

@@ -72,9 +72,10 @@ Primitive primitive_of(const hand::Shape& s) {
   return p;
 }
 
-// Table contacts: the deepest, then repeatedly the point farthest from those kept. ODE's
+// Keeps the deepest contact, then repeatedly the point farthest from those kept. ODE's
 // trimesh-plane collider returns the first penetrating vertices in triangle order, which
-// can all lie on one side of the footprint and topple the object.
+// can all lie on one side of the footprint and topple the object; for the links, a few
+// spread-out points hold a patch as well as many and cost the solver far fewer rows.
 int cull_contacts(dContactGeom* c, int n, int keep) {
   if (n <= keep) return n;
   int deepest = 0;
@@ -285,7 +286,7 @@ void OdeScene::build(const LiftObject& object, const Pose& T_world_palm, const E
   contact_feedback_.resize(link_geoms * static_cast<std::size_t>(opt_.link_contacts));
   contact_link_.resize(contact_feedback_.size());
   contact_normal_.resize(contact_feedback_.size());
-  buffer_.resize(static_cast<std::size_t>(std::max(opt_.table_contact_buffer, opt_.link_contacts)));
+  buffer_.resize(static_cast<std::size_t>(std::max(opt_.table_contact_buffer, opt_.link_contact_buffer)));
   link_normal_.assign(num_links, 0.0);
 }
 
@@ -318,9 +319,10 @@ void OdeScene::collide_pair(dGeomID a, dGeomID b) {
   const bool table = tb->kind == GeomKind::table;
   const int link = ta->kind == GeomKind::link ? ta->link : tb->link;
   if (table && ta->kind == GeomKind::link && ta->link == hand_.palm_link) return;  // both immovable
-  const int cap = table && ta->kind == GeomKind::object ? opt_.table_contact_buffer : opt_.link_contacts;
+  const bool object_table = table && ta->kind == GeomKind::object;
+  const int cap = object_table ? opt_.table_contact_buffer : opt_.link_contact_buffer;
   int n = dCollide(a, b, cap, buffer_.data(), sizeof(dContactGeom));
-  if (table && ta->kind == GeomKind::object) n = cull_contacts(buffer_.data(), n, opt_.table_contacts);
+  n = cull_contacts(buffer_.data(), n, object_table ? opt_.table_contacts : opt_.link_contacts);
   for (int i = 0; i < n; ++i) add_contact(buffer_[i], a, b, table, link);
 }
 

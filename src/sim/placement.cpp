@@ -105,8 +105,9 @@ Pose read_palm(const YamlNode& palm) {
 
 }  // namespace
 
-GraspSpec load_grasp_file(const std::string& path, const hand::HandModel& hand) {
-  const YamlNode root = load_yaml_file(path);
+namespace {
+
+GraspSpec read_grasp(const YamlNode& root, const hand::HandModel& hand) {
   if (!root.is_map()) root.fail("expected a map with 'palm' and 'dofs'");
   if (root.has("hand") && root["hand"].as<std::string>() != hand.name)
     root["hand"].fail("the grasp is for hand '" + root["hand"].as<std::string>() + "', not '" + hand.name + "'");
@@ -116,9 +117,19 @@ GraspSpec load_grasp_file(const std::string& path, const hand::HandModel& hand) 
   return g;
 }
 
+}  // namespace
+
+GraspSpec load_grasp_file(const std::string& path, const hand::HandModel& hand) {
+  return read_grasp(load_yaml_file(path), hand);
+}
+
+GraspSpec parse_grasp_yaml(const std::string& text, const hand::HandModel& hand, const std::string& name) {
+  return read_grasp(load_yaml_string(text, name), hand);
+}
+
 std::string grasp_to_yaml(const GraspSpec& grasp, const hand::HandModel& hand) {
   std::ostringstream out;
-  out << std::setprecision(9);
+  out << std::setprecision(17);  // round-trips doubles: a planned grasp replays exactly
   const Eigen::Quaterniond q(grasp.T_object_palm.linear());
   const Vec3 p = grasp.T_object_palm.translation();
   out << "# tactigrasp grasp: palm pose in the object frame (metres), DOF values (rad or m)\n"

@@ -332,30 +332,30 @@ TEST_F(Cli, BadWrenchFilesNameTheLine) {
 TEST_F(Cli, LiftBadInputFailsBeforeSimulating) {
   const std::string nan_grasp =
       file("nan.yaml", "palm:\n  position: [0.2, .nan, 0]\n  orientation_xyzw: [0, 0, 0, 1]\n").string();
-  const std::string lift = "lift", hand = "--hand", object = "--object", dir = "--direction";
+  const std::string lift = "lift", hand = "--hand", object = "--object", dir = "--approach-dir";
   expect_input_error(run({lift, hand, kBarrett, object, "cylinder", "--grasp", nan_grasp}),
                      {nan_grasp + ":2:", "palm.position[1]"});
-  expect_input_error(run({lift, hand, kBarrett, object, "cylinder", dir, "1", "0"}), {"--direction"});
-  expect_input_error(run({lift, hand, kBarrett, object, "cylinder", dir, "1", "0", "0", "--dofs", "0,0,0"}),
-                     {"--dofs", "expected 4"});
-  expect_input_error(run({lift, hand, kBarrett, object, "cylinder", dir, "1", "0", "0", "--squeeze-torque", "-5"}),
+  expect_input_error(run({lift, hand, kBarrett, object, "cylinder", dir, "1,0"}), {"--approach-dir"});
+  expect_input_error(run({lift, hand, kBarrett, object, "cylinder", dir, "1,0,0", "--squeeze-torque", "-5"}),
                      {"squeeze_torque"});
-  expect_input_error(run({lift, hand, kBarrett, object, "cylinder", dir, "1", "0", "0", "--lift-height", "nan"}),
+  expect_input_error(run({lift, hand, kBarrett, object, "cylinder", dir, "1,0,0", "--lift-height", "nan"}),
                      {"lift_height"});
   const std::string spec =
-      file("spec.yaml", "hand: " + kBarrett + "\nruns:\n  - {object: cylinder, direction: [1, 0]}\n").string();
-  expect_input_error(run({"lift-batch", "--spec", spec, "--jobs", "1"}), {spec + ":3:", "runs[0].direction"});
+      file("spec.yaml", "hand: " + kBarrett + "\nruns:\n  - {object: cylinder, approach_dir: [1, 0]}\n").string();
+  expect_input_error(run({"lift-batch", "--spec", spec, "--jobs", "1"}), {spec + ":3:", "runs[0].approach_dir"});
+  const std::string typo =
+      file("typo.yaml", "hand: " + kBarrett + "\nruns:\n  - {object: cylinder, direction: [1, 0, 0]}\n").string();
+  expect_input_error(run({"lift-batch", "--spec", typo, "--jobs", "1"}), {typo + ":3:", "direction"});
 }
 
 // Values outside their range must be rejected like everywhere else, not silently replaced
 // by a default or simulated.
 TEST_F(Cli, OutOfRangeOptionValuesAreRejected) {
   expect_input_error(run({"grasp", "--object", "cylinder", "--spread", "nan"}), {"--spread"});
-  const std::string lift = "lift", hand = "--hand", object = "--object", dir = "--direction";
-  expect_input_error(run({lift, hand, kBarrett, object, "cylinder", dir, "1", "0", "0", "--dofs", "0,100,0,0"}),
-                     {"f1"});
-  expect_input_error(run({lift, hand, kBarrett, object, "cylinder", dir, "1", "0", "0", "--mu", "-1"}), {"mu"});
-  expect_input_error(run({lift, hand, kBarrett, object, "cylinder", dir, "1", "0", "0", "--mu", "nan"}), {"mu"});
+  const std::string lift = "lift", hand = "--hand", object = "--object";
+  expect_input_error(run({lift, hand, kBarrett, object, "cylinder", "--spread", "7"}), {"--spread"});
+  expect_input_error(run({lift, hand, kBarrett, object, "cylinder", "--mu", "-1"}), {"mu"});
+  expect_input_error(run({lift, hand, kBarrett, object, "cylinder", "--mu", "nan"}), {"mu"});
 }
 
 // ---------------------------------------------------------------- command line

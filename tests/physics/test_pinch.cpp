@@ -33,8 +33,8 @@ TEST_P(Pinch, HoldsIffCoulombAllows) {
   EXPECT_NEAR(r.result.delivered[0], c.force, 0.01 * c.force);
   if (r.expected_hold) {
     // In the air both jaws press with N, so the summed normal force is 2 N (on the table
-    // its friction takes part of the push).
-    EXPECT_NEAR(r.result.normal_force_end, 2 * c.force, 0.1 * c.force);
+    // its friction takes part of the push); the hold's sway leaves a few per cent.
+    EXPECT_NEAR(r.result.normal_force_end, 2 * c.force, 0.1 * 2 * c.force);
   }
 }
 

@@ -34,6 +34,10 @@
 //                  the clutch slips. With a limit below breakaway_torque the clutch never
 //                  slips and the coupling stays rigid.
 // Non-closing DOFs (spread) are position-held at their executed values (hold_torque).
+// Closing DOFs that are not back-drivable (Dof::backdrivable = false: the BH8's worm
+// gears) squeeze with their torque limit and, from lift-off on, hold the joint values the
+// squeeze reached (position servos limited by hold_torque), so the load cannot open the
+// fingers; back-drivable DOFs (a force-controlled gripper) keep squeezing throughout.
 //
 // Protocol (phases in this order): settle (hand holds its pose, object settles), squeeze
 // (motors close), lift (palm rises lift_height along world +z, minimum-jerk profile),
@@ -76,7 +80,8 @@ struct LiftOptions {
   double table_mu = 0.5;           ///< object-table and hand-table coefficient
   double contact_stiffness = 1e5;  ///< kp, N/m per contact point (working range 5e3-1e5)
   double contact_damping = 20;     ///< kd, N s/m per contact point
-  int link_contacts = 16;          ///< contacts per link shape-object pair
+  int link_contact_buffer = 16;    ///< link shape-object contacts collided before culling
+  int link_contacts = 4;           ///< of which kept (deepest, then spread out)
   int table_contacts = 8;          ///< object-table contacts kept after culling
   int table_contact_buffer = 1024; ///< object-table contacts collided before culling
 
@@ -97,7 +102,7 @@ struct LiftOptions {
   /// Per-DOF override (N m or N by the leader joint's type); empty: the two above.
   Eigen::VectorXd squeeze_limits;
   double squeeze_speed = 0.5;      ///< rad/s or m/s closing target of the leader motors
-  double hold_torque = 10.0;       ///< N m or N holding non-closing DOFs (spread)
+  double hold_torque = 10.0;       ///< N m or N holding spread and locked (non-back-drivable) DOFs
   double coupling_factor = 10.0;   ///< mimic joints' servo limit / their leader's limit (> 1)
   double servo_time = 0.02;        ///< s, time constant of the position servos
   double link_density = 1000.0;    ///< kg/m^3 for links without a URDF mass

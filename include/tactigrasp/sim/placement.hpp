@@ -41,6 +41,12 @@ struct GraspSpec {
 /// Missing DOFs (map form) take the hand's defaults. Errors name the file and the field.
 GraspSpec load_grasp_file(const std::string& path, const hand::HandModel& hand);
 
+/// The same format from YAML text; `name` stands for the file in error messages. The
+/// planner passes its grasps through grasp_to_yaml and this, so a planned grasp is
+/// evaluated exactly as `tactigrasp grasp --grasp` will replay it from its file.
+GraspSpec parse_grasp_yaml(const std::string& text, const hand::HandModel& hand,
+                           const std::string& name = "<grasp>");
+
 /// The YAML text of a grasp in the same format (quaternion form).
 std::string grasp_to_yaml(const GraspSpec& grasp, const hand::HandModel& hand);
 

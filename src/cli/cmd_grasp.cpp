@@ -16,6 +16,7 @@
 #include "tactigrasp/quality/quality.hpp"
 #include "tactigrasp/sim/autograsp.hpp"
 #include "tactigrasp/sim/placement.hpp"
+#include "tactigrasp/sim/tactile.hpp"
 
 namespace tg::cli {
 namespace {
@@ -83,6 +84,96 @@ json result_json(const Scene& s, const sim::AutograspResult& r, const Pose& T_st
   return j;
 }
 
+// Soft contacts, frame, per-pad totals and Eq. 1 contacts of a reading.
+json tactile_json(const hand::HandModel& h, const sim::TactileReading& t, const sim::TactileOptions& o) {
+  json j;
+  j["units"] = "N";
+  j["force_model"] = sim::to_string(o.soft.force_model);
+  j["frame"] = t.frame.forces;
+  json pads = json::object();
+  for (std::size_t p = 0; p < h.pads.size(); ++p) pads[h.pads[p].name] = t.frame.pad_total(h, static_cast<int>(p));
+  j["pad_totals"] = pads;
+  j["total"] = t.frame.total();
+  j["pads_in_contact"] = t.pads_in_contact;
+  json contacts = json::array();
+  for (const auto& c : t.contacts) {
+    const Eigen::Quaterniond& q = c.orientation;
+    contacts.push_back({{"cell", c.cell}, {"pad", h.pads[c.pad].name}, {"link", h.links[c.link].name},
+                        {"position", vec(c.position)}, {"orientation_xyzw", json::array({q.x(), q.y(), q.z(), q.w()})},
+                        {"force", c.force}});
+  }
+  j["contacts"] = contacts;
+  j["contacts_frame"] = "palm";
+  json soft = json::array();
+  for (const auto& s : t.soft_contacts)
+    soft.push_back({{"link", h.links[s.contact.link].name}, {"point", vec(s.contact.point)},
+                    {"normal_force", s.normal_force}, {"a", s.a}, {"b", s.b}, {"major_axis", vec(s.major_axis)},
+                    {"relative_radii", json::array({s.R1, s.R2})}, {"torsion", s.torsion}});
+  j["soft_contacts"] = soft;
+  return j;
+}
+
+// A text picture of the pads: each pad's cells grouped in rows (cells of one row share
+// their coordinate along the first cell's x axis); the palm first, then the other pads
+// side by side. "." is a cell below the activation threshold.
+void print_tactile(const hand::HandModel& h, const sim::TactileReading& t, const sim::TactileOptions& o) {
+  auto rows_of = [&](const hand::TactilePad& pad) {
+    std::vector<std::vector<int>> rows;
+    const Vec3 axis = h.cells[pad.cells.front()].T_link_cell.linear().col(0);
+    double last = 0;
+    for (int c : pad.cells) {
+      const double r = axis.dot(h.cells[c].T_link_cell.translation());
+      if (rows.empty() || std::abs(r - last) > 1e-4) rows.emplace_back();
+      rows.back().push_back(c);
+      last = r;
+    }
+    return rows;
+  };
+  auto cell_text = [&](int c) {
+    char buf[16];
+    const double f = t.frame.forces[c];
+    if (f > o.activation_threshold) std::snprintf(buf, sizeof buf, "%6.2f", f);
+    else std::snprintf(buf, sizeof buf, "%6s", ".");
+    return std::string(buf);
+  };
+  std::printf("  tactile (N, %s forces): %d pads in contact, total %.2f N\n", sim::to_string(o.soft.force_model),
+              t.pads_in_contact, t.frame.total());
+  std::vector<std::vector<std::vector<int>>> blocks;
+  std::vector<std::string> names;
+  for (const auto& pad : h.pads) {
+    if (pad.cells.empty()) continue;
+    blocks.push_back(rows_of(pad));
+    names.push_back(pad.name);
+  }
+  std::vector<std::size_t> width(blocks.size(), 0);
+  for (std::size_t b = 0; b < blocks.size(); ++b)
+    for (const auto& row : blocks[b]) width[b] = std::max(width[b], 6 * row.size());
+  // Block 0 (the palm) alone, the rest side by side; rows centred in their block.
+  auto print_group = [&](std::size_t first, std::size_t last) {
+    std::string header = "   ";
+    std::size_t rows = 0;
+    for (std::size_t b = first; b < last; ++b) {
+      header += names[b] + std::string(width[b] + 3 - std::min(width[b] + 3, names[b].size()), ' ');
+      rows = std::max(rows, blocks[b].size());
+    }
+    std::printf("%s\n", header.c_str());
+    for (std::size_t r = 0; r < rows; ++r) {
+      std::string line = "   ";
+      for (std::size_t b = first; b < last; ++b) {
+        std::string cells;
+        if (r < blocks[b].size())
+          for (int c : blocks[b][r]) cells += cell_text(c);
+        const std::size_t pad_left = (width[b] - cells.size()) / 2;
+        line += std::string(pad_left, ' ') + cells + std::string(width[b] - cells.size() - pad_left + 3, ' ');
+      }
+      std::printf("%s\n", line.c_str());
+    }
+  };
+  if (blocks.empty()) return;
+  print_group(0, 1);
+  if (blocks.size() > 1) print_group(1, blocks.size());
+}
+
 std::string link_names(const hand::HandModel& h, const std::vector<int>& links) {
   std::string out;
   for (int l : links) out += (out.empty() ? "" : ", ") + h.links[l].name;
@@ -91,6 +182,7 @@ std::string link_names(const hand::HandModel& h, const std::vector<int>& links) 
 
 struct GraspCommandArgs {
   GraspArgs grasp;
+  std::string force_model = sim::to_string(sim::SoftContactOptions{}.force_model);
   bool json = false;
 };
 
@@ -99,8 +191,15 @@ void run_grasp(const GraspCommandArgs& args) {
   const Scene& s = e.scene;
   const auto& h = s.hand;
   const auto& r = e.result;
+  sim::TactileOptions topt;
+  topt.soft.force_model = sim::normal_force_model_from_string(args.force_model);
+  const sim::TactileSensor sensor(h, topt);
+  const geometry::SurfaceIndex index(s.object.mesh, topt.soft.fit.radius);
+  const sim::TactileReading tactile = sim::read_tactile(sensor, index, Pose::Identity(), r);
   if (args.json) {
-    std::cout << result_json(s, r, e.T_start).dump(2) << "\n";
+    json j = result_json(s, r, e.T_start);
+    j["tactile"] = tactile_json(h, tactile, topt);
+    std::cout << j.dump(2) << "\n";
     return;
   }
   std::printf("%s on %s (%zu triangles): %s - %s\n", h.name.c_str(), s.object.info.name.c_str(),
@@ -109,6 +208,7 @@ void run_grasp(const GraspCommandArgs& args) {
               link_names(h, r.links_in_contact).c_str(), r.contacts.size(), 1e3 * r.approach_travel, r.steps,
               1e3 * r.seconds);
   for (int d = 0; d < h.num_dofs(); ++d) std::printf("  %s = %.4f\n", h.dofs[d].name.c_str(), r.state.dofs[d]);
+  print_tactile(h, tactile, topt);
 }
 
 struct DemoArgs {
@@ -165,7 +265,12 @@ void add_grasp_commands(CLI::App& app) {
   auto ga = std::make_shared<GraspCommandArgs>();
   auto* grasp = app.add_subcommand("grasp", "Place the hand, approach to contact and close (GraspIt!-style autograsp)");
   add_grasp_options(*grasp, ga->grasp);
-  grasp->add_flag("--json", ga->json, "JSON on stdout (default: a short summary)");
+  grasp->add_option("--force-model", ga->force_model,
+                    "Normal force of each contact for the tactile frame: joint_torque (closing torques balanced "
+                    "through the contacts) or fixed (10 N per contact, the paper's implementation)")
+      ->check(CLI::IsMember({"joint_torque", "fixed"}))
+      ->capture_default_str();
+  grasp->add_flag("--json", ga->json, "JSON on stdout (default: a short summary and the tactile pads)");
   grasp->callback([ga] { run_grasp(*ga); });
 
   auto da = std::make_shared<DemoArgs>();

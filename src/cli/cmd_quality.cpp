@@ -68,10 +68,6 @@ void run_wrench_quality(const WrenchQualityArgs& a) {
   if (a.json) std::cout << all.dump(2) << '\n';
 }
 
-// Soft contacts until issue 5's contact model supplies each contact's ellipse: a nominal
-// fingertip ellipse with 5 mm semi-axes, e_tau = (3 pi / 16) * 5 mm = 2.95 mm.
-constexpr double kNominalEllipse = 0.005;
-
 struct GraspQualityArgs {
   GraspArgs grasp;
   std::string model = "point";
@@ -93,8 +89,16 @@ void run_grasp_quality(const GraspQualityArgs& a) {
   quality::Contact prototype;
   prototype.mu = a.mu.value_or(obj.info.friction);
   prototype.model = a.model == "soft" ? quality::ContactModel::soft : quality::ContactModel::point;
-  if (prototype.model == quality::ContactModel::soft) prototype.ellipse = std::make_pair(kNominalEllipse, kNominalEllipse);
-  const auto contacts = quality::contacts_from_grasp(e.result.contacts, Pose::Identity(), prototype);
+  // Soft contacts carry their own ellipse from the soft-contact model (sim/soft_contact.hpp).
+  std::vector<sim::SoftContact> soft;
+  if (prototype.model == quality::ContactModel::soft) {
+    const geometry::SurfaceIndex index(obj.mesh);
+    soft = sim::soft_contacts(e.scene.hand, e.result.joints, e.result.T_world_palm, e.result.contacts, index,
+                              Pose::Identity());
+  }
+  const auto contacts = prototype.model == quality::ContactModel::soft
+                            ? quality::contacts_from_soft(soft, Pose::Identity(), prototype.mu)
+                            : quality::contacts_from_grasp(e.result.contacts, Pose::Identity(), prototype);
   quality::WrenchOptions wo = quality::object_wrench_options(obj.mesh, obj.mass.center_of_mass);
   wo.cone_edges = a.cone_edges;
   wo.validate();
@@ -118,8 +122,6 @@ void run_grasp_quality(const GraspQualityArgs& a) {
   j["contact_model"] = quality::to_string(prototype.model);
   j["mu"] = prototype.mu;
   j["cone_edges"] = wo.cone_edges;
-  if (prototype.model == quality::ContactModel::soft)
-    j["torsion"] = quality::torsion_from_ellipse(kNominalEllipse, kNominalEllipse);
   j["gws"] = quality::to_string(wo.type);
   j["torque_center"] = vec_json(wo.torque_center);
   j["torque_scale"] = wo.torque_scale;
@@ -127,7 +129,14 @@ void run_grasp_quality(const GraspQualityArgs& a) {
   if (!a.dump.empty() && ws.status == quality::WrenchStatus::ok && !contacts.empty()) j["wrench_file"] = a.dump;
   j["frame"] = "object";
   nlohmann::json cs = nlohmann::json::array();
-  for (const auto& c : contacts) cs.push_back({{"position", vec_json(c.position)}, {"normal", vec_json(c.normal)}});
+  for (const auto& c : contacts) {
+    nlohmann::json cj = {{"position", vec_json(c.position)}, {"normal", vec_json(c.normal)}};
+    if (c.ellipse) {
+      cj["ellipse"] = {c.ellipse->first, c.ellipse->second};
+      cj["torsion"] = *c.torsion;
+    }
+    cs.push_back(cj);
+  }
   j["contacts"] = cs;
   if (a.json) {
     std::cout << j.dump(2) << '\n';
@@ -157,8 +166,8 @@ void add_quality_commands(CLI::App& app) {
   add_grasp_options(*gq, ga->grasp);
   gq->add_option("--contact-model", ga->model,
                  "point: 'cone-edges' friction-cone edges per contact; soft: GraspIt!'s 20 friction-ellipsoid "
-                 "directions with a nominal 5 mm x 5 mm contact ellipse (e_tau = 2.95 mm) until per-contact "
-                 "ellipses are available")
+                 "directions, each contact with its own ellipse and torsion from the soft-contact model "
+                 "(local curvature fits, joint-torque normal forces)")
       ->check(CLI::IsMember({"point", "soft"}))
       ->capture_default_str();
   gq->add_option_function<double>(

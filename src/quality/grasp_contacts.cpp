@@ -16,6 +16,24 @@ std::vector<Contact> contacts_from_grasp(std::span<const sim::Contact> contacts,
   return out;
 }
 
+std::vector<Contact> contacts_from_soft(std::span<const sim::SoftContact> contacts, const Pose& T_world_object,
+                                        double mu) {
+  const Pose T_object_world = T_world_object.inverse();
+  std::vector<Contact> out;
+  for (const auto& s : contacts) {
+    Contact q;
+    q.position = T_object_world * s.contact.point;
+    q.normal = (T_object_world.linear() * s.contact.object_normal).normalized();
+    q.mu = mu;
+    q.model = ContactModel::soft;
+    q.tangent = T_object_world.linear() * s.major_axis;
+    q.ellipse = std::make_pair(s.a, s.b);
+    q.torsion = s.torsion;
+    out.push_back(q);
+  }
+  return out;
+}
+
 WrenchOptions object_wrench_options(const geometry::TriMesh& mesh, const Vec3& center_of_mass) {
   WrenchOptions w;
   w.torque_center = center_of_mass;

@@ -79,11 +79,44 @@ TEST(GraspQuality, SoftContactsAndBadOptions) {
   const auto j = nlohmann::json::parse(soft.out);
   EXPECT_EQ(j["contact_model"], "soft");
   EXPECT_EQ(j["points"].get<std::size_t>(), 20 * j["contacts"].size());  // GraspIt!'s 20 directions
-  EXPECT_NEAR(j["torsion"].get<double>(), 3 * M_PI / 16 * 0.005, 1e-12);
+  // Each contact carries its own soft-contact ellipse, and e_tau = (3 pi / 16) sqrt(ab).
+  for (const auto& c : j["contacts"]) {
+    const double a = c["ellipse"][0], b = c["ellipse"][1];
+    EXPECT_GE(a, b);
+    EXPECT_NEAR(c["torsion"].get<double>(), 3 * M_PI / 16 * std::sqrt(a * b), 1e-12);
+  }
   EXPECT_EQ(run_cli("quality --object sphere --contact-model hard").exit_code, 2);
   EXPECT_EQ(run_cli("quality --object sphere --cone-edges 2").exit_code, 2);
   EXPECT_EQ(run_cli("quality --object sphere --mu -1").exit_code, 2);
   EXPECT_EQ(run_cli("quality --object no_such_object").exit_code, 2);
+}
+
+TEST(GraspTactile, JsonFrameAndTextPicture) {
+  // Grasped from above, the sphere is pressed by the palm and the fingertips.
+  const CliRun r = run_cli("grasp --object sphere --approach-dir 0,0,-1 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto t = nlohmann::json::parse(r.out)["tactile"];
+  ASSERT_EQ(t["frame"].size(), 96u);
+  double total = 0, pads = 0;
+  std::size_t active = 0;
+  for (double f : t["frame"]) {
+    EXPECT_GE(f, 0.0);
+    total += f;
+    active += f > 1e-5;
+  }
+  for (const auto& [name, f] : t["pad_totals"].items()) pads += f.get<double>();
+  EXPECT_GT(total, 0.0);
+  EXPECT_NEAR(pads, total, 1e-9);
+  EXPECT_NEAR(t["total"].get<double>(), total, 1e-9);
+  EXPECT_EQ(t["contacts"].size(), active);
+  EXPECT_GE(t["pads_in_contact"].get<int>(), 2);
+  for (const auto& c : t["contacts"]) EXPECT_EQ(c["force"].get<double>(), t["frame"][c["cell"].get<int>()].get<double>());
+  const CliRun text = run_cli("grasp --object sphere --approach-dir 0,0,-1 --force-model fixed");
+  ASSERT_EQ(text.exit_code, 0);
+  EXPECT_NE(text.out.find("fixed forces"), std::string::npos);
+  EXPECT_NE(text.out.find("palm"), std::string::npos);
+  EXPECT_NE(text.out.find("f3"), std::string::npos);
+  EXPECT_EQ(run_cli("grasp --object sphere --force-model static").exit_code, 2);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "tactigrasp/geometry/trimesh.hpp"
 #include "tactigrasp/quality/wrench_set.hpp"
 #include "tactigrasp/sim/contacts.hpp"
+#include "tactigrasp/sim/soft_contact.hpp"
 
 namespace tg::quality {
 
@@ -17,6 +18,12 @@ namespace tg::quality {
 /// ellipse come from `prototype`.
 std::vector<Contact> contacts_from_grasp(std::span<const sim::Contact> contacts,
                                          const Pose& T_world_object, const Contact& prototype);
+
+/// Soft contacts (sim::soft_contacts) as quality contacts of model soft, in the object
+/// frame: each with its own ellipse (a, b), the torsion scale e_tau = (3 pi / 16) sqrt(ab)
+/// (Eq. 12) and the ellipse's major axis as the first tangent; friction `mu`.
+std::vector<Contact> contacts_from_soft(std::span<const sim::SoftContact> contacts, const Pose& T_world_object,
+                                        double mu);
 
 /// Wrench options for an object: torque centre its centre of mass, torque scale rho the
 /// largest centre-to-vertex distance (torque_scale_from_vertices).

@@ -64,7 +64,7 @@ void read_dofs(HandModel& h, const YamlNode& list, const std::vector<detail::Mim
   std::vector<int> leader_dof(h.joints.size(), -1);
   for (std::size_t d = 0; d < list.size(); ++d) {
     const YamlNode n = list[d];
-    n.check_keys({"name", "joint", "closes", "breakaway_torque", "backdrivable", "default"});
+    n.check_keys({"name", "joint", "closes", "breakaway_torque", "default"});
     Dof dof;
     dof.name = n["name"].as<std::string>();
     for (const auto& other : h.dofs)
@@ -86,7 +86,6 @@ void read_dofs(HandModel& h, const YamlNode& list, const std::vector<detail::Mim
       dof.breakaway_torque = n["breakaway_torque"].as_finite();
       if (dof.breakaway_torque < 0) n["breakaway_torque"].fail("expected a torque >= 0");
     }
-    dof.backdrivable = n.get<bool>("backdrivable", true);
     dof.default_value = n.has("default") ? n["default"].as_finite() : dof.lower;
     if (dof.default_value < dof.lower || dof.default_value > dof.upper)
       n["default"].fail("outside the limits of '" + jn + "' [" + std::to_string(dof.lower) + ", " +

@@ -23,10 +23,8 @@ struct DofDrive {
   double limit = 0.0;            // squeeze torque/force
   bool can_break = false;        // breakaway possible at this limit
   bool broken = false;
-  bool locks = false;            // not back-drivable: holds its squeezed position after the squeeze
   std::vector<int> followers;
   std::vector<double> follower_delta;  // executed offset from the coupling
-  std::vector<double> locked;          // leader then followers, at the end of the squeeze
 };
 
 int to_steps(double seconds, double h) { return static_cast<int>(std::lround(seconds / h)); }
@@ -175,7 +173,6 @@ void simulate(const hand::HandModel& hand, const LiftObject& object, const Pose&
     dr.limit = opt.squeeze_limits.size() ? opt.squeeze_limits[static_cast<Eigen::Index>(d)]
                                          : (prismatic ? opt.squeeze_force : opt.squeeze_torque);
     dr.can_break = dof.closes && dof.breakaway_torque > 0 && dr.limit >= dof.breakaway_torque;
-    dr.locks = dof.closes && !dof.backdrivable;
     for (std::size_t i = 1; i < dof.joints.size(); ++i) {
       const int j = dof.joints[i];
       const auto& J = hand.joints[j];
@@ -222,19 +219,6 @@ void simulate(const hand::HandModel& hand, const LiftObject& object, const Pose&
     const bool squeezing = phase != LiftPhase::settle;
     for (std::size_t d = 0; d < drives.size(); ++d) {
       DofDrive& dr = drives[d];
-      if (dr.locks && n >= n_lift_start) {
-        // A worm drive holds where the squeeze left it, whatever the load (up to hold_torque).
-        if (dr.locked.empty()) {
-          dr.locked.push_back(scene.joint_value(dr.leader));
-          for (int j : dr.followers) dr.locked.push_back(scene.joint_value(j));
-        }
-        scene.set_motor(dr.leader, (dr.locked[0] - scene.joint_value(dr.leader)) / opt.servo_time, opt.hold_torque);
-        for (std::size_t i = 0; i < dr.followers.size(); ++i) {
-          const int j = dr.followers[i];
-          scene.set_motor(j, (dr.locked[i + 1] - scene.joint_value(j)) / opt.servo_time, opt.hold_torque);
-        }
-        continue;
-      }
       const double q_lead = scene.joint_value(dr.leader);
       const bool closing = dr.closes && squeezing;
       const double limit = dr.closes ? dr.limit : opt.hold_torque;

@@ -57,7 +57,6 @@ TEST(BarrettFk, StructureMatchesTheBh8280) {
   for (int d = 1; d < 4; ++d) {
     EXPECT_TRUE(h.dofs[d].closes);
     EXPECT_DOUBLE_EQ(h.dofs[d].breakaway_torque, 0.5);
-    EXPECT_FALSE(h.dofs[d].backdrivable);  // worm drives
     EXPECT_NEAR(h.dofs[d].upper, deg_to_rad(140), 1e-3);
   }
   EXPECT_NEAR(h.dofs[0].upper, kPi, 1e-6);

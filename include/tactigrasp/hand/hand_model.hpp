@@ -51,9 +51,6 @@ struct Dof {
   double lower = 0.0, upper = 0.0;  ///< DOF value limits (the leader joint's)
   bool closes = false;            ///< autograsp moves it toward `upper` (flexions, jaws)
   double breakaway_torque = 0.0;  ///< N·m (Barrett TorqueSwitch); 0: no breakaway
-  /// false: the drive cannot be turned by its load (the BH8's worm gears), so a finger
-  /// holds the position it closed to; the lift test locks such DOFs after the squeeze.
-  bool backdrivable = true;
   double default_value = 0.0;
 };
 

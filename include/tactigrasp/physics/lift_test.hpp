@@ -34,10 +34,10 @@
 //                  the clutch slips. With a limit below breakaway_torque the clutch never
 //                  slips and the coupling stays rigid.
 // Non-closing DOFs (spread) are position-held at their executed values (hold_torque).
-// Closing DOFs that are not back-drivable (Dof::backdrivable = false: the BH8's worm
-// gears) squeeze with their torque limit and, from lift-off on, hold the joint values the
-// squeeze reached (position servos limited by hold_torque), so the load cannot open the
-// fingers; back-drivable DOFs (a force-controlled gripper) keep squeezing throughout.
+// The closing DOFs keep squeezing with their limit throughout: a rigid position lock (the
+// BH8's worm drives taken literally) loses the preload at the first tenth of a millimetre
+// of slip, since nothing in the model has the drivetrain's compliance; on 100 sampled
+// grasps it let 94 fall against 63 with the squeeze held (bench/RESULTS.md).
 //
 // Protocol (phases in this order): settle (hand holds its pose, object settles), squeeze
 // (motors close), lift (palm rises lift_height along world +z, minimum-jerk profile),
@@ -102,7 +102,7 @@ struct LiftOptions {
   /// Per-DOF override (N m or N by the leader joint's type); empty: the two above.
   Eigen::VectorXd squeeze_limits;
   double squeeze_speed = 0.5;      ///< rad/s or m/s closing target of the leader motors
-  double hold_torque = 10.0;       ///< N m or N holding spread and locked (non-back-drivable) DOFs
+  double hold_torque = 10.0;       ///< N m or N holding non-closing DOFs (spread)
   double coupling_factor = 10.0;   ///< mimic joints' servo limit / their leader's limit (> 1)
   double servo_time = 0.02;        ///< s, time constant of the position servos
   double link_density = 1000.0;    ///< kg/m^3 for links without a URDF mass

@@ -1,8 +1,217 @@
-// Placeholder until the plan commands land (this session).
+// `tactigrasp plan`: the eigengrasp planner on one object; `tactigrasp bench planners`:
+// the convergence benchmark (issue 4).
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+
 #include "cli/commands.hpp"
+#include "cli/grasp_options.hpp"
+#include "tactigrasp/core/error.hpp"
+#include "tactigrasp/core/progress.hpp"
+#include "tactigrasp/core/rng.hpp"
+#include "tactigrasp/core/units.hpp"
+#include "tactigrasp/core/yaml.hpp"
+#include "tactigrasp/planning/planner.hpp"
 
 namespace tg::cli {
 
-void add_plan_commands(CLI::App&) {}
+void add_bench_planners_command(CLI::App& app);  // bench_planners.cpp
+
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+json vec_json(const Eigen::VectorXd& v) { return json(std::vector<double>(v.data(), v.data() + v.size())); }
+
+json grasp_json(const planning::PlannedGrasp& p, const hand::HandModel& hand) {
+  const Eigen::Quaterniond q(p.grasp.T_object_palm.linear());
+  const Vec3 t = p.grasp.T_object_palm.translation();
+  json dofs = json::object();
+  for (int d = 0; d < hand.num_dofs(); ++d) dofs[hand.dofs[d].name] = p.grasp.dofs[d];
+  json x = json::object();
+  const auto names = planning::dimension_names(hand);
+  for (std::size_t i = 0; i < names.size(); ++i) x[names[i]] = p.x[static_cast<int>(i)];
+  const auto& e = p.evaluation;
+  return {{"status", planning::to_string(e.status)},
+          {"epsilon", e.epsilon},
+          {"volume", e.volume_computed ? json(e.volume) : json(nullptr)},
+          {"energy", e.energy},
+          {"grasp_status", sim::status_name(e.grasp_status)},
+          {"contacts", e.contacts},
+          {"start", p.start},
+          {"palm", {{"position", {t.x(), t.y(), t.z()}}, {"orientation_xyzw", {q.x(), q.y(), q.z(), q.w()}}}},
+          {"dofs", dofs},
+          {"x", x}};
+}
+
+json trace_json(const std::vector<planning::TracePoint>& trace) {
+  json t = json::array();
+  for (const auto& p : trace) t.push_back({p.evaluation, p.seconds, p.best_energy, p.best_epsilon});
+  return t;
+}
+
+struct PlanArgs {
+  GraspArgs grasp;
+  std::string warm_file;
+  std::string measure = "epsilon";
+  bool local = false, global = false;
+  int directions = 12, rolls = 2;
+  std::optional<double> position_bound, angle_bound, amplitude_bound;
+  std::optional<int> starts;
+  planning::PlannerOptions planner;
+  std::string out;
+  bool json = false;
+};
+
+planning::SearchBounds bounds_from(const PlanArgs& a, planning::SearchBounds b) {
+  if (a.position_bound) b.position = *a.position_bound;
+  if (a.angle_bound) b.angle = deg_to_rad(*a.angle_bound);
+  if (a.amplitude_bound) b.amplitude = *a.amplitude_bound;
+  b.validate();
+  return b;
+}
+
+void run_plan(PlanArgs a) {
+  if (a.local && a.global) throw Error("--local and --global: use one");
+  if (!a.warm_file.empty()) {
+    if (!a.grasp.grasp_file.empty()) throw Error("--grasp and --from-grasp both give the start; use one");
+    a.grasp.grasp_file = a.warm_file;
+  }
+  if (a.global && (!a.grasp.grasp_file.empty() || !a.grasp.approach_dir.empty()))
+    throw Error("--global samples approach directions itself; drop --grasp/--from-grasp/--approach-dir");
+  if (!(a.grasp.scale_to >= 0) || !std::isfinite(a.grasp.scale_to))
+    throw Error("--scale-to: expected a length >= 0 in metres");
+  const Scene scene = load_scene(a.grasp.hand, a.grasp.object, a.grasp.catalog, a.grasp.scale_to);
+  const auto& hand = scene.hand;
+  const auto& obj = scene.object;
+  const sim::GraspSpec ref = start_grasp(a.grasp, scene);
+
+  planning::ObjectiveOptions oo;
+  oo.measure = planning::quality_measure_from_string(a.measure);
+  oo.mu = obj.info.friction;
+  oo.autograsp.approach = !a.grasp.no_approach;
+  const planning::Objective objective(hand, obj.mesh, obj.mass.center_of_mass, oo);
+
+  const bool warm = !a.warm_file.empty() && !a.local;
+  const planning::SearchBounds bounds = bounds_from(a, warm ? planning::warm_bounds() : planning::SearchBounds{});
+  std::vector<planning::SearchSpace> spaces;
+  if (a.global)
+    spaces = planning::global_search_spaces(hand, obj.mesh, obj.mass.center_of_mass, ref.dofs, a.directions, a.rolls,
+                                            bounds);
+  else
+    spaces.push_back(planning::make_search_space(hand, ref.T_object_palm, ref.dofs, obj.mass.center_of_mass, bounds));
+  planning::PlannerOptions po = a.planner;
+  po.starts = a.starts.value_or(static_cast<int>(spaces.size()));
+  const planning::PlanResult r = planning::plan(objective, spaces, po);
+
+  if (!a.out.empty()) {
+    if (r.best.empty()) {
+      std::fprintf(stderr, "warning: no force-closure grasp found; %s not written\n", a.out.c_str());
+    } else {
+      std::ofstream f(a.out);
+      f << r.best[0].yaml;
+      if (!f) throw Error("--out: cannot write '" + a.out + "'");
+    }
+  }
+  if (!a.json) {
+    std::printf("%s on %s: %s, %ld evaluations in %.3f s (%.0f/s), best epsilon %.6g\n", po.algorithm.c_str(),
+                obj.info.name.c_str(), planning::to_string(r.status), r.evaluations, r.seconds,
+                r.evaluations_per_second, r.best.empty() ? 0.0 : r.best[0].evaluation.epsilon);
+    return;
+  }
+  json j;
+  j["status"] = planning::to_string(r.status);
+  j["message"] = r.message;
+  j["object"] = obj.info.name;
+  j["hand"] = hand.name;
+  j["algorithm"] = po.algorithm;
+  if (po.algorithm.rfind("GN_MLSL", 0) == 0) j["local_algorithm"] = po.local_algorithm;
+  j["measure"] = a.measure;
+  j["mode"] = a.global ? "global" : warm ? "warm" : "local";
+  j["spaces"] = spaces.size();
+  j["starts"] = po.starts;
+  j["seed"] = po.seed;
+  j["max_evaluations"] = po.max_evaluations;
+  j["evaluations"] = r.evaluations;
+  j["seconds"] = r.seconds;
+  j["evaluations_per_second"] = r.evaluations_per_second;
+  j["dimensions"] = planning::dimension_names(hand);
+  j["lower"] = vec_json(spaces[0].lower);
+  j["upper"] = vec_json(spaces[0].upper);
+  json best = json::array();
+  for (const auto& p : r.best) best.push_back(grasp_json(p, hand));
+  j["best"] = best;
+  j["trace_columns"] = {"evaluation", "seconds", "best_energy", "best_epsilon"};
+  j["trace"] = trace_json(r.trace);
+  json starts = json::array();
+  for (const auto& s : r.starts)
+    starts.push_back({{"start", s.start},
+                      {"space", s.space},
+                      {"evaluations", s.evaluations},
+                      {"seconds", s.seconds},
+                      {"best_epsilon", s.best_epsilon},
+                      {"first_target_evaluation", s.first_target_evaluation},
+                      {"stop", s.stop}});
+  j["starts_detail"] = starts;
+  if (!a.out.empty() && !r.best.empty()) j["grasp_file"] = a.out;
+  j["replay"] = "tactigrasp quality --object " + a.grasp.object + " --grasp " + (a.out.empty() ? "G.yaml" : a.out) +
+                (a.grasp.scale_to > 0 ? " --scale-to " + std::to_string(a.grasp.scale_to) : "") +
+                (a.grasp.no_approach ? " --no-approach" : "");
+  std::cout << j.dump(2) << '\n';
+}
+
+}  // namespace
+
+void add_plan_commands(CLI::App& app) {
+  auto a = std::make_shared<PlanArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "plan", "Plan a grasp: NLopt / SA / random search over eigengrasp amplitudes and 6 wrist offsets");
+  add_grasp_options(*cmd, a->grasp);
+  auto& p = a->planner;
+  cmd->add_option("--from-grasp", a->warm_file,
+                  "Warm start from a grasp file (a failed or a nearby grasp), with shrunk bounds (±10 mm, ±7°, "
+                  "amplitudes ±0.3) unless --local");
+  cmd->add_option("--algorithm", p.algorithm,
+                  "LN_SBPLX, LN_BOBYQA, LN_COBYLA, LN_NELDERMEAD, GN_CRS2_LM, GN_ISRES, GN_DIRECT_L, GN_ESCH, "
+                  "GN_MLSL_LDS, SA (GraspIt! simulated annealing) or RANDOM")
+      ->capture_default_str();
+  cmd->add_option("--local-algorithm", p.local_algorithm, "Local optimiser of GN_MLSL / GN_MLSL_LDS")
+      ->capture_default_str();
+  cmd->add_option("--max-evals", p.max_evaluations, "Objective evaluations over all starts")->capture_default_str();
+  cmd->add_option("--max-seconds", p.max_seconds, "Wall-time limit per start (0: none)")->capture_default_str();
+  cmd->add_option("--target-epsilon", p.target_epsilon, "Stop a start at this epsilon (0: use the whole budget)")
+      ->capture_default_str();
+  cmd->add_option("--seed", p.seed, "Random seed")->capture_default_str();
+  cmd->add_option_function<int>("--starts", [a](int v) { a->starts = v; },
+                                "Multi-start count (default: 1, or one per reference with --global)");
+  cmd->add_option("--num-best", p.num_best, "Distinct grasps to return")->capture_default_str();
+  cmd->add_option("--threads", p.threads, "OpenMP threads (0: default)")->capture_default_str();
+  cmd->add_option("--measure", a->measure, "Quality to maximise: epsilon, volume, graspit (100 eps + 30 v)")
+      ->check(CLI::IsMember({"epsilon", "volume", "graspit"}))
+      ->capture_default_str();
+  cmd->add_flag("--local", a->local, "Local mode (default): bounds around the start pose");
+  cmd->add_flag("--global", a->global, "Global mode: references over the sphere of approach directions");
+  cmd->add_option("--directions", a->directions, "Global mode: approach directions")->capture_default_str();
+  cmd->add_option("--rolls", a->rolls, "Global mode: rolls per direction")->capture_default_str();
+  cmd->add_option_function<double>("--position-bound", [a](double v) { a->position_bound = v; },
+                                   "Half-width of x, y, z, metres (default 0.03; warm 0.01)");
+  cmd->add_option_function<double>("--angle-bound", [a](double v) { a->angle_bound = v; },
+                                   "Half-width of roll, pitch, yaw, degrees (default 20; warm 7)");
+  cmd->add_option_function<double>("--amplitude-bound", [a](double v) { a->amplitude_bound = v; },
+                                   "Half-width of the amplitudes (default: their whole range; warm 0.3)");
+  cmd->add_option("--out", a->out, "Write the best grasp (grasp-file YAML, replayed by grasp/quality --grasp)");
+  cmd->add_flag("--json", a->json, "JSON on stdout: best grasps, evaluations, time, convergence trace");
+  cmd->callback([a] { run_plan(*a); });
+  add_bench_planners_command(app);
+}
 
 }  // namespace tg::cli

@@ -1,0 +1,101 @@
+#pragma once
+// The planner's objective (issue 4 item 2): set the pre-shape, approach to contact,
+// autograsp, evaluate the wrench-space quality. An energy to MINIMISE, in GraspIt!'s units:
+//
+//   force closure          E = -100 eps            (measure epsilon)
+//                          E = -30 v               (measure volume)
+//                          E = -100 eps - 30 v     (measure graspit: GraspIt!'s
+//                                                   autograsp-quality energy)
+//   no force closure       E = contact energy >= 0 (GraspIt!'s contact energy of the
+//                          pre-grasp state, the pre-shaped hand where the approach
+//                          stopped, as its guided autograsp energy: mean over the
+//                          virtual contacts of
+//                          |d| + 50 (1 - n.d^), d in mm from the contact to the nearest
+//                          object surface point, n its outward normal)
+//   pre-grasp collision    E = infeasible_energy (default 1e4): the palm start pose or the
+//                          pre-shape overlaps the object (autograsp in_collision_at_start).
+//                          A penalty rather than an NLopt constraint: most of the
+//                          algorithms offered take no constraints, and SA/random share it.
+//
+// So every force-closure state beats every other and the search is not blind on the
+// epsilon = 0 plateau. The grasp is executed exactly as `tactigrasp grasp --grasp G.yaml`
+// executes a grasp file: the object at the world origin, no table, the default World and
+// AutograspOptions (guarded approach on), point contacts with the object's friction and
+// the default friction cone, L1 wrench space.
+#include <vector>
+
+#include "tactigrasp/collision/world.hpp"
+#include "tactigrasp/geometry/trimesh.hpp"
+#include "tactigrasp/hand/hand_model.hpp"
+#include "tactigrasp/quality/quality.hpp"
+#include "tactigrasp/sim/autograsp.hpp"
+#include "tactigrasp/sim/placement.hpp"
+
+namespace tg::planning {
+
+enum class QualityMeasure { epsilon, volume, graspit };
+const char* to_string(QualityMeasure m);
+/// "epsilon", "volume" or "graspit"; throws tg::Error otherwise.
+QualityMeasure quality_measure_from_string(const std::string& name);
+
+struct ObjectiveOptions {
+  QualityMeasure measure = QualityMeasure::epsilon;
+  double mu = 1.0;                      ///< friction (the CLI passes the object's)
+  int cone_edges = quality::WrenchOptions{}.cone_edges;
+  sim::AutograspOptions autograsp;      ///< default: as `tactigrasp grasp`
+  double infeasible_energy = 1e4;       ///< pre-grasp collision
+  /// Object surface points (area-weighted, fixed seed) for the contact energy's nearest
+  /// point; their spacing bounds its error (2,000 on a 10 cm object: about 4 mm).
+  int surface_samples = 2000;
+  void validate() const;  ///< throws tg::Error naming the field
+};
+
+enum class EvaluationStatus { force_closure, no_force_closure, infeasible };
+const char* to_string(EvaluationStatus s);
+
+struct Evaluation {
+  EvaluationStatus status = EvaluationStatus::infeasible;
+  double energy = 0.0;          ///< minimised (see the file comment)
+  double epsilon = 0.0;
+  double volume = 0.0;          ///< valid when volume_computed
+  bool volume_computed = false;
+  double contact_energy = 0.0;  ///< GraspIt! contact energy of the pre-grasp state (not
+                                ///< computed for force-closure states: 0)
+  sim::AutograspStatus grasp_status = sim::AutograspStatus::ok;
+  int contacts = 0;             ///< on the object
+};
+
+/// Holds references to the hand and the mesh: both must outlive it. Thread-safe: the
+/// state that changes lives in the World each thread passes in.
+class Objective {
+ public:
+  Objective(const hand::HandModel& hand, const geometry::TriMesh& object, const Vec3& center_of_mass,
+            ObjectiveOptions options = {});
+
+  /// A World for this objective (the object at the origin, default options): one per thread.
+  collision::World make_world() const;
+
+  /// Executes the grasp (palm start pose in the object frame, pre-shape DOFs) in `world`.
+  /// `full`: epsilon and volume from the whole hull; otherwise only what the measure needs
+  /// (epsilon alone for QualityMeasure::epsilon: much faster).
+  Evaluation evaluate(const sim::GraspSpec& grasp, collision::World& world, bool full = false) const;
+
+  /// GraspIt!'s contact energy (mm) of the hand at palm pose T_object_palm with kinematics k.
+  double contact_energy(const Pose& T_object_palm, const hand::Kinematics& k) const;
+
+  const hand::HandModel& hand() const { return hand_; }
+  const geometry::TriMesh& object() const { return object_; }
+  const Vec3& center_of_mass() const { return com_; }
+  const ObjectiveOptions& options() const { return options_; }
+
+ private:
+  const hand::HandModel& hand_;
+  const geometry::TriMesh& object_;
+  Vec3 com_;
+  ObjectiveOptions options_;
+  quality::WrenchOptions wrench_options_;
+  Eigen::Matrix3Xd samples_;  ///< surface points for the contact energy
+  Eigen::Matrix3Xd sample_normals_;
+};
+
+}  // namespace tg::planning

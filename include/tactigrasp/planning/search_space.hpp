@@ -1,0 +1,76 @@
+#pragma once
+// The planner's search space (paper Sec. 4.5, GraspIt!'s eigengrasp planner): the hand's n
+// eigengrasp amplitudes plus 6 wrist offsets <roll, pitch, yaw, x, y, z> about a reference
+// palm pose, n + 6 dimensions (8 for the Barrett).
+//
+// A point x = (a_1..a_n, roll, pitch, yaw, x, y, z) is the grasp
+//   dofs          = eigengrasps.dofs_from_amplitudes(a)            (the pre-shape)
+//   T_object_palm = T_reference * Trans(x, y, z) * Trans(pivot) * R(roll, pitch, yaw) * Trans(-pivot)
+// with R = Rz(yaw) Ry(pitch) Rx(roll) and `pivot` a point on the approach axis, in the
+// reference palm frame, level with the object's centre: rotations turn the approach about
+// the object rather than about a palm origin 20-30 cm away, so the ±20° default moves
+// the approach line across the object without swinging it off.
+#include <Eigen/Core>
+#include <span>
+#include <vector>
+
+#include "tactigrasp/core/pose.hpp"
+#include "tactigrasp/geometry/trimesh.hpp"
+#include "tactigrasp/hand/hand_model.hpp"
+#include "tactigrasp/sim/placement.hpp"
+
+namespace tg::planning {
+
+/// Half-widths of the box around a reference. Defaults: the issue's local mode.
+struct SearchBounds {
+  double position = 0.03;    ///< metres, each of x, y, z
+  double angle = 0.349066;   ///< radians (20°), each of roll, pitch, yaw
+  /// Amplitudes: half-width around the reference amplitudes; 0: each eigengrasp's whole
+  /// range (the amplitudes that keep its DOFs within their limits, within the hand's
+  /// amplitude_range).
+  double amplitude = 0.0;
+  void validate() const;  ///< throws tg::Error naming the field
+};
+
+/// Bounds of a warm start (issue 4 item 5): shrunk around a seed grasp.
+SearchBounds warm_bounds();  ///< ±10 mm, ±7°, amplitudes ±0.3
+
+struct SearchSpace {
+  Pose T_reference = Pose::Identity();  ///< palm pose in the object frame at zero offsets
+  Vec3 pivot = Vec3::Zero();            ///< rotation centre, reference palm frame
+  Eigen::VectorXd lower, upper;         ///< per dimension
+  Eigen::VectorXd start;                ///< the initial point (within the bounds)
+  int dimension() const { return static_cast<int>(lower.size()); }
+  /// The grasp at x (x within the bounds; not checked).
+  sim::GraspSpec grasp(const Eigen::VectorXd& x, const hand::Eigengrasps& eigengrasps) const;
+  /// x in [lower, upper] from u in [0, 1]^D, and back.
+  Eigen::VectorXd from_unit(const Eigen::VectorXd& u) const;
+  Eigen::VectorXd to_unit(const Eigen::VectorXd& x) const;
+};
+
+/// Names of the dimensions: "a1".."an", "roll", "pitch", "yaw", "x", "y", "z".
+std::vector<std::string> dimension_names(const hand::HandModel& hand);
+
+/// Least-squares amplitudes of the DOF values (exact when the DOFs lie in the span).
+Eigen::VectorXd amplitudes_from_dofs(const hand::Eigengrasps& eigengrasps, const Eigen::VectorXd& dofs);
+
+/// The search space around a palm pose and pre-shape in the object frame. The start point
+/// is the reference itself (zero offsets, the DOFs' amplitudes clamped into the bounds).
+/// Throws tg::Error for invalid bounds or a DOF vector of the wrong size.
+SearchSpace make_search_space(const hand::HandModel& hand, const Pose& T_object_palm,
+                              const Eigen::VectorXd& dofs, const Vec3& object_centre,
+                              const SearchBounds& bounds = {});
+
+/// Warm start: one search space per seed grasp (a failed grasp, experience-database
+/// neighbours), starting at the seed, with `bounds` (default warm_bounds()).
+std::vector<SearchSpace> warm_start_spaces(const hand::HandModel& hand, std::span<const sim::GraspSpec> seeds,
+                                           const Vec3& object_centre, const SearchBounds& bounds = warm_bounds());
+
+/// Global mode: references over the sphere of approach directions (`directions` points of
+/// a Fibonacci sphere, each with `rolls` rolls evenly over [0, pi)), palms placed by
+/// sim::palm_pose_from_direction with the pre-shape `dofs` (no table: every direction).
+std::vector<SearchSpace> global_search_spaces(const hand::HandModel& hand, const geometry::TriMesh& object,
+                                              const Vec3& object_centre, const Eigen::VectorXd& dofs,
+                                              int directions, int rolls, const SearchBounds& bounds = {});
+
+}  // namespace tg::planning

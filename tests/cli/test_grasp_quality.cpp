@@ -120,3 +120,25 @@ TEST(GraspTactile, JsonFrameAndTextPicture) {
 }
 
 }  // namespace
+
+// `tactigrasp plan` from a poor start (spread 3 rad: the fingers miss the box) finds a
+// force-closure grasp, and its grasp file replays in `quality` to exactly the planned
+// figures; an unknown algorithm is an input error.
+TEST(Plan, PlannedGraspReplaysToTheSameQuality) {
+  const std::string out = std::string(TG_BINARY_DIR) + "/plan_box.yaml";
+  const CliRun p = run_cli("plan --object box --approach-dir 1,0,0 --spread 3.0 --max-evals 300 "
+                           "--target-epsilon 0.1 --seed 3 --out " + out + " --json");
+  ASSERT_EQ(p.exit_code, 0) << p.out;
+  const auto j = nlohmann::json::parse(p.out);
+  ASSERT_EQ(j["status"], "ok") << j["message"];
+  EXPECT_LE(j["evaluations"].get<long>(), 300);
+  const auto& best = j["best"][0];
+  EXPECT_GE(best["epsilon"].get<double>(), 0.1);
+  const CliRun q = run_cli("quality --object box --grasp " + out + " --json");
+  ASSERT_EQ(q.exit_code, 0) << q.out;
+  const auto k = nlohmann::json::parse(q.out);
+  EXPECT_EQ(k["epsilon"].get<double>(), best["epsilon"].get<double>());
+  EXPECT_EQ(k["volume"].get<double>(), best["volume"].get<double>());
+  EXPECT_EQ(run_cli("plan --object box --algorithm LN_FOO").exit_code, 2);
+  EXPECT_EQ(run_cli("plan --object box --max-evals 0").exit_code, 2);
+}

@@ -86,7 +86,7 @@ struct LiftOptions {
   int table_contact_buffer = 1024; ///< object-table contacts collided before culling
 
   // Integrator
-  double time_step = 1e-3;         ///< s (2 ms still fine, 5 ms slips)
+  double time_step = 1e-3;         ///< s (2 ms: the pinch agrees, a Barrett grasp diverged; 5 ms slips)
   int iterations = 50;             ///< QuickStep iterations
   double erp = 0.2;
   double cfm = 1e-5;

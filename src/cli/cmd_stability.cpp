@@ -1,8 +1,323 @@
-// Placeholder until the stability commands land (this session).
+// `tactigrasp dataset generate`: the grasp-stability dataset (SQLite).
+// `tactigrasp stability train | eval | predict`: the bag-of-words + SVM classifier.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+
 #include "cli/commands.hpp"
+#include "cli/grasp_options.hpp"
+#include "tactigrasp/core/error.hpp"
+#include "tactigrasp/geometry/surface_fit.hpp"
+#include "tactigrasp/learning/dataset.hpp"
+#include "tactigrasp/learning/stability.hpp"
+#include "tactigrasp/learning/store.hpp"
+#include "tactigrasp/quality/grasp_contacts.hpp"
+#include "tactigrasp/quality/quality.hpp"
+#include "tactigrasp/sim/tactile.hpp"
 
 namespace tg::cli {
+namespace {
 
-void add_stability_commands(CLI::App&) {}
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+json confusion_json(const learning::Confusion& c) {
+  return {{"grasps", c.total()},
+          {"accuracy", c.accuracy()},
+          {"false_positive_rate", c.false_positive_rate()},
+          {"false_negative_rate", c.false_negative_rate()},
+          {"confusion", {{"true_stable", {{"predicted_stable", c.tp}, {"predicted_unstable", c.fn}}},
+                         {"true_unstable", {{"predicted_stable", c.fp}, {"predicted_unstable", c.tn}}}}}};
+}
+
+json metrics_json(const learning::Metrics& m) {
+  json j = confusion_json(m.overall);
+  json fam = json::object();
+  for (const auto& [name, c] : m.per_family) fam[name] = confusion_json(c);
+  j["per_family"] = fam;
+  return j;
+}
+
+// ---- dataset generate ------------------------------------------------------------------
+
+struct GenerateArgs {
+  std::string spec, out, hand = kDefaultHand;
+  std::optional<std::uint64_t> seed;
+  std::vector<std::string> objects;
+  int threads = 0;
+  bool quiet = false;
+};
+
+void run_generate(const GenerateArgs& a) {
+  learning::DatasetSpec spec = learning::load_dataset_spec(a.spec);
+  if (a.seed) spec.seed = *a.seed;
+  for (const auto& f : a.objects)
+    if (!fs::is_regular_file(f)) throw Error("--objects: " + f + ": no such mesh file");
+  const hand::HandModel hand = hand::HandModel::load(a.hand);
+  if (!a.out.empty() && fs::path(a.out).has_parent_path()) fs::create_directories(fs::path(a.out).parent_path());
+  learning::GenerateOptions o;
+  o.out = a.out;
+  o.extra_files = a.objects;
+  o.hand_name = hand.name;
+  o.threads = a.threads;
+  o.progress = !a.quiet;
+  const learning::GenerateSummary s = learning::generate_dataset(spec, hand, o);
+  json j = {{"file", a.out},
+            {"objects", s.objects},
+            {"objects_resumed", s.objects_resumed},
+            {"objects_generated", s.objects_generated},
+            {"grasps", s.grasps},
+            {"stable", s.stable},
+            {"attempts", s.attempts},
+            {"rejected_fewer_pads", s.rejected_pads},
+            {"rejected_autograsp", s.rejected_failed},
+            {"seconds", s.seconds},
+            {"attempt_seconds_per_attempt", s.attempts ? s.grasp_seconds / s.attempts : 0.0}};
+  std::cout << j.dump(2) << "\n";
+}
+
+// ---- stability train -------------------------------------------------------------------
+
+struct TrainArgs {
+  std::string data, out, split = "object";
+  std::uint64_t seed = 1;
+  std::size_t grid_samples = 6000;
+  int folds = 5;
+  double max_fpr = 0.086;
+  bool all = false;
+};
+
+json report_json(const learning::TrainReport& r, const learning::TrainOptions& o, const std::string& data) {
+  json grid = json::array();
+  for (const auto& g : r.grid.grid)
+    grid.push_back({{"C", g.C}, {"gamma", g.gamma}, {"negative_weight", g.negative_weight}, {"cv_accuracy", g.accuracy}, {"cv_false_positive_rate", g.false_positive_rate}});
+  json j = {{"data", data},
+            {"split", {{"kind", learning::to_string(o.split)}, {"test_fraction", o.test_fraction}, {"seed", o.seed},
+                       {"use_all", o.use_all}}},
+            {"train", {{"grasps", r.train_grasps}, {"stable", r.train_stable}, {"objects", r.train_objects}}},
+            {"test", {{"grasps", r.test_grasps}, {"stable", r.test_stable}, {"objects", r.test_objects}}},
+            {"dictionary", {{"k", o.dictionary.k}, {"sigma", o.dictionary.sigma}, {"seed", o.dictionary.seed},
+                            {"points", r.dictionary_points}, {"iterations", r.kmeans.iterations},
+                            {"converged", r.kmeans.converged}, {"inertia", r.kmeans.inertia}}},
+            {"svm", {{"kernel", "rbf"}, {"C", r.grid.best.C}, {"gamma", r.grid.best.gamma},
+                     {"negative_weight", r.grid.best.negative_weight},
+                     {"support_vectors", r.support_vectors}}},
+            {"grid_search", {{"folds", o.grid.folds}, {"samples", r.grid.samples},
+                             {"max_false_positive_rate", o.grid.max_false_positive_rate}, {"best_cv_accuracy", r.grid.best_accuracy},
+                             {"grid", grid}}},
+            {"train_metrics", metrics_json(r.train_metrics)},
+            {"seconds", {{"dictionary", r.seconds_dictionary}, {"grid_search", r.seconds_grid}, {"train", r.seconds_train}}}};
+  if (r.test_grasps) j["test_metrics"] = metrics_json(r.test_metrics);
+  return j;
+}
+
+void run_train(const TrainArgs& a) {
+  learning::TrainOptions o;
+  o.split = learning::split_kind_from_string(a.split);
+  o.seed = a.seed;
+  o.dictionary.seed = a.seed;
+  o.grid.seed = a.seed;
+  o.grid.max_samples = a.grid_samples;
+  o.grid.folds = a.folds;
+  o.grid.max_false_positive_rate = a.max_fpr;
+  o.use_all = a.all;
+  o.validate();
+  const learning::GraspStore store(a.data, false);
+  const auto grasps = store.grasps();
+  if (grasps.empty()) throw Error(a.data + ": the dataset holds no grasps");
+  std::fprintf(stderr, "training on %s: %zu grasps\n", a.data.c_str(), grasps.size());
+  learning::TrainReport r;
+  const learning::StabilityModel m = learning::train_stability_model(grasps, o, r);
+  m.save(a.out);
+  const json j = report_json(r, o, a.data);
+  const std::string path = (fs::path(a.out) / "report.json").string();
+  std::ofstream f(path);
+  f << j.dump(2) << "\n";
+  if (!f) throw Error(path + ": cannot write");
+  std::cout << j.dump(2) << "\n";
+}
+
+// ---- stability eval --------------------------------------------------------------------
+
+struct EvalArgs {
+  std::string model, data, subset = "test", plot;
+  bool json_out = false;
+};
+
+void run_eval(const EvalArgs& a) {
+  const learning::StabilityModel m = learning::StabilityModel::load(a.model);
+  const learning::GraspStore store(a.data, false);
+  std::vector<learning::GraspRecord> grasps = store.grasps();
+  if (a.subset != "all" && a.subset != "test" && a.subset != "train")
+    throw Error("--subset: expected test, train or all, got '" + a.subset + "'");
+  json split = nullptr;
+  if (a.subset != "all") {
+    // The split the model was trained with, from its report.
+    const std::string rp = (fs::path(a.model) / "report.json").string();
+    std::ifstream f(rp);
+    if (!f) throw Error(rp + ": no training report, so no split to evaluate on (use --subset all)");
+    json report;
+    try {
+      report = json::parse(f);
+      split = report.at("split");
+    } catch (const std::exception& e) {
+      throw Error(rp + ": " + e.what());
+    }
+    if (split.value("use_all", false) && a.subset == "test")
+      throw Error(rp + ": the model was trained on every grasp; evaluate another dataset with --subset all");
+    std::vector<std::string> obj, fam;
+    for (const auto& g : grasps) {
+      obj.push_back(g.object);
+      fam.push_back(g.family);
+    }
+    const auto test = learning::make_split(learning::split_kind_from_string(split.at("kind").get<std::string>()), obj,
+                                           fam, split.at("test_fraction").get<double>(),
+                                           split.at("seed").get<std::uint64_t>());
+    std::vector<learning::GraspRecord> kept;
+    for (std::size_t i = 0; i < grasps.size(); ++i)
+      if (test[i] == (a.subset == "test")) kept.push_back(std::move(grasps[i]));
+    grasps = std::move(kept);
+  }
+  if (grasps.empty()) throw Error(a.data + ": no grasps to evaluate");
+  const auto t0 = std::chrono::steady_clock::now();
+  const learning::Metrics met = learning::evaluate_model(m, grasps);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  json j = metrics_json(met);
+  j["model"] = a.model;
+  j["data"] = a.data;
+  j["subset"] = a.subset;
+  j["split"] = split;
+  j["seconds_per_prediction"] = seconds / static_cast<double>(grasps.size());
+  if (!a.plot.empty()) {
+    const std::string tmp = a.plot + ".json";
+    std::ofstream(tmp) << j.dump();
+    // Debian's python3 has python3-matplotlib (cmake/install-deps.sh); a python3 earlier on
+    // PATH may not.
+    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string cmd = python + " '" + std::string(TG_SOURCE_DIR) + "/bench/plot_stability.py' '" + tmp + "' '" +
+                            a.plot + "'";
+    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "warning: the plot failed (%s)\n", cmd.c_str());
+    fs::remove(tmp);
+    j["plot"] = a.plot;
+  }
+  if (a.json_out) {
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  std::printf("%-12s %7s %9s %7s %7s\n", "family", "grasps", "accuracy", "FPR", "FNR");
+  auto row = [](const std::string& n, const learning::Confusion& c) {
+    std::printf("%-12s %7zu %8.1f%% %6.1f%% %6.1f%%\n", n.c_str(), c.total(), 100 * c.accuracy(),
+                100 * c.false_positive_rate(), 100 * c.false_negative_rate());
+  };
+  for (const auto& [n, c] : met.per_family) row(n, c);
+  row("all", met.overall);
+}
+
+// ---- stability predict -----------------------------------------------------------------
+
+struct PredictArgs {
+  std::string model;
+  GraspArgs grasp;
+  int repeat = 1;
+  bool json_out = false;
+};
+
+void run_predict(const PredictArgs& a) {
+  const learning::StabilityModel m = learning::StabilityModel::load(a.model);
+  const GraspRun e = execute_grasp(a.grasp);
+  const auto& h = e.scene.hand;
+  const auto& obj = e.scene.object;
+  const sim::TactileOptions topt;
+  const sim::TactileSensor sensor(h, topt);
+  const geometry::SurfaceIndex index(obj.mesh, topt.soft.fit.radius);
+  // Timed over `repeat` runs each: the tactile simulation and feature + SVM.
+  const int n = std::max(1, a.repeat);
+  auto t0 = std::chrono::steady_clock::now();
+  sim::TactileReading t;
+  for (int i = 0; i < n; ++i) t = sim::read_tactile(sensor, index, Pose::Identity(), e.result);
+  const double tactile_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / n;
+  t0 = std::chrono::steady_clock::now();
+  learning::StabilityPrediction p;
+  for (int i = 0; i < n; ++i) p = m.predict(t.contacts);
+  const double predict_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / n;
+  json pads = json::object();
+  for (int k = 0; k < static_cast<int>(h.pads.size()); ++k) pads[h.pads[k].name] = t.frame.pad_total(h, k);
+  json j = {{"object", obj.info.name},
+            {"autograsp", sim::status_name(e.result.status)},
+            {"stable", p.stable},
+            {"decision_value", p.decision_value},
+            {"pads_in_contact", t.pads_in_contact},
+            {"tactile_contacts", t.contacts.size()},
+            {"pad_forces", pads},
+            {"tactile_frame", t.frame.forces},
+            {"seconds", {{"tactile", tactile_s}, {"feature_and_svm", predict_s}, {"repeat", n}}}};
+  if (a.json_out) {
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  std::printf("%s: %s (decision value %.4f, %d pads, %zu tactile contacts)\n", obj.info.name.c_str(),
+              p.stable ? "stable" : "unstable", p.decision_value, t.pads_in_contact, t.contacts.size());
+}
+
+}  // namespace
+
+void add_stability_commands(CLI::App& app) {
+  auto* dataset = app.add_subcommand("dataset", "Grasp-stability datasets");
+  dataset->require_subcommand(1);
+  auto ga = std::make_shared<GenerateArgs>();
+  auto* gen = dataset->add_subcommand("generate", "Generate (or resume) a grasp-stability dataset in SQLite");
+  gen->add_option("--spec", ga->spec, "Dataset spec YAML (problems/stability/dataset.yaml)")->required();
+  gen->add_option("--out", ga->out, "SQLite file; an existing one of the same spec is resumed")->required();
+  gen->add_option("--seed", ga->seed, "Override the spec's seed");
+  gen->add_option("--objects", ga->objects, "Extra mesh files grasped after the families");
+  gen->add_option("--hand", ga->hand, "Hand directory")->capture_default_str();
+  gen->add_option("--threads", ga->threads, "OpenMP threads (0: all)");
+  gen->add_flag("--quiet", ga->quiet, "No progress on stderr");
+  gen->callback([ga] { run_generate(*ga); });
+
+  auto* stab = app.add_subcommand("stability", "Grasp-stability classifier (bag of words + SVM)");
+  stab->require_subcommand(1);
+  auto ta = std::make_shared<TrainArgs>();
+  auto* train = stab->add_subcommand("train", "Train the dictionary and SVM on a dataset");
+  train->add_option("--data", ta->data, "Dataset SQLite file")->required();
+  train->add_option("--out", ta->out, "Model folder (dictionary.json, svm_model.txt, report.json)")->required();
+  train->add_option("--split", ta->split, "Held-out split: object (no test object in training) or grasp")
+      ->capture_default_str();
+  train->add_option("--seed", ta->seed, "Seed of split, k-means++ and grid search")->capture_default_str();
+  train->add_option("--grid-samples", ta->grid_samples, "Training grasps used by the C/gamma grid search (0: all)")
+      ->capture_default_str();
+  train->add_option("--folds", ta->folds, "Cross-validation folds")->capture_default_str();
+  train->add_option("--max-fpr", ta->max_fpr,
+                    "Grid search: best CV accuracy among points with CV false-positive rate <= this (default: the "
+                    "paper's 8.6 %; 1: plain accuracy)")
+      ->capture_default_str();
+  train->add_flag("--all", ta->all, "Train on every grasp (no held-out set)");
+  train->callback([ta] { run_train(*ta); });
+
+  auto ea = std::make_shared<EvalArgs>();
+  auto* ev = stab->add_subcommand("eval", "Accuracy, FPR, FNR, confusion matrix and per-family table");
+  ev->add_option("--model", ea->model, "Model folder")->required();
+  ev->add_option("--data", ea->data, "Dataset SQLite file")->required();
+  ev->add_option("--subset", ea->subset, "test or train (the model's split, from report.json) or all")
+      ->capture_default_str();
+  ev->add_option("--plot", ea->plot, "Write a per-family bar chart PNG (bench/plot_stability.py)");
+  ev->add_flag("--json", ea->json_out, "JSON on stdout");
+  ev->callback([ea] { run_eval(*ea); });
+
+  auto pa = std::make_shared<PredictArgs>();
+  auto* pr = stab->add_subcommand("predict", "Execute a grasp, read the pads and predict its stability");
+  pr->add_option("--model", pa->model, "Model folder")->required();
+  add_grasp_options(*pr, pa->grasp);
+  pr->add_option("--repeat", pa->repeat, "Time the tactile simulation and the prediction over N runs")
+      ->capture_default_str();
+  pr->add_flag("--json", pa->json_out, "JSON on stdout");
+  pr->callback([pa] { run_predict(*pa); });
+}
 
 }  // namespace tg::cli

@@ -15,13 +15,10 @@
 #include "tactigrasp/core/yaml.hpp"
 #include "tactigrasp/geometry/primitives.hpp"
 #include "tactigrasp/geometry/solid_ops.hpp"
+#include "geometry/internal.hpp"
 
 namespace tg::geometry {
-namespace {
-
-using Profile = std::vector<ProfilePoint>;
-
-constexpr int kDecimals = 6;  // micrometres: the written grid of every generated mesh
+namespace internal {
 
 // Circular arc in the (r, z) half-plane from angle a0 to a1 (radians); the start point is
 // the profile's last point already, so only the n following points are added.
@@ -85,6 +82,70 @@ TriMesh make_grid_box(const Vec3& size, double max_edge) {
   return m;
 }
 
+// Superellipse ring |x/ax|^e + |y/ay|^e = 1 at height z, centred at (cx, 0).
+std::vector<Vec3> superellipse(double ax, double ay, double e, double cx, double z, int n) {
+  std::vector<Vec3> ring;
+  for (int j = 0; j < n; ++j) {
+    const double t = 2 * kPi * j / n, c = std::cos(t), s = std::sin(t);
+    ring.emplace_back(cx + ax * std::copysign(std::pow(std::abs(c), 2 / e), c),
+                      ay * std::copysign(std::pow(std::abs(s), 2 / e), s), z);
+  }
+  return ring;
+}
+
+// Radial bumps keep the surface star-shaped and so free of self-intersection.
+TriMesh make_rock(Rng& rng, const Vec3& radii) {
+  struct Bump {
+    Vec3 dir;
+    double amplitude, width;
+  };
+  std::vector<Bump> bumps;
+  for (int k = 0; k < 14; ++k) {
+    Vec3 d(rng.normal(), rng.normal(), rng.normal());
+    bumps.push_back({d.normalized(), rng.uniform(-0.10, 0.10), rng.uniform(0.08, 0.35)});
+  }
+  TriMesh m = make_sphere(1.0, 4);
+  for (Vec3& v : m.vertices) {
+    double f = 1;
+    for (const Bump& b : bumps) f += b.amplitude * std::exp(-(1 - v.dot(b.dir)) / b.width);
+    v = (f * v).cwiseProduct(radii);
+  }
+  const auto box = m.bounding_box();
+  translate(m, {-box.center().x(), -box.center().y(), -box.min().z()});
+  return m;
+}
+
+// CGAL's corefinement returns the same triangles in a run-dependent order, so files are
+// written in a canonical one: vertices sorted by coordinates, each face starting at its
+// smallest index (orientation kept), faces sorted.
+TriMesh canonical_order(TriMesh m) {
+  std::vector<int> order(m.vertices.size());
+  std::iota(order.begin(), order.end(), 0);
+  auto key = [&](int i) { return std::array<double, 3>{m.vertices[i].x(), m.vertices[i].y(), m.vertices[i].z()}; };
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return key(a) < key(b); });
+  std::vector<int> rank(order.size());
+  TriMesh out;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    rank[order[k]] = static_cast<int>(k);
+    out.vertices.push_back(m.vertices[order[k]]);
+  }
+  for (auto f : m.faces) {
+    for (int& v : f) v = rank[v];
+    std::rotate(f.begin(), std::min_element(f.begin(), f.end()), f.end());
+    out.faces.push_back(f);
+  }
+  std::sort(out.faces.begin(), out.faces.end());
+  return out;
+}
+
+}  // namespace internal
+
+namespace {
+
+using namespace internal;
+
+constexpr int kDecimals = 6;  // micrometres: the written grid of every generated mesh
+
 // 16 fl oz Snapple glass bottle: 65 mm body, shoulder, neck and a 38 mm cap, 200 mm tall.
 TriMesh snapple_bottle() {
   Profile p{{0, 0}, {0.029, 0}};
@@ -105,17 +166,6 @@ TriMesh cracker_box() {
   TriMesh m = make_grid_box({0.060, 0.158, 0.210}, 0.010);
   translate(m, {0, 0, 0.105});
   return m;
-}
-
-// Superellipse ring |x/ax|^e + |y/ay|^e = 1 at height z, centred at (cx, 0).
-std::vector<Vec3> superellipse(double ax, double ay, double e, double cx, double z, int n) {
-  std::vector<Vec3> ring;
-  for (int j = 0; j < n; ++j) {
-    const double t = 2 * kPi * j / n, c = std::cos(t), s = std::sin(t);
-    ring.emplace_back(cx + ax * std::copysign(std::pow(std::abs(c), 2 / e), c),
-                      ay * std::copysign(std::pow(std::abs(s), 2 / e), s), z);
-  }
-  return ring;
 }
 
 // Laundry-detergent bottle, 280 mm: a flattened (superelliptic) 150 x 90 mm body, a
@@ -200,29 +250,10 @@ TriMesh wine_glass() {
   return make_lathe(p, 64);
 }
 
-// Decorative rock, about 110 x 90 x 70 mm: an ellipsoidal icosphere with seeded
-// radial bumps (radial, so the surface stays star-shaped and free of self-intersection).
+// Decorative rock, about 110 x 90 x 70 mm.
 TriMesh rock(std::uint64_t seed) {
   Rng rng = Rng::for_item(seed, 0);
-  struct Bump {
-    Vec3 dir;
-    double amplitude, width;
-  };
-  std::vector<Bump> bumps;
-  for (int k = 0; k < 14; ++k) {
-    Vec3 d(rng.normal(), rng.normal(), rng.normal());
-    bumps.push_back({d.normalized(), rng.uniform(-0.10, 0.10), rng.uniform(0.08, 0.35)});
-  }
-  TriMesh m = make_sphere(1.0, 4);
-  const Vec3 radii(0.055, 0.045, 0.035);
-  for (Vec3& v : m.vertices) {
-    double f = 1;
-    for (const Bump& b : bumps) f += b.amplitude * std::exp(-(1 - v.dot(b.dir)) / b.width);
-    v = (f * v).cwiseProduct(radii);
-  }
-  const auto box = m.bounding_box();
-  translate(m, {-box.center().x(), -box.center().y(), -box.min().z()});
-  return m;
+  return make_rock(rng, Vec3(0.055, 0.045, 0.035));
 }
 
 TriMesh cylinder_object() {
@@ -237,29 +268,6 @@ TriMesh sphere_object() {
   TriMesh m = make_sphere(0.035, 4);
   translate(m, {0, 0, 0.035});
   return m;
-}
-
-// CGAL's corefinement returns the same triangles in a run-dependent order, so files are
-// written in a canonical one: vertices sorted by coordinates, each face starting at its
-// smallest index (orientation kept), faces sorted.
-TriMesh canonical_order(TriMesh m) {
-  std::vector<int> order(m.vertices.size());
-  std::iota(order.begin(), order.end(), 0);
-  auto key = [&](int i) { return std::array<double, 3>{m.vertices[i].x(), m.vertices[i].y(), m.vertices[i].z()}; };
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return key(a) < key(b); });
-  std::vector<int> rank(order.size());
-  TriMesh out;
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    rank[order[k]] = static_cast<int>(k);
-    out.vertices.push_back(m.vertices[order[k]]);
-  }
-  for (auto f : m.faces) {
-    for (int& v : f) v = rank[v];
-    std::rotate(f.begin(), std::min_element(f.begin(), f.end()), f.end());
-    out.faces.push_back(f);
-  }
-  std::sort(out.faces.begin(), out.faces.end());
-  return out;
 }
 
 // Round to the written grid, then repair (merges or flat faces the rounding created), so

@@ -142,3 +142,57 @@ TEST(Plan, PlannedGraspReplaysToTheSameQuality) {
   EXPECT_EQ(run_cli("plan --object box --algorithm LN_FOO").exit_code, 2);
   EXPECT_EQ(run_cli("plan --object box --max-evals 0").exit_code, 2);
 }
+
+// The stability commands end to end on a tiny dataset: generate, train on every grasp,
+// evaluate, predict; the same seed regenerates the same file contents; bad specs exit 2.
+TEST(Stability, GenerateTrainEvalPredict) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(TG_BINARY_DIR) / "cli_stability";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path spec = dir / "tiny.yaml";
+  std::FILE* f = std::fopen(spec.c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  std::fputs("seed: 3\nfamilies: [cylinder, box]\nobjects_per_family: 1\ngrasps_per_object: 12\n"
+             "max_attempts_per_object: 200\nmin_pads: 2\n", f);
+  std::fclose(f);
+  const std::string db = (dir / "tiny.sqlite").string();
+  const CliRun g = run_cli("dataset generate --spec " + spec.string() + " --out " + db + " --threads 2");
+  ASSERT_EQ(g.exit_code, 0) << g.out;
+  const auto gj = nlohmann::json::parse(g.out);
+  EXPECT_EQ(gj["objects"].get<int>(), 2);
+  EXPECT_GT(gj["grasps"].get<int>(), 0);
+  // Rerunning the finished file adds nothing.
+  const CliRun again = run_cli("dataset generate --spec " + spec.string() + " --out " + db + " --threads 1");
+  ASSERT_EQ(again.exit_code, 0) << again.out;
+  EXPECT_EQ(nlohmann::json::parse(again.out)["grasps"], gj["grasps"]);
+
+  const std::string model = (dir / "model").string();
+  const CliRun t = run_cli("stability train --data " + db + " --out " + model + " --all --grid-samples 0 --folds 2");
+  ASSERT_EQ(t.exit_code, 0) << t.out;
+  const CliRun e = run_cli("stability eval --model " + model + " --data " + db + " --subset all --json");
+  ASSERT_EQ(e.exit_code, 0) << e.out;
+  const auto ej = nlohmann::json::parse(e.out);
+  // The confusion matrix accounts for every grasp, and the rates follow from it.
+  const auto& c = ej["confusion"];
+  const double ss = c["true_stable"]["predicted_stable"], su = c["true_stable"]["predicted_unstable"];
+  const double us = c["true_unstable"]["predicted_stable"], uu = c["true_unstable"]["predicted_unstable"];
+  EXPECT_EQ(ss + su + us + uu, gj["grasps"].get<double>());
+  EXPECT_DOUBLE_EQ(ej["accuracy"].get<double>(), (ss + uu) / (ss + su + us + uu));
+  if (us + uu > 0) {
+    EXPECT_DOUBLE_EQ(ej["false_positive_rate"].get<double>(), us / (us + uu));
+  }
+  const CliRun p = run_cli("stability predict --model " + model + " --object cylinder --approach-dir 1,0,0 --json");
+  ASSERT_EQ(p.exit_code, 0) << p.out;
+  const auto pj = nlohmann::json::parse(p.out);
+  EXPECT_TRUE(pj["stable"].is_boolean());
+  EXPECT_EQ(pj["tactile_frame"].size(), 96u);
+  EXPECT_EQ(pj["stable"].get<bool>(), pj["decision_value"].get<double>() > 0);
+
+  std::FILE* b = std::fopen((dir / "bad.yaml").c_str(), "w");
+  std::fputs("seed: 3\nfamilies: [teapot]\n", b);
+  std::fclose(b);
+  EXPECT_EQ(run_cli("dataset generate --spec " + (dir / "bad.yaml").string() + " --out " + (dir / "b.sqlite").string())
+                .exit_code, 2);
+  EXPECT_EQ(run_cli("stability eval --model " + (dir / "absent").string() + " --data " + db).exit_code, 2);
+}

@@ -1,0 +1,121 @@
+#pragma once
+// The grasp-stability dataset (paper Sec. 5.1): procedural objects, grasps sampled around
+// each, executed by sim::autograsp, read by the simulated pads, labelled by Eq. 9, and
+// stored in SQLite (learning/store.hpp).
+//
+// Spec YAML (problems/stability/dataset.yaml):
+//   seed: 1
+//   families: all                 # or a list of geometry::family_names()
+//   objects_per_family: 18
+//   grasps_per_object: 100        # accepted grasps per object
+//   max_attempts_per_object: 400  # sampled grasps per object at most
+//   min_pads: 2                   # Sec. 5.1.1: fewer pads in contact -> rejected
+//   sampling:
+//     elevation_deg: [-60, 90]    # approach from the object: elevation of centre->palm
+//     roll_deg: [-180, 180]       # palm roll about the approach
+//     spread_deg: [0, 180]        # Barrett spread DOF
+//     aim_offset_m: 0.02          # aim point = centre of mass + uniform cube of this half-side
+//   quality:
+//     mu: 1.0
+//     gws: l1                     # or linf
+//     epsilon_threshold: 0.07     # Eq. 9
+//     volume_threshold: 0.1
+//   tactile:
+//     force_model: joint_torque   # or fixed
+//     grid: 10
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "tactigrasp/hand/hand_model.hpp"
+#include "tactigrasp/quality/wrench_set.hpp"
+#include "tactigrasp/sim/tactile.hpp"
+
+namespace tg::learning {
+
+struct QualitySettings {
+  double mu = 1.0;                 ///< Sec. 5.1: rubber on wood
+  quality::GwsType gws = quality::GwsType::l1;
+  double epsilon_threshold = 0.07;  ///< Eq. 9
+  double volume_threshold = 0.1;    ///< Eq. 9
+  void validate() const;
+};
+
+/// Eq. 9: +1 (stable) iff epsilon > epsilon_threshold and volume > volume_threshold.
+int stability_label(double epsilon, double volume, const QualitySettings& q = {});
+
+struct SamplingRanges {
+  double elevation_min = -60, elevation_max = 90;  ///< degrees
+  double roll_min = -180, roll_max = 180;          ///< degrees
+  double spread_min = 0, spread_max = 180;         ///< degrees
+  double aim_offset = 0.02;                        ///< metres
+};
+
+struct DatasetSpec {
+  std::uint64_t seed = 1;
+  std::vector<std::string> families;  ///< empty: all
+  int objects_per_family = 18;
+  int grasps_per_object = 100;
+  int max_attempts_per_object = 400;
+  int min_pads = 2;
+  SamplingRanges sampling;
+  QualitySettings quality;
+  sim::TactileOptions tactile;
+  void validate() const;  ///< throws tg::Error naming the field
+  /// Canonical JSON text of every setting (stored in the dataset's metadata; a rerun
+  /// compares it to resume safely).
+  std::string to_json() const;
+};
+
+/// Reads a spec file; errors name the file, the field and its line.
+DatasetSpec load_dataset_spec(const std::string& path);
+
+/// One stored grasp.
+struct GraspRecord {
+  int object_id = -1;
+  std::string object, family;
+  int grasp_index = -1;  ///< 0.. among the object's accepted grasps
+  int attempt = -1;      ///< index of the sample it came from
+  Pose T_object_palm = Pose::Identity();  ///< final palm pose (after the approach)
+  Eigen::VectorXd dofs, joints;
+  std::vector<double> frame;                  ///< one force per cell, N
+  std::vector<sim::TactileContact> contacts;  ///< Eq. 1, palm frame
+  int pads = 0;
+  double epsilon = 0, volume = 0;
+  int label = -1;
+};
+
+/// The objects of a spec in work order: families (spec order) x objects_per_family, then
+/// the extra mesh files (family "file").
+struct DatasetObject {
+  int id = -1;
+  std::string name, family, source;  ///< source: "family:<name>:<index>" or the file path
+};
+std::vector<DatasetObject> dataset_objects(const DatasetSpec& spec, const std::vector<std::string>& extra_files);
+
+struct GenerateOptions {
+  std::string out;                       ///< SQLite file (created, or resumed)
+  std::vector<std::string> extra_files;  ///< meshes added after the families
+  std::string hand_name;                 ///< stored in the metadata
+  int threads = 0;                       ///< OpenMP threads (0: default)
+  bool progress = true;
+};
+
+struct GenerateSummary {
+  std::size_t objects = 0, objects_resumed = 0, objects_generated = 0;
+  std::size_t grasps = 0;          ///< stored in the file after this run
+  std::size_t attempts = 0;        ///< sampled by this run
+  std::size_t rejected_pads = 0, rejected_failed = 0;  ///< by this run
+  std::size_t stable = 0;          ///< in the file
+  double seconds = 0;              ///< this run, wall
+  double grasp_seconds = 0;        ///< of which: per-attempt work summed over threads
+};
+
+/// Generates (or resumes) the dataset. Each object is one work unit committed in one
+/// transaction with its grasps; objects already in the file are skipped. Attempt a of
+/// object id draws from Rng::for_item(seed, id * 2^24 + a), so the file's contents do not
+/// depend on the thread count or on interruptions. Throws tg::Error if the file holds a
+/// dataset of another spec.
+GenerateSummary generate_dataset(const DatasetSpec& spec, const hand::HandModel& hand, const GenerateOptions& options);
+
+}  // namespace tg::learning

@@ -1,0 +1,91 @@
+#pragma once
+// A binary C-SVC with an RBF kernel, K(x, y) = exp(-gamma |x - y|^2) (libsvm, Chang & Lin;
+// paper Sec. 3.3), and the choice of C and gamma by k-fold cross-validation.
+// Labels are +1 (stable) and -1 (unstable); decision values are > 0 for +1 whatever order
+// libsvm saw the labels in.
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+struct svm_model;
+
+namespace tg::learning {
+
+struct SvmParams {
+  double C = 1.0;
+  double gamma = 1.0;
+  /// Multiplies C for the unstable (-1) class: > 1 makes false positives (an unstable
+  /// grasp called stable, which would be lifted and dropped) costlier than misses.
+  double negative_weight = 1.0;
+  double cache_mb = 200;    ///< kernel cache
+  double tolerance = 1e-3;  ///< libsvm's eps
+  void validate() const;    ///< throws tg::Error naming the field
+};
+
+/// Features as rows.
+using FeatureMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+class SvmClassifier {
+ public:
+  SvmClassifier();
+  ~SvmClassifier();
+  SvmClassifier(SvmClassifier&&) noexcept;
+  SvmClassifier& operator=(SvmClassifier&&) noexcept;
+
+  /// Trains on rows of X with labels y (+1/-1; both must occur). Throws tg::Error for bad
+  /// input (sizes, labels, non-finite values, parameters).
+  static SvmClassifier train(const FeatureMatrix& X, const std::vector<int>& y, const SvmParams& params);
+
+  /// libsvm's model file. load throws tg::Error naming the file; it checks the model is a
+  /// two-class C-SVC with an RBF kernel and, when dimension > 0, that the features fit.
+  void save(const std::string& path) const;
+  static SvmClassifier load(const std::string& path, int dimension = 0);
+
+  bool trained() const { return model_ != nullptr; }
+  /// > 0: stable. Never throws; x has the training dimension.
+  double decision_value(const Eigen::VectorXd& x) const;
+  int predict(const Eigen::VectorXd& x) const { return decision_value(x) > 0 ? 1 : -1; }
+  int num_support_vectors() const;
+  SvmParams params() const;
+
+ private:
+  struct Storage;  // the training nodes libsvm's trained model points into
+  svm_model* model_ = nullptr;
+  std::unique_ptr<Storage> storage_;
+  double sign_ = 1.0;  // flips libsvm's decision when its first label is -1
+  int dimension_ = 0;
+};
+
+struct GridSearchOptions {
+  std::vector<double> C = {1, 4, 16, 64};
+  std::vector<double> gamma = {1, 4, 16, 64};
+  std::vector<double> negative_weight = {1, 2, 3};
+  /// The chosen point has the best CV accuracy among those with a CV false-positive rate
+  /// <= this (none: the lowest false-positive rate). 1: plain best accuracy.
+  double max_false_positive_rate = 1.0;
+  int folds = 5;
+  std::size_t max_samples = 6000;  ///< stratified subsample of the training rows (0: all)
+  std::uint64_t seed = 1;
+  void validate() const;
+};
+
+struct GridPoint {
+  double C = 0, gamma = 0, negative_weight = 1, accuracy = 0, false_positive_rate = 0;
+};
+
+struct GridSearchResult {
+  SvmParams best;
+  double best_accuracy = 0;
+  std::vector<GridPoint> grid;  ///< every (C, gamma, weight), C-major
+  std::size_t samples = 0;      ///< rows used
+};
+
+/// k-fold cross-validation accuracy and false-positive rate of every (C, gamma, weight) on
+/// a seeded stratified subsample; selection as max_false_positive_rate says (ties: the
+/// earlier grid point, i.e. smaller C, gamma, weight for ascending lists). Folds are
+/// assigned from the seed, so the result does not depend on the thread count.
+GridSearchResult grid_search(const FeatureMatrix& X, const std::vector<int>& y, const GridSearchOptions& options);
+
+}  // namespace tg::learning

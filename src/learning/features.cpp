@@ -1,0 +1,137 @@
+#include "tactigrasp/learning/features.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "tactigrasp/core/error.hpp"
+#include "tactigrasp/core/rng.hpp"
+
+namespace tg::learning {
+
+void DictionaryOptions::validate() const {
+  if (k < 1) throw Error("dictionary.k: expected a positive number of words, got " + std::to_string(k));
+  if (!(sigma > 0) || !std::isfinite(sigma)) throw Error("dictionary.sigma: expected a positive length in metres");
+  if (max_iterations < 0) throw Error("dictionary.max_iterations: expected >= 0");
+  if (!(tolerance >= 0)) throw Error("dictionary.tolerance: expected >= 0");
+}
+
+namespace {
+
+int nearest(const std::vector<Vec3>& centres, const Vec3& p, double& d2) {
+  int best = 0;
+  d2 = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < static_cast<int>(centres.size()); ++j) {
+    const double d = (centres[j] - p).squaredNorm();
+    if (d < d2) {
+      d2 = d;
+      best = j;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+KMeansResult kmeans_pp(std::span<const Vec3> points, const DictionaryOptions& options) {
+  options.validate();
+  const std::size_t n = points.size();
+  {
+    std::vector<std::array<double, 3>> keys;
+    for (const Vec3& p : points) keys.push_back({p.x(), p.y(), p.z()});
+    std::sort(keys.begin(), keys.end());
+    const auto distinct = std::unique(keys.begin(), keys.end()) - keys.begin();
+    if (distinct < options.k)
+      throw Error("k-means: " + std::to_string(distinct) + " distinct contact locations, fewer than k = " +
+                  std::to_string(options.k));
+  }
+  Rng rng(options.seed);
+  KMeansResult r;
+  std::vector<Vec3>& c = r.dictionary.centres;
+  r.dictionary.sigma = options.sigma;
+  // Seeding: D^2 sampling.
+  c.push_back(points[rng.below(n)]);
+  std::vector<double> d2(n);
+  for (std::size_t i = 0; i < n; ++i) d2[i] = (points[i] - c[0]).squaredNorm();
+  while (static_cast<int>(c.size()) < options.k) {
+    double total = 0;
+    for (double d : d2) total += d;
+    double u = rng.uniform() * total;
+    std::size_t pick = n - 1;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (d2[i] > 0 && u < d2[i]) {
+        pick = i;
+        break;
+      }
+      u -= d2[i];
+    }
+    while (d2[pick] == 0) --pick;  // rounding at the end of the sweep: the last non-duplicate
+    c.push_back(points[pick]);
+    for (std::size_t i = 0; i < n; ++i) d2[i] = std::min(d2[i], (points[i] - c.back()).squaredNorm());
+  }
+  // Lloyd iterations.
+  std::vector<int> assign(n, -1);
+  for (r.iterations = 0; r.iterations < options.max_iterations; ++r.iterations) {
+    std::vector<Vec3> sum(c.size(), Vec3::Zero());
+    std::vector<int> count(c.size(), 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      assign[i] = nearest(c, points[i], d2[i]);
+      sum[assign[i]] += points[i];
+      ++count[assign[i]];
+    }
+    double moved = 0;
+    for (std::size_t j = 0; j < c.size(); ++j) {
+      Vec3 next = c[j];
+      if (count[j] > 0) {
+        next = sum[j] / count[j];
+      } else {
+        // Re-seed an empty cluster at the point worst served by its centre.
+        const std::size_t far = static_cast<std::size_t>(std::max_element(d2.begin(), d2.end()) - d2.begin());
+        next = points[far];
+        d2[far] = 0;
+      }
+      moved = std::max(moved, (next - c[j]).norm());
+      c[j] = next;
+    }
+    if (moved <= options.tolerance) {
+      r.converged = true;
+      ++r.iterations;
+      break;
+    }
+  }
+  r.inertia = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double d = 0;
+    nearest(c, points[i], d);
+    r.inertia += d;
+  }
+  return r;
+}
+
+Eigen::VectorXd grasp_feature(const ContactDictionary& dictionary, std::span<const sim::TactileContact> contacts) {
+  const int k = dictionary.size();
+  Eigen::VectorXd D = Eigen::VectorXd::Zero(k);
+  std::map<int, double> pad_force;  // S of Eq. 2, per pad
+  for (const auto& c : contacts) pad_force[c.pad] += c.force;
+  int pads = 0;
+  for (const auto& [pad, s] : pad_force) pads += s > 0;
+  if (pads == 0) return D;
+  const double inv_s2 = 1.0 / (dictionary.sigma * dictionary.sigma);
+  for (const auto& c : contacts) {
+    const double S = pad_force[c.pad];
+    if (!(S > 0)) continue;
+    const double w = c.force / S;
+    for (int j = 0; j < k; ++j) D[j] += w * std::exp(-(c.position - dictionary.centres[j]).squaredNorm() * inv_s2);  // Eq. 3
+  }
+  return D / pads;  // Eq. 4
+}
+
+std::vector<Vec3> contact_positions(std::span<const sim::TactileContact> contacts) {
+  std::vector<Vec3> p;
+  p.reserve(contacts.size());
+  for (const auto& c : contacts) p.push_back(c.position);
+  return p;
+}
+
+}  // namespace tg::learning

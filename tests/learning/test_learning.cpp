@@ -1,0 +1,286 @@
+// Learning: the labelling rule (Eq. 9), k-means++, the feature's normalisation (Eqs. 2-4),
+// the SVM and the model's save/load round trip, metrics and splits.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "tactigrasp/core/error.hpp"
+#include "tactigrasp/core/rng.hpp"
+#include "tactigrasp/learning/dataset.hpp"
+#include "tactigrasp/learning/features.hpp"
+#include "tactigrasp/learning/metrics.hpp"
+#include "tactigrasp/learning/stability.hpp"
+#include "tactigrasp/learning/svm.hpp"
+
+using namespace tg;
+using namespace tg::learning;
+namespace fs = std::filesystem;
+
+namespace {
+
+sim::TactileContact contact(int pad, const Vec3& p, double force) {
+  sim::TactileContact c;
+  c.pad = pad;
+  c.position = p;
+  c.force = force;
+  return c;
+}
+
+std::string temp_dir(const std::string& name) {
+  const fs::path d = fs::path(TG_BINARY_DIR) / "test_tmp" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d.string();
+}
+
+}  // namespace
+
+TEST(Label, Eq9NeedsBothThresholdsStrictly) {
+  const QualitySettings q;  // 0.07, 0.1
+  EXPECT_EQ(stability_label(0.08, 0.2, q), 1);
+  EXPECT_EQ(stability_label(0.07, 0.2, q), -1);  // strict
+  EXPECT_EQ(stability_label(0.08, 0.1, q), -1);
+  EXPECT_EQ(stability_label(0.5, 0.05, q), -1);
+  EXPECT_EQ(stability_label(0.01, 5.0, q), -1);
+  QualitySettings other;
+  other.epsilon_threshold = 0.2;
+  EXPECT_EQ(stability_label(0.1, 1.0, other), -1);
+}
+
+TEST(KMeans, FindsSeparatedClustersExactly) {
+  // Four tight clusters far apart: k-means++ with k = 4 recovers their means.
+  const std::vector<Vec3> truth{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  Rng rng(5);
+  std::vector<Vec3> pts;
+  std::vector<Vec3> mean(4, Vec3::Zero());
+  for (int i = 0; i < 400; ++i) {
+    const Vec3 p = truth[i % 4] + 0.01 * Vec3(rng.normal(), rng.normal(), rng.normal());
+    pts.push_back(p);
+    mean[i % 4] += p / 100;
+  }
+  DictionaryOptions o;
+  o.k = 4;
+  const KMeansResult r = kmeans_pp(pts, o);
+  EXPECT_TRUE(r.converged);
+  for (const Vec3& m : mean) {
+    double best = 1e9;
+    for (const Vec3& c : r.dictionary.centres) best = std::min(best, (c - m).norm());
+    EXPECT_LT(best, 1e-12);
+  }
+  // Same seed, same dictionary.
+  const KMeansResult r2 = kmeans_pp(pts, o);
+  for (int j = 0; j < 4; ++j) EXPECT_EQ(r.dictionary.centres[j], r2.dictionary.centres[j]);
+}
+
+TEST(KMeans, InertiaNotWorseThanSeedingAndRejectsTooFewPoints) {
+  Rng rng(2);
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 300; ++i) pts.emplace_back(rng.uniform(), rng.uniform(), rng.uniform());
+  DictionaryOptions o;
+  o.k = 8;
+  o.max_iterations = 0;
+  const double seeded = kmeans_pp(pts, o).inertia;
+  o.max_iterations = 100;
+  EXPECT_LE(kmeans_pp(pts, o).inertia, seeded);
+  std::vector<Vec3> dup(100, Vec3(1, 2, 3));
+  EXPECT_THROW(kmeans_pp(dup, o), Error);
+}
+
+TEST(Feature, NormalisedPerPadAndByPadCount) {
+  ContactDictionary d;
+  d.sigma = 0.03645;
+  d.centres = {{0, 0, 0}, {0.05, 0, 0}, {0, 0.05, 0}};
+  // All contacts of every pad at centre 0: D_hat = H(centre 0) whatever the forces and
+  // the number of pads (Eq. 4 divides by |P_G|; Eq. 2 by each pad's total force).
+  const std::vector<sim::TactileContact> one{contact(0, {0, 0, 0}, 3.0)};
+  const std::vector<sim::TactileContact> many{contact(0, {0, 0, 0}, 1.0), contact(0, {0, 0, 0}, 5.0),
+                                              contact(2, {0, 0, 0}, 0.2), contact(3, {0, 0, 0}, 7.0)};
+  const double h1 = std::exp(-0.05 * 0.05 / (d.sigma * d.sigma));
+  for (const auto& cs : {one, many}) {
+    const Eigen::VectorXd f = grasp_feature(d, cs);
+    EXPECT_NEAR(f[0], 1.0, 1e-12);
+    EXPECT_NEAR(f[1], h1, 1e-12);
+    EXPECT_NEAR(f[2], h1, 1e-12);
+  }
+  // Two pads: pad 0 force-weighted over two locations, pad 1 at centre 1; the feature is
+  // the mean of the pads' weighted means.
+  const std::vector<sim::TactileContact> two{contact(0, {0, 0, 0}, 1.0), contact(0, {0.05, 0, 0}, 3.0),
+                                             contact(1, {0.05, 0, 0}, 2.0)};
+  const Eigen::VectorXd f = grasp_feature(d, two);
+  const double h01 = h1, h12 = std::exp(-2 * 0.05 * 0.05 / (d.sigma * d.sigma));
+  EXPECT_NEAR(f[0], (0.25 * 1 + 0.75 * h01 + h01) / 2, 1e-12);
+  EXPECT_NEAR(f[1], (0.25 * h01 + 0.75 * 1 + 1) / 2, 1e-12);
+  EXPECT_NEAR(f[2], (0.25 * h1 + 0.75 * h12 + h12) / 2, 1e-12);
+  EXPECT_TRUE((f.array() >= 0).all() && (f.array() <= 1).all());
+  // Scaling every force leaves the feature unchanged.
+  auto scaled = two;
+  for (auto& c : scaled) c.force *= 4;
+  EXPECT_LT((grasp_feature(d, scaled) - f).norm(), 1e-12);
+  EXPECT_EQ(grasp_feature(d, {}).norm(), 0.0);
+}
+
+namespace {
+
+// Two Gaussian classes in 4-D, separable by the sign of x0 + x1 with a margin.
+void toy_data(int n, std::uint64_t seed, FeatureMatrix& X, std::vector<int>& y) {
+  Rng rng(seed);
+  X.resize(n, 4);
+  y.clear();
+  for (int i = 0; i < n; ++i) {
+    const int label = i % 2 ? 1 : -1;
+    for (int j = 0; j < 4; ++j) X(i, j) = 0.5 + 0.1 * rng.normal();
+    X(i, 0) += 0.25 * label;
+    X(i, 1) += 0.25 * label;
+    y.push_back(label);
+  }
+}
+
+}  // namespace
+
+TEST(Svm, LearnsSeparableDataAndSignMeansStable) {
+  FeatureMatrix X;
+  std::vector<int> y;
+  toy_data(200, 3, X, y);
+  // The first label libsvm sees is -1 here, so the decision value must be flipped.
+  SvmParams p;
+  p.C = 10;
+  p.gamma = 1;
+  const SvmClassifier m = SvmClassifier::train(X, y, p);
+  FeatureMatrix Xt;
+  std::vector<int> yt;
+  toy_data(200, 4, Xt, yt);
+  int correct = 0;
+  for (int i = 0; i < 200; ++i) correct += m.predict(Xt.row(i).transpose()) == yt[i];
+  EXPECT_GE(correct, 190);
+  Eigen::VectorXd far_stable = Eigen::VectorXd::Constant(4, 0.5);
+  far_stable[0] = far_stable[1] = 0.9;
+  EXPECT_GT(m.decision_value(far_stable), 0);
+  EXPECT_THROW(SvmClassifier::train(X, std::vector<int>(200, 1), p), Error);
+}
+
+TEST(Svm, GridSearchRespectsFalsePositiveBound) {
+  FeatureMatrix X;
+  std::vector<int> y;
+  toy_data(200, 8, X, y);
+  GridSearchOptions o;
+  o.C = {1, 10};
+  o.gamma = {1};
+  o.negative_weight = {1, 4};
+  o.max_false_positive_rate = 0.02;
+  const GridSearchResult r = grid_search(X, y, o);
+  ASSERT_EQ(r.grid.size(), 4u);
+  const GridPoint* chosen = nullptr;
+  bool feasible = false;
+  for (const auto& g : r.grid) {
+    feasible |= g.false_positive_rate <= 0.02;
+    if (g.C == r.best.C && g.gamma == r.best.gamma && g.negative_weight == r.best.negative_weight) chosen = &g;
+  }
+  ASSERT_NE(chosen, nullptr);
+  EXPECT_DOUBLE_EQ(r.best_accuracy, chosen->accuracy);
+  if (feasible) {
+    EXPECT_LE(chosen->false_positive_rate, 0.02);
+    for (const auto& h : r.grid) {
+      if (h.false_positive_rate <= 0.02) {
+        EXPECT_LE(h.accuracy, chosen->accuracy);
+      }
+    }
+  }
+}
+
+TEST(StabilityModel, SaveLoadRoundTripGivesSameDecisions) {
+  ContactDictionary d;
+  Rng rng(9);
+  for (int j = 0; j < 16; ++j) d.centres.emplace_back(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(0, 0.15));
+  // Grasps: contacts near the dictionary; label by which half of the words they hit.
+  std::vector<std::vector<sim::TactileContact>> grasps;
+  std::vector<int> y;
+  for (int i = 0; i < 120; ++i) {
+    std::vector<sim::TactileContact> cs;
+    const int label = i % 2 ? 1 : -1;
+    for (int pad = 0; pad < 3; ++pad) {
+      const int w = (label > 0 ? 0 : 8) + static_cast<int>(rng.below(8));
+      cs.push_back(contact(pad, d.centres[w] + 0.005 * Vec3(rng.normal(), rng.normal(), rng.normal()), rng.uniform(0.5, 2)));
+    }
+    grasps.push_back(cs);
+    y.push_back(label);
+  }
+  FeatureMatrix X(120, 16);
+  for (int i = 0; i < 120; ++i) X.row(i) = grasp_feature(d, grasps[i]).transpose();
+  StabilityModel m;
+  m.dictionary = d;
+  SvmParams p;
+  p.C = 4;
+  p.gamma = 4;
+  m.svm = SvmClassifier::train(X, y, p);
+  const std::string dir = temp_dir("model_roundtrip");
+  m.save(dir);
+  const StabilityModel l = StabilityModel::load(dir);
+  ASSERT_EQ(l.dictionary.size(), 16);
+  EXPECT_EQ(l.dictionary.sigma, d.sigma);
+  for (int j = 0; j < 16; ++j) EXPECT_LT((l.dictionary.centres[j] - d.centres[j]).norm(), 1e-15);
+  int agree = 0;
+  for (const auto& g : grasps) {
+    const auto a = m.predict(g), b = l.predict(g);
+    EXPECT_NEAR(a.decision_value, b.decision_value, 1e-6);
+    agree += a.stable == b.stable;
+  }
+  EXPECT_EQ(agree, 120);
+  // A model folder with a broken dictionary names the file.
+  std::ofstream(fs::path(dir) / "dictionary.json") << "{\"k\": 2, \"sigma\": 0.03, \"centres\": [[0, 0]]}";
+  try {
+    StabilityModel::load(dir);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("dictionary.json"), std::string::npos);
+  }
+  EXPECT_THROW(StabilityModel::load(dir + "/missing"), Error);
+}
+
+TEST(Metrics, ConfusionAndRates) {
+  const std::vector<int> truth{1, 1, 1, -1, -1, -1, -1, 1};
+  const std::vector<int> pred{1, 1, -1, -1, 1, -1, -1, 1};
+  const std::vector<std::string> fam{"a", "a", "a", "a", "b", "b", "b", "b"};
+  const Metrics m = compute_metrics(truth, pred, fam);
+  EXPECT_EQ(m.overall.tp, 3u);
+  EXPECT_EQ(m.overall.fn, 1u);
+  EXPECT_EQ(m.overall.fp, 1u);
+  EXPECT_EQ(m.overall.tn, 3u);
+  EXPECT_DOUBLE_EQ(m.overall.accuracy(), 0.75);
+  EXPECT_DOUBLE_EQ(m.overall.false_positive_rate(), 0.25);
+  EXPECT_DOUBLE_EQ(m.overall.false_negative_rate(), 0.25);
+  EXPECT_DOUBLE_EQ(m.per_family.at("a").accuracy(), 0.75);
+  EXPECT_DOUBLE_EQ(m.per_family.at("b").false_positive_rate(), 1.0 / 3.0);
+}
+
+TEST(Split, ObjectSplitIsObjectDisjointAndPerFamily) {
+  std::vector<std::string> obj, fam;
+  for (int f = 0; f < 3; ++f)
+    for (int o = 0; o < 9; ++o)
+      for (int g = 0; g < 10; ++g) {
+        const std::string family = std::string(1, static_cast<char>('a' + f));
+        fam.push_back(family);
+        obj.push_back(family + std::string(1, static_cast<char>('0' + o)));
+      }
+  const auto test = make_split(SplitKind::object, obj, fam, 1.0 / 3.0, 4);
+  std::set<std::string> in_test, in_train;
+  std::map<std::string, std::set<std::string>> test_per_family;
+  for (std::size_t i = 0; i < obj.size(); ++i) {
+    (test[i] ? in_test : in_train).insert(obj[i]);
+    if (test[i]) test_per_family[fam[i]].insert(obj[i]);
+  }
+  for (const auto& o : in_test) EXPECT_EQ(in_train.count(o), 0u) << o;
+  for (const auto& [f, s] : test_per_family) EXPECT_EQ(s.size(), 3u) << f;
+  EXPECT_EQ(test_per_family.size(), 3u);
+  // Independent of the order of the rows.
+  std::vector<std::string> robj(obj.rbegin(), obj.rend()), rfam(fam.rbegin(), fam.rend());
+  const auto rtest = make_split(SplitKind::object, robj, rfam, 1.0 / 3.0, 4);
+  for (std::size_t i = 0; i < obj.size(); ++i) EXPECT_EQ(test[i], rtest[obj.size() - 1 - i]);
+  // A grasp split sends about a third of the grasps to test.
+  const auto g = make_split(SplitKind::grasp, obj, fam, 1.0 / 3.0, 4);
+  const auto n = std::count(g.begin(), g.end(), true);
+  EXPECT_GT(n, 60);
+  EXPECT_LT(n, 120);
+}

@@ -142,21 +142,14 @@ TriMesh wine_glass(Rng& g) {
                hb = g.uniform(0.08, 0.12);
   Profile p{{0, 0}, {foot, 0}, {foot, 0.003}, {0.012, 0.006}, {0.0045, 0.011}, {0.004, 0.011 + stem}};
   const double z0 = p.back().z + 0.007;
-  auto bowl = [&](double u) {
-    const double rr = u <= 0.55 ? 0.008 + (rb - 0.008) * std::sin(kPi / 2 * u / 0.55)
-                                : rb - 0.16 * rb * std::pow((u - 0.55) / 0.45, 2);
-    return ProfilePoint{rr, z0 + hb * u};
-  };
-  const int n = 24;
-  for (int i = 0; i <= n; ++i) p.push_back(bowl(static_cast<double>(i) / n));
-  const ProfilePoint rim = p.back();
-  arc(p, rim.r - 0.001, rim.z, 0.001, 0, kPi, 6);
-  for (int i = n - 1; i >= 0; --i) {
-    const ProfilePoint q = bowl(static_cast<double>(i) / n);
-    if (q.z < z0 + 0.008) break;
-    p.push_back({q.r - 0.002, q.z});
-  }
-  p.push_back({0, z0 + 0.007});
+  glass_bowl(
+      p,
+      [&](double u) {
+        const double rr = u <= 0.55 ? 0.008 + (rb - 0.008) * std::sin(kPi / 2 * u / 0.55)
+                                    : rb - 0.16 * rb * std::pow((u - 0.55) / 0.45, 2);
+        return ProfilePoint{rr, z0 + hb * u};
+      },
+      z0);
   return lathe(p);
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the geometry sources (not part of the public API).
 #include <array>
+#include <functional>
 #include <vector>
 
 #include "tactigrasp/core/pose.hpp"
@@ -23,6 +24,11 @@ void arc(Profile& p, double rc, double zc, double radius, double a0, double a1, 
 
 /// Appends n points of a cosine-eased transition from the last point to (r1, z1).
 void ease(Profile& p, double r1, double z1, int n);
+
+/// Appends a glass bowl with 2 mm walls: the outer wall bowl(u) for u in [0, 1] (bowl(0)
+/// at height z0), a round rim, the inner wall 2 mm inside down to z0 + 8 mm, and the
+/// inner floor's centre at z0 + 7 mm.
+void glass_bowl(Profile& p, const std::function<ProfilePoint(double)>& bowl, double z0);
 
 void translate(TriMesh& m, const Vec3& t);
 

@@ -39,6 +39,19 @@ void ease(Profile& p, double r1, double z1, int n) {
   }
 }
 
+void glass_bowl(Profile& p, const std::function<ProfilePoint(double)>& bowl, double z0) {
+  const int n = 24;
+  for (int i = 0; i <= n; ++i) p.push_back(bowl(static_cast<double>(i) / n));
+  const ProfilePoint rim = p.back();
+  arc(p, rim.r - 0.001, rim.z, 0.001, 0, kPi, 6);
+  for (int i = n - 1; i >= 0; --i) {
+    const ProfilePoint q = bowl(static_cast<double>(i) / n);
+    if (q.z < z0 + 0.008) break;
+    p.push_back({q.r - 0.002, q.z});
+  }
+  p.push_back({0, z0 + 0.007});
+}
+
 void translate(TriMesh& m, const Vec3& t) { m.transform(make_pose(t)); }
 
 // A box whose faces are grids of squares of side <= max_edge, so local surface fits
@@ -232,21 +245,14 @@ TriMesh mug() {
 // Wine glass, 200 mm: 70 mm foot, stem, tulip bowl (88 mm widest), 2 mm walls.
 TriMesh wine_glass() {
   Profile p{{0, 0}, {0.035, 0}, {0.035, 0.003}, {0.012, 0.006}, {0.0045, 0.011}, {0.004, 0.075}};
-  auto bowl = [](double u) {
-    const double r = u <= 0.55 ? 0.008 + 0.036 * std::sin(kPi / 2 * u / 0.55)
-                               : 0.044 - 0.007 * std::pow((u - 0.55) / 0.45, 2);
-    return ProfilePoint{r, 0.082 + 0.118 * u};
-  };
-  const int n = 24;
-  for (int i = 0; i <= n; ++i) p.push_back(bowl(static_cast<double>(i) / n));
-  const ProfilePoint rim = p.back();
-  arc(p, rim.r - 0.001, rim.z, 0.001, 0, kPi, 6);
-  for (int i = n - 1; i >= 0; --i) {
-    const ProfilePoint q = bowl(static_cast<double>(i) / n);
-    if (q.z < 0.090) break;
-    p.push_back({q.r - 0.002, q.z});
-  }
-  p.push_back({0, 0.089});
+  glass_bowl(
+      p,
+      [](double u) {
+        const double r = u <= 0.55 ? 0.008 + 0.036 * std::sin(kPi / 2 * u / 0.55)
+                                   : 0.044 - 0.007 * std::pow((u - 0.55) / 0.45, 2);
+        return ProfilePoint{r, 0.082 + 0.118 * u};
+      },
+      0.082);
   return make_lathe(p, 64);
 }
 

@@ -126,6 +126,7 @@ void run_train(const TrainArgs& a) {
   o.grid.max_samples = a.grid_samples;
   o.grid.folds = a.folds;
   o.grid.max_false_positive_rate = a.max_fpr;
+  o.grid.show_progress = true;
   o.use_all = a.all;
   o.validate();
   const learning::GraspStore store(a.data, false);

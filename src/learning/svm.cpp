@@ -9,6 +9,7 @@
 #include <numeric>
 
 #include "tactigrasp/core/error.hpp"
+#include "tactigrasp/core/progress.hpp"
 #include "tactigrasp/core/rng.hpp"
 
 namespace tg::learning {
@@ -215,6 +216,8 @@ GridSearchResult grid_search(const FeatureMatrix& X, const std::vector<int>& y, 
       for (double w : options.negative_weight) out.grid.push_back({C, g, w, 0, 0});
   const int n_tasks = static_cast<int>(out.grid.size()) * options.folds;
   std::vector<int> correct(n_tasks, 0), fp(n_tasks, 0), negatives(n_tasks, 0);
+  Progress progress("grid search (C, gamma, weight) x folds", static_cast<std::uint64_t>(n_tasks),
+                    ProgressOptions{options.show_progress});
 #pragma omp parallel for schedule(dynamic)
   for (int t = 0; t < n_tasks; ++t) {
     const GridPoint& gp = out.grid[t / options.folds];
@@ -238,7 +241,9 @@ GridSearchResult grid_search(const FeatureMatrix& X, const std::vector<int>& y, 
       negatives[t] += y[r] < 0;
       fp[t] += pred > 0 && y[r] < 0;
     }
+    progress.advance();
   }
+  progress.finish();
   for (std::size_t g = 0; g < out.grid.size(); ++g) {
     int c = 0, f = 0, n = 0;
     for (int k = 0; k < options.folds; ++k) {

@@ -59,8 +59,10 @@ class SvmClassifier {
 };
 
 struct GridSearchOptions {
-  std::vector<double> C = {1, 4, 16, 64};
-  std::vector<double> gamma = {1, 4, 16, 64};
+  std::vector<double> C = {1, 4, 16, 64, 256};
+  /// Features (Eqs. 2-4) are 64 values of order 0.1-1, so |x - y|^2 is of order 1 and
+  /// useful gammas start well below 1 (libsvm's default is 1 / dimension).
+  std::vector<double> gamma = {1.0 / 64, 1.0 / 16, 0.25, 1, 4};
   std::vector<double> negative_weight = {1, 2, 3};
   /// The chosen point has the best CV accuracy among those with a CV false-positive rate
   /// <= this (none: the lowest false-positive rate). 1: plain best accuracy.
@@ -68,6 +70,7 @@ struct GridSearchOptions {
   int folds = 5;
   std::size_t max_samples = 6000;  ///< stratified subsample of the training rows (0: all)
   std::uint64_t seed = 1;
+  bool show_progress = false;  ///< a progress line per (grid point, fold) on stderr
   void validate() const;
 };
 

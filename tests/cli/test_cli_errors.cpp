@@ -20,6 +20,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/run_command.hpp"
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 
@@ -84,20 +86,9 @@ class Cli : public ::testing::Test {
     }
     cmd += " 2>";
     cmd += shell_quote((dir_ / "stderr.txt").string());
-    RunResult r;
-    r.command = cmd;
-    FILE* pipe = popen(cmd.c_str(), "r");
-    if (!pipe) {
-      ADD_FAILURE() << "popen failed: " << cmd;
-      return r;
-    }
-    std::array<char, 4096> buf{};
-    size_t n = 0;
-    while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-    const int status = pclose(pipe);
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    r.err = read_text(dir_ / "stderr.txt");
-    return r;
+    const tg::test::CommandResult c = tg::test::run_command(cmd);
+    if (c.exit_code == -1) ADD_FAILURE() << "popen failed: " << cmd;
+    return {cmd, c.exit_code, c.out, read_text(dir_ / "stderr.txt")};
   }
 
   // A copy of the Barrett hand directory with `from` replaced by `to` in hand.yaml; `line`

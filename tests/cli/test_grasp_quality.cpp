@@ -10,26 +10,15 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <sys/wait.h>
+
+#include "cli/run_command.hpp"
 
 namespace {
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out;
-};
+using CliRun = tg::test::CommandResult;
 
 CliRun run_cli(const std::string& args) {
-  const std::string cmd = std::string(TG_BINARY_DIR) + "/bin/tactigrasp " + args + " 2>/dev/null";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return tg::test::run_command(std::string(TG_BINARY_DIR) + "/bin/tactigrasp " + args + " 2>/dev/null");
 }
 
 // The catalog sphere: 70 mm diameter, standing on z = 0, so its centre is (0, 0, 0.035).

@@ -44,37 +44,18 @@ struct LiftArgs {
 
 json vec_json(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
-struct ExecutedGrasp {
-  Scene scene;
-  Pose T_world_object = Pose::Identity();
-  sim::AutograspResult autograsp;
-  /// A grasp that could not be executed (approach missed, in collision) has nothing to lift.
-  bool executed() const {
-    return autograsp.status == sim::AutograspStatus::ok || autograsp.status == sim::AutograspStatus::no_contact ||
-           autograsp.status == sim::AutograspStatus::failsafe;
-  }
-  physics::LiftObject lift_object() const { return {scene.object.mesh, scene.object.mass, T_world_object}; }
-};
-
-// The grasp options' start pose, executed with the object standing on the table (z = 0):
-// the table is part of the lift protocol, so it also blocks the hand while closing.
-ExecutedGrasp execute_on_table(const GraspArgs& a) {
-  if (!(a.scale_to >= 0) || !std::isfinite(a.scale_to)) throw Error("--scale-to: expected a length >= 0 in metres");
-  ExecutedGrasp e{load_scene(a.hand, a.object, a.catalog, a.scale_to), Pose::Identity(), {}};
-  const hand::HandModel& hand = e.scene.hand;
-  const sim::GraspSpec grasp = start_grasp(a, e.scene);
-  e.T_world_object = Pose(Eigen::Translation3d(0, 0, -e.scene.object.mesh.bounding_box().min().z()));
-  collision::World world(hand, e.scene.object.mesh);
-  world.set_object_pose(e.T_world_object);
-  world.set_table(Vec3::UnitZ(), 0.0);
-  sim::AutograspOptions opt;
-  opt.approach = !a.no_approach;
-  e.autograsp = sim::autograsp(hand, world, e.T_world_object * grasp.T_object_palm, hand.state_from_dofs(grasp.dofs), opt);
-  return e;
+// A grasp that could not be executed (approach missed, in collision) has nothing to lift.
+bool executed(const GraspRun& e) {
+  const auto s = e.result.status;
+  return s == sim::AutograspStatus::ok || s == sim::AutograspStatus::no_contact || s == sim::AutograspStatus::failsafe;
 }
 
-json grasp_json(const ExecutedGrasp& e) {
-  const auto& ag = e.autograsp;
+physics::LiftObject lift_object(const GraspRun& e) {
+  return {e.scene.object.mesh, e.scene.object.mass, e.T_world_object};
+}
+
+json grasp_json(const GraspRun& e) {
+  const auto& ag = e.result;
   json j = {{"object", {{"name", e.scene.object.info.name}, {"file", e.scene.object.info.file}, {"mass_kg", e.scene.object.mass.mass},
                         {"triangles", e.scene.object.mesh.num_faces()}, {"friction", e.scene.object.info.friction}}},
             {"autograsp", {{"status", sim::status_name(ag.status)}, {"message", ag.message},
@@ -85,9 +66,9 @@ json grasp_json(const ExecutedGrasp& e) {
 }
 
 void run_lift(const LiftArgs& a) {
-  const ExecutedGrasp e = execute_on_table(a.grasp);
+  const GraspRun e = execute_grasp(a.grasp, /*on_table=*/true);  // the table is part of the protocol
   const hand::HandModel& hand = e.scene.hand;
-  const auto& ag = e.autograsp;
+  const auto& ag = e.result;
 
   physics::LiftOptions lo;
   lo.mu = a.mu >= 0 ? a.mu : e.scene.object.info.friction;
@@ -103,8 +84,8 @@ void run_lift(const LiftArgs& a) {
   out["hand"] = hand.name;
   out["options"] = physics::to_json(lo);
   physics::LiftResult r;
-  if (e.executed()) {
-    const physics::LiftObject lift = e.lift_object();
+  if (executed(e)) {
+    const physics::LiftObject lift = lift_object(e);
     r = a.in_process ? physics::run_lift_test(hand, lift, ag.T_world_palm, ag.state, lo)
                      : physics::run_lift_test_isolated(hand, lift, ag.T_world_palm, ag.state, lo);
     out["lift"] = physics::to_json(r);
@@ -123,7 +104,7 @@ void run_lift(const LiftArgs& a) {
   }
   std::printf("%s on %s: autograsp %s, %zu links in contact\n", hand.name.c_str(), e.scene.object.info.name.c_str(),
               sim::status_name(ag.status), ag.links_in_contact.size());
-  if (!e.executed()) return;
+  if (!executed(e)) return;
   std::printf("lift: %s, score %.1f (%s)\n  peak slip %.2f mm, %.2f deg; rise %.1f mm\n"
               "  normal force %.2f N after squeeze, %.2f N at the end\n  %.2f s simulated in %.3f s wall\n",
               physics::status_name(r.status), r.score, r.message.c_str(), r.peak_slip_distance * 1e3,
@@ -220,12 +201,12 @@ void run_batch(const std::string& spec_path, int jobs, const std::string& csv_pa
     }
   }
 
-  std::vector<ExecutedGrasp> grasps(batch.size());
+  std::vector<GraspRun> grasps(batch.size());
   {
     Progress progress("autograsp", batch.size());
     for (std::size_t i = 0; i < batch.size(); ++i) {
       try {
-        grasps[i] = execute_on_table(batch[i].grasp);
+        grasps[i] = execute_grasp(batch[i].grasp, /*on_table=*/true);
       } catch (const Error& e) {
         throw Error(spec_path + ": runs[" + std::to_string(i) + "]: " + e.what());
       }
@@ -238,9 +219,9 @@ void run_batch(const std::string& spec_path, int jobs, const std::string& csv_pa
     Progress progress("lift", batch.size());
 #pragma omp parallel for schedule(dynamic) num_threads(jobs)
     for (std::size_t i = 0; i < batch.size(); ++i) {
-      if (grasps[i].executed())
-        results[i] = physics::run_lift_test_isolated(grasps[i].scene.hand, grasps[i].lift_object(), grasps[i].autograsp.T_world_palm,
-                                                     grasps[i].autograsp.state, batch[i].options);
+      if (executed(grasps[i]))
+        results[i] = physics::run_lift_test_isolated(grasps[i].scene.hand, lift_object(grasps[i]), grasps[i].result.T_world_palm,
+                                                     grasps[i].result.state, batch[i].options);
       progress.advance();
     }
   }
@@ -252,8 +233,8 @@ void run_batch(const std::string& spec_path, int jobs, const std::string& csv_pa
     json j = grasp_json(grasps[i]);
     j["index"] = i;
     j["options"] = physics::to_json(batch[i].options);
-    j["lift"] = grasps[i].executed() ? physics::to_json(results[i]) : json(nullptr);
-    if (grasps[i].executed()) {
+    j["lift"] = executed(grasps[i]) ? physics::to_json(results[i]) : json(nullptr);
+    if (executed(grasps[i])) {
       score_sum += results[i].score;
       ++lifted;
     }
@@ -267,8 +248,8 @@ void run_batch(const std::string& spec_path, int jobs, const std::string& csv_pa
     csv << "index,object,autograsp,status,score,peak_slip_mm,peak_slip_deg,rise_m,normal_force_end,seed,wall_time\n";
     for (std::size_t i = 0; i < batch.size(); ++i) {
       const auto& r = results[i];
-      csv << i << ',' << grasps[i].scene.object.info.name << ',' << sim::status_name(grasps[i].autograsp.status) << ','
-          << (grasps[i].executed() ? physics::status_name(r.status) : "not_lifted") << ',' << r.score << ','
+      csv << i << ',' << grasps[i].scene.object.info.name << ',' << sim::status_name(grasps[i].result.status) << ','
+          << (executed(grasps[i]) ? physics::status_name(r.status) : "not_lifted") << ',' << r.score << ','
           << r.peak_slip_distance * 1e3 << ',' << r.peak_slip_angle * 180.0 / M_PI << ',' << r.rise << ','
           << r.normal_force_end << ',' << batch[i].options.seed << ',' << r.wall_time << '\n';
     }

@@ -89,18 +89,22 @@ sim::GraspSpec start_grasp(const GraspArgs& a, const Scene& scene) {
   return g;
 }
 
-GraspRun execute_grasp(const GraspArgs& a) {
+GraspRun execute_grasp(const GraspArgs& a, bool on_table) {
   if (!(a.scale_to >= 0) || !std::isfinite(a.scale_to)) throw Error("--scale-to: expected a length >= 0 in metres");
-  GraspRun e{load_scene(a.hand, a.object, a.catalog, a.scale_to), Pose::Identity(), {}};
+  GraspRun e{load_scene(a.hand, a.object, a.catalog, a.scale_to), Pose::Identity(), Pose::Identity(), {}};
   const auto& h = e.scene.hand;
   const sim::GraspSpec g = start_grasp(a, e.scene);
-  const hand::HandState start = h.state_from_dofs(g.dofs);
   e.T_start = g.T_object_palm;
 
   collision::World world(h, e.scene.object.mesh);
+  if (on_table) {
+    e.T_world_object = Pose(Eigen::Translation3d(0, 0, -e.scene.object.mesh.bounding_box().min().z()));
+    world.set_object_pose(e.T_world_object);
+    world.set_table(Vec3::UnitZ(), 0.0);
+  }
   sim::AutograspOptions opt;
   opt.approach = !a.no_approach;
-  e.result = sim::autograsp(h, world, g.T_object_palm, start, opt);
+  e.result = sim::autograsp(h, world, e.T_world_object * g.T_object_palm, h.state_from_dofs(g.dofs), opt);
   return e;
 }
 

@@ -49,15 +49,18 @@ void add_grasp_options(CLI::App& cmd, GraspArgs& args);
 /// grasp file, or the palm placed from --approach-dir/--roll; --spread overrides.
 sim::GraspSpec start_grasp(const GraspArgs& args, const Scene& scene);
 
-/// A grasp executed in the object frame (the object at the World's origin, no table).
+/// An executed grasp. Without a table the world is the object frame; on a table the
+/// object stands with its lowest point on the table top z = 0 at T_world_object.
 struct GraspRun {
   Scene scene;
+  Pose T_world_object = Pose::Identity();
   Pose T_start = Pose::Identity();  ///< palm pose before the approach (object frame)
-  sim::AutograspResult result;
+  sim::AutograspResult result;      ///< world frame
 };
 
 /// Validates the options, places the palm (grasp file or approach direction) and runs
-/// sim::autograsp. Throws tg::Error for bad options or files.
-GraspRun execute_grasp(const GraspArgs& args);
+/// sim::autograsp; `on_table` adds the table, which then also blocks the hand. Throws
+/// tg::Error for bad options or files.
+GraspRun execute_grasp(const GraspArgs& args, bool on_table = false);
 
 }  // namespace tg::cli

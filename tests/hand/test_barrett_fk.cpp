@@ -9,14 +9,12 @@
 #include "hand/hand_test_util.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/units.hpp"
+#include "test_models.hpp"
 
 namespace tg::hand {
 namespace {
 
-const HandModel& barrett() {
-  static const HandModel h = HandModel::load(test::model_dir("barrett_bh8_280"));
-  return h;
-}
+using ::tg::test::barrett;
 
 Kinematics fk(double spread, double f1, double f2, double f3) {
   const auto& h = barrett();

@@ -6,14 +6,12 @@
 
 #include "hand/hand_test_util.hpp"
 #include "tactigrasp/core/units.hpp"
+#include "test_models.hpp"
 
 namespace tg::hand {
 namespace {
 
-const HandModel& barrett() {
-  static const HandModel h = HandModel::load(test::model_dir("barrett_bh8_280"));
-  return h;
-}
+using ::tg::test::barrett;
 
 /// p on the surface of its link, and a step along n leaves the link while a step against
 /// it enters: n points out of the link.

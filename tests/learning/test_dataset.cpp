@@ -9,6 +9,7 @@
 #include "tactigrasp/hand/hand_model.hpp"
 #include "tactigrasp/learning/dataset.hpp"
 #include "tactigrasp/learning/store.hpp"
+#include "test_models.hpp"
 
 using namespace tg;
 using namespace tg::learning;
@@ -33,10 +34,7 @@ DatasetSpec tiny_spec() {
   return s;
 }
 
-const hand::HandModel& barrett() {
-  static const hand::HandModel h = hand::HandModel::load(std::string(TG_SOURCE_DIR) + "/models/hands/barrett_bh8_280");
-  return h;
-}
+using ::tg::test::barrett;
 
 GenerateOptions opts(const std::string& out, int threads) {
   GenerateOptions o;

@@ -14,14 +14,12 @@
 #include "tactigrasp/physics/pinch.hpp"
 #include "tactigrasp/sim/autograsp.hpp"
 #include "tactigrasp/sim/placement.hpp"
+#include "test_models.hpp"
 
 namespace tg::physics {
 namespace {
 
-const hand::HandModel& barrett() {
-  static const hand::HandModel h = hand::HandModel::load(std::string(TG_SOURCE_DIR) + "/models/hands/barrett_bh8_280");
-  return h;
-}
+using ::tg::test::barrett;
 
 const hand::HandModel& gripper() {
   static const hand::HandModel h = hand::HandModel::load(std::string(TG_SOURCE_DIR) + "/models/hands/parallel_jaw");

@@ -13,15 +13,13 @@
 #include "tactigrasp/geometry/objects.hpp"
 #include "tactigrasp/planning/planner.hpp"
 #include "tactigrasp/quality/grasp_contacts.hpp"
+#include "test_models.hpp"
 
 using namespace tg;
 
 namespace {
 
-const hand::HandModel& barrett() {
-  static const hand::HandModel h = hand::HandModel::load(std::string(TG_SOURCE_DIR) + "/models/hands/barrett_bh8_280");
-  return h;
-}
+using ::tg::test::barrett;
 
 const geometry::ResolvedObject& catalog_object(const std::string& name) {
   static std::map<std::string, geometry::ResolvedObject> cache;

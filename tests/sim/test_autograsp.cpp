@@ -16,15 +16,13 @@
 #include "tactigrasp/geometry/primitives.hpp"
 #include "tactigrasp/hand/hand_model.hpp"
 #include "tactigrasp/sim/autograsp.hpp"
+#include "test_models.hpp"
 
 using namespace tg;
 
 namespace {
 
-const hand::HandModel& barrett() {
-  static const hand::HandModel h = hand::HandModel::load(TG_SOURCE_DIR "/models/hands/barrett_bh8_280");
-  return h;
-}
+using ::tg::test::barrett;
 
 // Palm z (approach) along -x of the world, palm x along world z: the fingers close across
 // a vertical object's axis. The palm starts at `distance` from the origin on +x.

@@ -11,15 +11,13 @@
 #include "tactigrasp/sim/autograsp.hpp"
 #include "tactigrasp/sim/contacts.hpp"
 #include "tactigrasp/sim/placement.hpp"
+#include "test_models.hpp"
 
 using namespace tg;
 
 namespace {
 
-const hand::HandModel& barrett() {
-  static const hand::HandModel h = hand::HandModel::load(TG_SOURCE_DIR "/models/hands/barrett_bh8_280");
-  return h;
-}
+using ::tg::test::barrett;
 
 sim::Contact at(int link, const Vec3& p, double gap) {
   sim::Contact c;

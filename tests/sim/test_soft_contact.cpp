@@ -16,15 +16,13 @@
 #include "tactigrasp/quality/grasp_contacts.hpp"
 #include "tactigrasp/sim/autograsp.hpp"
 #include "tactigrasp/sim/soft_contact.hpp"
+#include "test_models.hpp"
 
 using namespace tg;
 
 namespace {
 
-const hand::HandModel& barrett() {
-  static const hand::HandModel h = hand::HandModel::load(TG_SOURCE_DIR "/models/hands/barrett_bh8_280");
-  return h;
-}
+using ::tg::test::barrett;
 
 // Points on a sphere of radius R centred at c within angle `spread` of direction n.
 std::vector<Vec3> sphere_cap(const Vec3& c, double R, const Vec3& n, double spread, int count, Rng& rng) {

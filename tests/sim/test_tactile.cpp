@@ -14,15 +14,13 @@
 #include "tactigrasp/hand/hand_model.hpp"
 #include "tactigrasp/sim/autograsp.hpp"
 #include "tactigrasp/sim/tactile.hpp"
+#include "test_models.hpp"
 
 using namespace tg;
 
 namespace {
 
-const hand::HandModel& barrett() {
-  static const hand::HandModel h = hand::HandModel::load(TG_SOURCE_DIR "/models/hands/barrett_bh8_280");
-  return h;
-}
+using ::tg::test::barrett;
 
 Eigen::VectorXd some_joints() {
   Eigen::VectorXd d(4);

@@ -67,6 +67,8 @@ tg_module(physics   DEPS tg_sim PkgConfig::ODE)
 # Learning labels grasps with the wrench-space quality, and the planner scores with it.
 tg_module(learning  DEPS tg_quality tg_libsvm SQLite::SQLite3)
 tg_module(planning  DEPS tg_quality NLopt::nlopt Ceres::ceres)
+# The experience database indexes bag-of-words features and takes its stable grasps from the planner.
+tg_module(experience DEPS tg_learning tg_planning)
 # CGAL is a private dependency of geometry (mesh I/O) so its heavy headers stay there.
 target_link_libraries(tg_geometry PRIVATE CGAL::CGAL)
 target_include_directories(tg_hand SYSTEM PUBLIC ${urdfdom_INCLUDE_DIRS})

@@ -13,5 +13,7 @@ void add_lift_commands(CLI::App& app);      // lift
 void add_experiment_commands(CLI::App& app);  // experiment lift-vs-quality
 void add_plan_commands(CLI::App& app);      // plan, bench planners
 void add_stability_commands(CLI::App& app); // dataset generate, stability train/eval/predict
+void add_experience_commands(CLI::App& app);  // experience build/info/query, experiment adjust
+void add_explore_commands(CLI::App& app);     // explore, explore-and-plan, experiment patches
 
 }  // namespace tg::cli

@@ -8,6 +8,7 @@
 #include "tactigrasp/collision/world.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/sim/placement.hpp"
+#include "tactigrasp/sim/pose_error.hpp"
 
 namespace tg::cli {
 
@@ -98,7 +99,7 @@ GraspRun execute_grasp(const GraspArgs& a, bool on_table) {
 
   collision::World world(h, e.scene.object.mesh);
   if (on_table) {
-    e.T_world_object = Pose(Eigen::Translation3d(0, 0, -e.scene.object.mesh.bounding_box().min().z()));
+    e.T_world_object = sim::table_top_pose(e.scene.object.mesh);
     world.set_object_pose(e.T_world_object);
     world.set_table(Vec3::UnitZ(), 0.0);
   }

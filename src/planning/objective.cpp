@@ -39,6 +39,10 @@ void ObjectiveOptions::validate() const {
   if (!(infeasible_energy > 0 && std::isfinite(infeasible_energy)))
     throw Error("ObjectiveOptions.infeasible_energy: expected a finite value > 0");
   if (surface_samples < 1) throw Error("ObjectiveOptions.surface_samples: expected at least 1");
+  if (!(torque_scale >= 0 && std::isfinite(torque_scale)))
+    throw Error("ObjectiveOptions.torque_scale: expected a finite length >= 0 (0: from the mesh)");
+  if (use_table && !(table_normal.allFinite() && table_normal.norm() > 0 && std::isfinite(table_offset)))
+    throw Error("ObjectiveOptions.table_normal/table_offset: expected a finite non-zero normal and a finite offset");
   autograsp.validate();
 }
 
@@ -55,6 +59,7 @@ Objective::Objective(const hand::HandModel& hand, const geometry::TriMesh& objec
   if (object.empty()) throw Error("planning objective: the object mesh is empty");
   wrench_options_ = quality::object_wrench_options(object, center_of_mass);
   wrench_options_.cone_edges = options_.cone_edges;
+  if (options_.torque_scale > 0) wrench_options_.torque_scale = options_.torque_scale;
   wrench_options_.validate();
 
   // Area-weighted surface samples: cumulative areas, then a seeded draw per sample.
@@ -81,7 +86,11 @@ Objective::Objective(const hand::HandModel& hand, const geometry::TriMesh& objec
   }
 }
 
-collision::World Objective::make_world() const { return collision::World(hand_, object_); }
+collision::World Objective::make_world() const {
+  collision::World world(hand_, object_);
+  if (options_.use_table) world.set_table(options_.table_normal, options_.table_offset);
+  return world;
+}
 
 double Objective::contact_energy(const Pose& T_object_palm, const hand::Kinematics& k) const {
   if (hand_.virtual_contacts.empty()) return 0.0;

@@ -47,6 +47,15 @@ struct ObjectiveOptions {
   /// Object surface points (area-weighted, fixed seed) for the contact energy's nearest
   /// point; their spacing bounds its error (2,000 on a 10 cm object: about 4 mm).
   int surface_samples = 2000;
+  /// Torque scale rho of the wrench space (metres); 0: the largest centre-to-vertex distance
+  /// of the object mesh (quality::object_wrench_options). Set it when the mesh is only part
+  /// of the object (planning on reconstructed patches).
+  double torque_scale = 0.0;
+  /// Optional table: the half-space {x : table_normal . x <= table_offset} in the object
+  /// frame (as collision::World::set_table). It blocks the hand like the object does.
+  bool use_table = false;
+  Vec3 table_normal = Vec3::UnitZ();
+  double table_offset = 0.0;
   void validate() const;  ///< throws tg::Error naming the field
 };
 
@@ -72,7 +81,8 @@ class Objective {
   Objective(const hand::HandModel& hand, const geometry::TriMesh& object, const Vec3& center_of_mass,
             ObjectiveOptions options = {});
 
-  /// A World for this objective (the object at the origin, default options): one per thread.
+  /// A World for this objective (the object at the origin, default options, the table if
+  /// use_table): one per thread.
   collision::World make_world() const;
 
   /// Executes the grasp (palm start pose in the object frame, pre-shape DOFs) in `world`.

@@ -2,7 +2,7 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: run test build configure deps bench clean
+.PHONY: run test build configure deps bench clean stability-model
 
 run: build
 	$(BUILD)/bin/tactigrasp demo
@@ -18,6 +18,16 @@ configure: deps
 
 deps:
 	bash cmake/install-deps.sh
+
+# Rebuilds the shipped classifier in models/stability: the dataset (about 21 min on 2
+# cores; an interrupted run resumes), training (about 8 min) and its evaluation chart.
+STABILITY_DATA ?= $(BUILD)/data/stability.sqlite
+stability-model: build
+	$(BUILD)/bin/tactigrasp dataset generate --spec problems/stability/dataset.yaml --out $(STABILITY_DATA)
+	$(BUILD)/bin/tactigrasp stability train --data $(STABILITY_DATA) --out models/stability \
+	    --feature bag_of_words_hand --grid-samples 4000 --train-samples 4000 > /dev/null
+	$(BUILD)/bin/tactigrasp stability eval --model models/stability --data $(STABILITY_DATA) \
+	    --plot bench/figures/stability_by_family.png --json > models/stability/eval.json
 
 clean:
 	rm -rf $(BUILD)

@@ -7,11 +7,15 @@ function(tg_bench name)
   target_compile_definitions(bench_${name} PRIVATE TG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 
-foreach(b autograsp tactile experience explore)
+foreach(b autograsp experience explore)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${b}.cpp)
     tg_bench(${b})
   endif()
 endforeach()
+# The stability benchmark's baseline is libsvm's own decision function.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tactile.cpp)
+  tg_bench(tactile DEPS tg_libsvm)
+endif()
 # Qhull is a bench-only baseline; the library never links it.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/quality.cpp)
   find_package(Qhull REQUIRED)

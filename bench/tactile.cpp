@@ -6,8 +6,14 @@
 //   soft_contacts:    the soft-contact model (curvature fits, forces, ellipses)
 //   read_tactile:     soft contacts + frame + Eq. 1 contacts with a prepared sensor/index
 //   read_tactile_cold: the convenience overload that builds sensor and index every call
+//   predict:          StabilityModel::predict with the shipped model (models/stability):
+//                     feature + standardisation + the dense SVM decision (issue 5 goal:
+//                     <= 100 us)
+//   predict_libsvm:   the baseline: the same model's decision by libsvm's own
+//                     svm_predict_values (the implementation before the dense one)
 // Counters: contacts (mean object contacts per grasp), pads (mean pads in contact).
 #include <benchmark/benchmark.h>
+#include <libsvm/svm.h>
 
 #include <string>
 #include <vector>
@@ -15,6 +21,7 @@
 #include "tactigrasp/collision/world.hpp"
 #include "tactigrasp/geometry/objects.hpp"
 #include "tactigrasp/hand/hand_model.hpp"
+#include "tactigrasp/learning/stability.hpp"
 #include "tactigrasp/sim/autograsp.hpp"
 #include "tactigrasp/sim/placement.hpp"
 #include "tactigrasp/sim/tactile.hpp"
@@ -124,6 +131,64 @@ void BM_read_tactile_cold(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_read_tactile_cold)->Unit(benchmark::kMicrosecond);
+
+struct Readings {
+  learning::StabilityModel model = learning::StabilityModel::load(TG_SOURCE_DIR "/models/stability");
+  std::vector<sim::TactileReading> readings;
+  std::vector<Eigen::VectorXd> joints;
+  Readings() {
+    const auto& f = fixture();
+    const sim::TactileSensor sensor(f.hand);
+    for (const auto& c : f.cases) {
+      const geometry::SurfaceIndex index(c.resolved.mesh);
+      readings.push_back(sim::read_tactile(sensor, index, Pose::Identity(), c.grasp));
+      joints.push_back(c.grasp.joints);
+    }
+  }
+};
+
+const Readings& readings() {
+  static const Readings r;
+  return r;
+}
+
+void BM_predict(benchmark::State& state) {
+  const auto& r = readings();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ % r.readings.size();
+    benchmark::DoNotOptimize(r.model.predict(r.readings[k].contacts, r.joints[k]));
+  }
+  state.counters["support_vectors"] = r.model.svm.num_support_vectors();
+}
+BENCHMARK(BM_predict)->Unit(benchmark::kMicrosecond);
+
+void BM_predict_libsvm(benchmark::State& state) {
+  const auto& r = readings();
+  svm_model* m = svm_load_model(TG_SOURCE_DIR "/models/stability/svm_model.txt");
+  if (!m) {
+    state.SkipWithError("cannot load models/stability/svm_model.txt");
+    return;
+  }
+  std::vector<std::vector<svm_node>> nodes;
+  for (std::size_t k = 0; k < r.readings.size(); ++k) {
+    Eigen::VectorXd x = learning::stability_feature(r.model.dictionary, r.model.layout, r.readings[k].contacts, r.joints[k]);
+    x = ((x - r.model.feature_mean).array() / r.model.feature_scale.array()).matrix();
+    std::vector<svm_node> n;
+    for (Eigen::Index j = 0; j < x.size(); ++j) n.push_back({static_cast<int>(j) + 1, x[j]});
+    n.push_back({-1, 0});
+    nodes.push_back(std::move(n));
+  }
+  std::size_t i = 0;
+  double value = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ % nodes.size();
+    svm_predict_values(m, nodes[k].data(), &value);
+    benchmark::DoNotOptimize(value);
+  }
+  svm_free_and_destroy_model(&m);
+}
+BENCHMARK(BM_predict_libsvm)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

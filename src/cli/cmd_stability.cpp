@@ -90,6 +90,9 @@ struct TrainArgs {
   std::size_t grid_samples = 6000;
   int folds = 5;
   double max_fpr = 0.086;
+  std::size_t train_samples = 0;
+  std::string feature = "bag_of_words";
+  bool no_standardize = false;
   bool all = false;
 };
 
@@ -105,9 +108,10 @@ json report_json(const learning::TrainReport& r, const learning::TrainOptions& o
             {"dictionary", {{"k", o.dictionary.k}, {"sigma", o.dictionary.sigma}, {"seed", o.dictionary.seed},
                             {"points", r.dictionary_points}, {"iterations", r.kmeans.iterations},
                             {"converged", r.kmeans.converged}, {"inertia", r.kmeans.inertia}}},
+            {"features", {{"kind", learning::to_string(o.feature)}, {"standardized", o.standardize}}},
             {"svm", {{"kernel", "rbf"}, {"C", r.grid.best.C}, {"gamma", r.grid.best.gamma},
                      {"negative_weight", r.grid.best.negative_weight},
-                     {"support_vectors", r.support_vectors}}},
+                     {"support_vectors", r.support_vectors}, {"trained_on", r.final_samples}}},
             {"grid_search", {{"folds", o.grid.folds}, {"samples", r.grid.samples},
                              {"max_false_positive_rate", o.grid.max_false_positive_rate}, {"best_cv_accuracy", r.grid.best_accuracy},
                              {"grid", grid}}},
@@ -128,6 +132,9 @@ void run_train(const TrainArgs& a) {
   o.grid.max_false_positive_rate = a.max_fpr;
   o.grid.show_progress = true;
   o.use_all = a.all;
+  o.max_train_samples = a.train_samples;
+  o.feature = learning::feature_kind_from_string(a.feature);
+  o.standardize = !a.no_standardize;
   o.validate();
   const learning::GraspStore store(a.data, false);
   const auto grasps = store.grasps();
@@ -147,7 +154,7 @@ void run_train(const TrainArgs& a) {
 // ---- stability eval --------------------------------------------------------------------
 
 struct EvalArgs {
-  std::string model, data, subset = "test", plot;
+  std::string model = kDefaultStabilityModel, data, subset = "test", plot;
   bool json_out = false;
 };
 
@@ -223,7 +230,7 @@ void run_eval(const EvalArgs& a) {
 // ---- stability predict -----------------------------------------------------------------
 
 struct PredictArgs {
-  std::string model;
+  std::string model = kDefaultStabilityModel;
   GraspArgs grasp;
   int repeat = 1;
   bool json_out = false;
@@ -245,7 +252,7 @@ void run_predict(const PredictArgs& a) {
   const double tactile_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / n;
   t0 = std::chrono::steady_clock::now();
   learning::StabilityPrediction p;
-  for (int i = 0; i < n; ++i) p = m.predict(t.contacts);
+  for (int i = 0; i < n; ++i) p = m.predict(t.contacts, e.result.joints);
   const double predict_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / n;
   json pads = json::object();
   for (int k = 0; k < static_cast<int>(h.pads.size()); ++k) pads[h.pads[k].name] = t.frame.pad_total(h, k);
@@ -287,23 +294,34 @@ void add_stability_commands(CLI::App& app) {
   auto ta = std::make_shared<TrainArgs>();
   auto* train = stab->add_subcommand("train", "Train the dictionary and SVM on a dataset");
   train->add_option("--data", ta->data, "Dataset SQLite file")->required();
-  train->add_option("--out", ta->out, "Model folder (dictionary.json, svm_model.txt, report.json)")->required();
+  train->add_option("--out", ta->out, "Model folder (dictionary.json, features.json, svm_model.txt, report.json)")
+      ->required();
   train->add_option("--split", ta->split, "Held-out split: object (no test object in training) or grasp")
       ->capture_default_str();
   train->add_option("--seed", ta->seed, "Seed of split, k-means++ and grid search")->capture_default_str();
   train->add_option("--grid-samples", ta->grid_samples, "Training grasps used by the C/gamma grid search (0: all)")
+      ->capture_default_str();
+  train->add_option("--train-samples", ta->train_samples,
+                    "The final SVM learns from a stratified subsample of N training grasps (0: all; fewer support "
+                    "vectors, faster predictions)")
       ->capture_default_str();
   train->add_option("--folds", ta->folds, "Cross-validation folds")->capture_default_str();
   train->add_option("--max-fpr", ta->max_fpr,
                     "Grid search: best CV accuracy among points with CV false-positive rate <= this (default: the "
                     "paper's 8.6 %; 1: plain accuracy)")
       ->capture_default_str();
+  train->add_option("--feature", ta->feature,
+                    "bag_of_words (the paper's Eqs. 2-4) or bag_of_words_hand (plus joint values and per-pad force "
+                    "shares and activated cells)")
+      ->capture_default_str();
+  train->add_flag("--no-standardize", ta->no_standardize,
+                  "Feed the raw features to the SVM (default: zero mean, unit variance per dimension)");
   train->add_flag("--all", ta->all, "Train on every grasp (no held-out set)");
   train->callback([ta] { run_train(*ta); });
 
   auto ea = std::make_shared<EvalArgs>();
   auto* ev = stab->add_subcommand("eval", "Accuracy, FPR, FNR, confusion matrix and per-family table");
-  ev->add_option("--model", ea->model, "Model folder")->required();
+  ev->add_option("--model", ea->model, "Model folder")->capture_default_str();
   ev->add_option("--data", ea->data, "Dataset SQLite file")->required();
   ev->add_option("--subset", ea->subset, "test or train (the model's split, from report.json) or all")
       ->capture_default_str();
@@ -313,7 +331,7 @@ void add_stability_commands(CLI::App& app) {
 
   auto pa = std::make_shared<PredictArgs>();
   auto* pr = stab->add_subcommand("predict", "Execute a grasp, read the pads and predict its stability");
-  pr->add_option("--model", pa->model, "Model folder")->required();
+  pr->add_option("--model", pa->model, "Model folder")->capture_default_str();
   add_grasp_options(*pr, pa->grasp);
   pr->add_option("--repeat", pa->repeat, "Time the tactile simulation and the prediction over N runs")
       ->capture_default_str();

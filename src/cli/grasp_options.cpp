@@ -14,6 +14,7 @@ namespace tg::cli {
 
 const std::string kDefaultHand = std::string(TG_SOURCE_DIR) + "/models/hands/barrett_bh8_280";
 const std::string kDefaultCatalog = std::string(TG_SOURCE_DIR) + "/models/objects/objects.yaml";
+const std::string kDefaultStabilityModel = std::string(TG_SOURCE_DIR) + "/models/stability";
 
 namespace {
 

@@ -17,6 +17,7 @@ namespace tg::cli {
 
 extern const std::string kDefaultHand;     ///< models/hands/barrett_bh8_280
 extern const std::string kDefaultCatalog;  ///< models/objects/objects.yaml
+extern const std::string kDefaultStabilityModel;  ///< models/stability (the shipped classifier)
 
 struct Scene {
   hand::HandModel hand;

@@ -127,6 +127,40 @@ Eigen::VectorXd grasp_feature(const ContactDictionary& dictionary, std::span<con
   return D / pads;  // Eq. 4
 }
 
+const char* to_string(FeatureKind k) {
+  switch (k) {
+    case FeatureKind::bag_of_words: return "bag_of_words";
+    case FeatureKind::bag_of_words_hand: return "bag_of_words_hand";
+  }
+  return "?";
+}
+
+FeatureKind feature_kind_from_string(const std::string& name) {
+  for (auto k : {FeatureKind::bag_of_words, FeatureKind::bag_of_words_hand})
+    if (name == to_string(k)) return k;
+  throw Error("feature kind: expected bag_of_words or bag_of_words_hand, got '" + name + "'");
+}
+
+Eigen::VectorXd stability_feature(const ContactDictionary& dictionary, const FeatureLayout& layout,
+                                  std::span<const sim::TactileContact> contacts, const Eigen::VectorXd& joints) {
+  const Eigen::VectorXd bow = grasp_feature(dictionary, contacts);
+  if (layout.kind == FeatureKind::bag_of_words) return bow;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(layout.dimension(dictionary));
+  x.head(bow.size()) = bow;
+  if (joints.size() == layout.joints) x.segment(bow.size(), layout.joints) = joints;
+  // A Barrett pad has 24 cells: the count is scaled to about [0, 1] like the rest.
+  constexpr double kCellsScale = 1.0 / 24;
+  const Eigen::Index share = bow.size() + layout.joints, cells = share + layout.pads;
+  double total = 0;
+  for (const auto& c : contacts) total += c.force;
+  for (const auto& c : contacts) {
+    if (c.pad < 0 || c.pad >= layout.pads) continue;
+    if (total > 0) x[share + c.pad] += c.force / total;
+    x[cells + c.pad] += kCellsScale;
+  }
+  return x;
+}
+
 std::vector<Vec3> contact_positions(std::span<const sim::TactileContact> contacts) {
   std::vector<Vec3> p;
   p.reserve(contacts.size());

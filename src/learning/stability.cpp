@@ -1,6 +1,8 @@
 #include "tactigrasp/learning/stability.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -12,10 +14,14 @@ namespace tg::learning {
 
 namespace fs = std::filesystem;
 
-StabilityPrediction StabilityModel::predict(std::span<const sim::TactileContact> contacts) const {
+StabilityPrediction StabilityModel::predict(std::span<const sim::TactileContact> contacts,
+                                            const Eigen::VectorXd& joints) const {
   StabilityPrediction p;
-  p.feature = grasp_feature(dictionary, contacts);
-  p.decision_value = svm.decision_value(p.feature);
+  p.feature = stability_feature(dictionary, layout, contacts, joints);
+  if (feature_mean.size() == p.feature.size())
+    p.decision_value = svm.decision_value(((p.feature - feature_mean).array() / feature_scale.array()).matrix());
+  else
+    p.decision_value = svm.decision_value(p.feature);
   p.stable = p.decision_value > 0;
   return p;
 }
@@ -34,6 +40,17 @@ void StabilityModel::save(const std::string& dir) const {
   f.precision(17);
   f << j.dump(1) << "\n";
   if (!f) throw Error(path + ": cannot write");
+  nlohmann::json fj;
+  fj["kind"] = to_string(layout.kind);
+  fj["joints"] = layout.joints;
+  fj["pads"] = layout.pads;
+  fj["mean"] = std::vector<double>(feature_mean.data(), feature_mean.data() + feature_mean.size());
+  fj["scale"] = std::vector<double>(feature_scale.data(), feature_scale.data() + feature_scale.size());
+  const std::string fpath = (fs::path(dir) / "features.json").string();
+  std::ofstream ff(fpath);
+  ff.precision(17);
+  ff << fj.dump(1) << "\n";
+  if (!ff) throw Error(fpath + ": cannot write");
   svm.save((fs::path(dir) / "svm_model.txt").string());
 }
 
@@ -55,7 +72,30 @@ StabilityModel StabilityModel::load(const std::string& dir) {
     throw Error(path + ": " + e.what());
   }
   if (m.dictionary.centres.empty() || !(m.dictionary.sigma > 0)) throw Error(path + ": empty dictionary or sigma <= 0");
-  m.svm = SvmClassifier::load((fs::path(dir) / "svm_model.txt").string(), m.dictionary.size());
+  const std::string fpath = (fs::path(dir) / "features.json").string();
+  std::ifstream ff(fpath);
+  if (!ff) throw Error(fpath + ": cannot read the feature layout");
+  try {
+    const nlohmann::json j = nlohmann::json::parse(ff);
+    m.layout.kind = feature_kind_from_string(j.at("kind").get<std::string>());
+    m.layout.joints = j.at("joints").get<int>();
+    m.layout.pads = j.at("pads").get<int>();
+    if (m.layout.joints < 0 || m.layout.pads < 0) throw Error("'joints' and 'pads' must be >= 0");
+    const auto mean = j.at("mean").get<std::vector<double>>();
+    const auto scale = j.at("scale").get<std::vector<double>>();
+    const auto dim = static_cast<std::size_t>(m.layout.dimension(m.dictionary));
+    if (mean.size() != scale.size() || (!mean.empty() && mean.size() != dim))
+      throw Error("'mean' and 'scale' need " + std::to_string(dim) + " values each (or none), got " +
+                  std::to_string(mean.size()) + " and " + std::to_string(scale.size()));
+    for (std::size_t i = 0; i < scale.size(); ++i)
+      if (!(scale[i] > 0 && std::isfinite(scale[i]) && std::isfinite(mean[i])))
+        throw Error("'scale' must be positive and finite, 'mean' finite (index " + std::to_string(i) + ")");
+    m.feature_mean = Eigen::Map<const Eigen::VectorXd>(mean.data(), static_cast<Eigen::Index>(mean.size()));
+    m.feature_scale = Eigen::Map<const Eigen::VectorXd>(scale.data(), static_cast<Eigen::Index>(scale.size()));
+  } catch (const std::exception& e) {
+    throw Error(fpath + ": " + e.what());
+  }
+  m.svm = SvmClassifier::load((fs::path(dir) / "svm_model.txt").string(), m.layout.dimension(m.dictionary));
   return m;
 }
 
@@ -67,10 +107,12 @@ void TrainOptions::validate() const {
 
 namespace {
 
-FeatureMatrix features(const ContactDictionary& d, const std::vector<const GraspRecord*>& g) {
-  FeatureMatrix X(static_cast<Eigen::Index>(g.size()), d.size());
+// Raw features (before standardisation), one row per grasp.
+FeatureMatrix features(const ContactDictionary& d, const FeatureLayout& layout, const std::vector<const GraspRecord*>& g) {
+  FeatureMatrix X(static_cast<Eigen::Index>(g.size()), layout.dimension(d));
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < g.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = grasp_feature(d, g[i]->contacts).transpose();
+  for (std::size_t i = 0; i < g.size(); ++i)
+    X.row(static_cast<Eigen::Index>(i)) = stability_feature(d, layout, g[i]->contacts, g[i]->joints).transpose();
   return X;
 }
 
@@ -122,12 +164,51 @@ StabilityModel train_stability_model(const std::vector<GraspRecord>& grasps, con
 
   StabilityModel model;
   model.dictionary = report.kmeans.dictionary;
-  const FeatureMatrix X = features(model.dictionary, train_set);
+  model.layout.kind = options.feature;
+  if (options.feature == FeatureKind::bag_of_words_hand) {
+    // The hand's sizes from the data: every grasp has the same joints; pads as seen.
+    model.layout.joints = static_cast<int>(train_set.front()->joints.size());
+    for (const auto* g : train_set) {
+      if (g->joints.size() != model.layout.joints)
+        throw Error("training data: grasp " + std::to_string(g->grasp_index) + " of " + g->object + " has " +
+                    std::to_string(g->joints.size()) + " joint values, others " + std::to_string(model.layout.joints));
+      for (const auto& c : g->contacts) model.layout.pads = std::max(model.layout.pads, c.pad + 1);
+    }
+  }
+  FeatureMatrix X = features(model.dictionary, model.layout, train_set);
+  if (options.standardize) {
+    model.feature_mean = X.colwise().mean().transpose();
+    const Eigen::VectorXd sd =
+        ((X.rowwise() - model.feature_mean.transpose()).colwise().squaredNorm() / static_cast<double>(X.rows()))
+            .cwiseSqrt()
+            .transpose();
+    // A constant dimension keeps scale 1 (it carries nothing; dividing by ~0 would blow up noise).
+    model.feature_scale = sd.unaryExpr([](double v) { return v > 1e-12 ? v : 1.0; });
+  }
+  auto standardized = [&model](FeatureMatrix F) {
+    if (model.feature_mean.size() == F.cols())
+      F = (F.rowwise() - model.feature_mean.transpose()).array().rowwise() / model.feature_scale.transpose().array();
+    return F;
+  };
+  X = standardized(std::move(X));
   t = std::chrono::steady_clock::now();
   report.grid = grid_search(X, y_train, options.grid);
   report.seconds_grid = since(t);
   t = std::chrono::steady_clock::now();
-  model.svm = SvmClassifier::train(X, y_train, report.grid.best);
+  if (options.max_train_samples > 0 && options.max_train_samples < train_set.size()) {
+    const auto rows = stratified_subsample(y_train, options.max_train_samples, options.seed + 1);
+    FeatureMatrix Xs(static_cast<Eigen::Index>(rows.size()), X.cols());
+    std::vector<int> ys;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      Xs.row(static_cast<Eigen::Index>(i)) = X.row(static_cast<Eigen::Index>(rows[i]));
+      ys.push_back(y_train[rows[i]]);
+    }
+    model.svm = SvmClassifier::train(Xs, ys, report.grid.best);
+    report.final_samples = rows.size();
+  } else {
+    model.svm = SvmClassifier::train(X, y_train, report.grid.best);
+    report.final_samples = train_set.size();
+  }
   report.seconds_train = since(t);
   report.support_vectors = model.svm.num_support_vectors();
 
@@ -142,7 +223,8 @@ StabilityModel train_stability_model(const std::vector<GraspRecord>& grasps, con
     return compute_metrics(truth, pred, fam);
   };
   report.train_metrics = metrics(train_set, X);
-  if (!test_set.empty()) report.test_metrics = metrics(test_set, features(model.dictionary, test_set));
+  if (!test_set.empty())
+    report.test_metrics = metrics(test_set, standardized(features(model.dictionary, model.layout, test_set)));
   return model;
 }
 
@@ -153,7 +235,7 @@ Metrics evaluate_model(const StabilityModel& model, const std::vector<GraspRecor
   std::vector<double> dv(grasps.size());
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < grasps.size(); ++i) {
-    const StabilityPrediction p = model.predict(grasps[i].contacts);
+    const StabilityPrediction p = model.predict(grasps[i].contacts, grasps[i].joints);
     truth[i] = grasps[i].label;
     pred[i] = p.stable ? 1 : -1;
     fam[i] = grasps[i].family;

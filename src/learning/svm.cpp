@@ -77,7 +77,15 @@ SvmClassifier::~SvmClassifier() {
   if (model_) svm_free_and_destroy_model(&model_);
 }
 SvmClassifier::SvmClassifier(SvmClassifier&& o) noexcept
-    : model_(o.model_), storage_(std::move(o.storage_)), sign_(o.sign_), dimension_(o.dimension_) {
+    : model_(o.model_),
+      storage_(std::move(o.storage_)),
+      sign_(o.sign_),
+      dimension_(o.dimension_),
+      support_(std::move(o.support_)),
+      coef_(std::move(o.coef_)),
+      support_norm2_(std::move(o.support_norm2_)),
+      rho_(o.rho_),
+      gamma_(o.gamma_) {
   o.model_ = nullptr;
 }
 SvmClassifier& SvmClassifier::operator=(SvmClassifier&& o) noexcept {
@@ -88,8 +96,27 @@ SvmClassifier& SvmClassifier::operator=(SvmClassifier&& o) noexcept {
     storage_ = std::move(o.storage_);
     sign_ = o.sign_;
     dimension_ = o.dimension_;
+    support_ = std::move(o.support_);
+    coef_ = std::move(o.coef_);
+    support_norm2_ = std::move(o.support_norm2_);
+    rho_ = o.rho_;
+    gamma_ = o.gamma_;
   }
   return *this;
+}
+
+void SvmClassifier::expand() {
+  const int n = model_->l;
+  support_.setZero(n, dimension_);
+  coef_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    for (const svm_node* node = model_->SV[i]; node->index != -1; ++node)
+      if (node->index >= 1 && node->index <= dimension_) support_(i, node->index - 1) = node->value;
+    coef_[i] = sign_ * model_->sv_coef[0][i];
+  }
+  support_norm2_ = support_.rowwise().squaredNorm();
+  rho_ = sign_ * model_->rho[0];
+  gamma_ = model_->param.gamma;
 }
 
 SvmClassifier SvmClassifier::train(const FeatureMatrix& X, const std::vector<int>& y, const SvmParams& params) {
@@ -132,6 +159,7 @@ SvmClassifier SvmClassifier::train(const FeatureMatrix& X, const std::vector<int
   int labels[2];
   svm_get_labels(out.model_, labels);
   out.sign_ = labels[0] == 1 ? 1.0 : -1.0;
+  out.expand();
   return out;
 }
 
@@ -159,24 +187,14 @@ SvmClassifier SvmClassifier::load(const std::string& path, int dimension) {
     throw Error(path + ": support vectors have " + std::to_string(max_index) + " features, expected " +
                 std::to_string(dimension));
   out.dimension_ = dimension > 0 ? dimension : max_index;
+  out.expand();
   return out;
 }
 
 double SvmClassifier::decision_value(const Eigen::VectorXd& x) const {
-  if (!model_) return 0;
-  svm_node stack[129];
-  std::vector<svm_node> heap;
-  const int d = static_cast<int>(x.size());
-  svm_node* nodes = stack;
-  if (d + 1 > 129) {
-    heap.resize(d + 1);
-    nodes = heap.data();
-  }
-  for (int j = 0; j < d; ++j) nodes[j] = {j + 1, x[j]};
-  nodes[d] = {-1, 0};
-  double value = 0;
-  svm_predict_values(model_, nodes, &value);
-  return sign_ * value;
+  if (!model_ || x.size() != dimension_) return 0;
+  const Eigen::VectorXd d2 = (support_norm2_ - 2.0 * (support_ * x)).array() + x.squaredNorm();
+  return coef_.dot((-gamma_ * d2.array()).exp().matrix()) - rho_;
 }
 
 int SvmClassifier::num_support_vectors() const { return model_ ? svm_get_nr_sv(model_) : 0; }
@@ -190,25 +208,32 @@ SvmParams SvmClassifier::params() const {
   return p;
 }
 
-GridSearchResult grid_search(const FeatureMatrix& X, const std::vector<int>& y, const GridSearchOptions& options) {
-  options.validate();
-  if (static_cast<std::size_t>(X.rows()) != y.size()) throw Error("grid search: rows and labels differ in number");
-  // Stratified subsample and fold assignment from the seed.
-  Rng rng(options.seed);
+std::vector<std::size_t> stratified_subsample(const std::vector<int>& y, std::size_t max_samples, std::uint64_t seed,
+                                              std::size_t* negatives) {
+  Rng rng(seed);
   std::vector<std::size_t> rows[2];
   for (std::size_t i = 0; i < y.size(); ++i) rows[y[i] > 0].push_back(i);
   std::vector<std::size_t> chosen;
-  std::vector<int> fold;
   for (auto& r : rows) {
     for (std::size_t i = r.size(); i > 1; --i) std::swap(r[i - 1], r[rng.below(i)]);  // Fisher-Yates
     std::size_t keep = r.size();
-    if (options.max_samples > 0 && y.size() > options.max_samples)
-      keep = static_cast<std::size_t>(std::llround(static_cast<double>(r.size()) * options.max_samples / y.size()));
-    for (std::size_t i = 0; i < keep; ++i) {
-      chosen.push_back(r[i]);
-      fold.push_back(static_cast<int>(i % options.folds));
-    }
+    if (max_samples > 0 && y.size() > max_samples)
+      keep = static_cast<std::size_t>(std::llround(static_cast<double>(r.size()) * max_samples / y.size()));
+    chosen.insert(chosen.end(), r.begin(), r.begin() + static_cast<std::ptrdiff_t>(keep));
+    if (negatives && &r == &rows[0]) *negatives = keep;
   }
+  return chosen;
+}
+
+GridSearchResult grid_search(const FeatureMatrix& X, const std::vector<int>& y, const GridSearchOptions& options) {
+  options.validate();
+  if (static_cast<std::size_t>(X.rows()) != y.size()) throw Error("grid search: rows and labels differ in number");
+  // Stratified subsample; folds by rank within each class.
+  std::size_t chosen_negatives = 0;
+  const std::vector<std::size_t> chosen = stratified_subsample(y, options.max_samples, options.seed, &chosen_negatives);
+  std::vector<int> fold;
+  for (std::size_t k = 0; k < chosen.size(); ++k)
+    fold.push_back(static_cast<int>((k < chosen_negatives ? k : k - chosen_negatives) % options.folds));
   GridSearchResult out;
   out.samples = chosen.size();
   for (double C : options.C)

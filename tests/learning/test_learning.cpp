@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
 
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/rng.hpp"
@@ -207,13 +208,25 @@ TEST(StabilityModel, SaveLoadRoundTripGivesSameDecisions) {
     grasps.push_back(cs);
     y.push_back(label);
   }
-  FeatureMatrix X(120, 16);
-  for (int i = 0; i < 120; ++i) X.row(i) = grasp_feature(d, grasps[i]).transpose();
+  // The extended layout and a standardisation, so every file of the folder is exercised.
   StabilityModel m;
   m.dictionary = d;
+  m.layout = {FeatureKind::bag_of_words_hand, 2, 3};
+  const int dim = m.layout.dimension(d);
+  ASSERT_EQ(dim, 16 + 2 + 6);
+  std::vector<Eigen::VectorXd> joints;
+  FeatureMatrix X(120, dim);
+  for (int i = 0; i < 120; ++i) {
+    joints.push_back(Eigen::Vector2d(rng.uniform(0, 1), rng.uniform(0, 2)));
+    X.row(i) = stability_feature(d, m.layout, grasps[i], joints[i]).transpose();
+  }
+  m.feature_mean = X.colwise().mean().transpose();
+  m.feature_scale = Eigen::VectorXd::LinSpaced(dim, 0.5, 2.0);
+  for (int i = 0; i < 120; ++i)
+    X.row(i) = ((X.row(i).transpose() - m.feature_mean).array() / m.feature_scale.array()).matrix().transpose();
   SvmParams p;
   p.C = 4;
-  p.gamma = 4;
+  p.gamma = 0.25;
   m.svm = SvmClassifier::train(X, y, p);
   const std::string dir = temp_dir("model_roundtrip");
   m.save(dir);
@@ -221,10 +234,17 @@ TEST(StabilityModel, SaveLoadRoundTripGivesSameDecisions) {
   ASSERT_EQ(l.dictionary.size(), 16);
   EXPECT_EQ(l.dictionary.sigma, d.sigma);
   for (int j = 0; j < 16; ++j) EXPECT_LT((l.dictionary.centres[j] - d.centres[j]).norm(), 1e-15);
+  EXPECT_EQ(l.layout.kind, FeatureKind::bag_of_words_hand);
+  EXPECT_EQ(l.layout.joints, 2);
+  EXPECT_EQ(l.layout.pads, 3);
+  EXPECT_EQ(l.feature_mean, m.feature_mean);
+  EXPECT_EQ(l.feature_scale, m.feature_scale);
   int agree = 0;
-  for (const auto& g : grasps) {
-    const auto a = m.predict(g), b = l.predict(g);
+  for (int i = 0; i < 120; ++i) {
+    const auto a = m.predict(grasps[i], joints[i]), b = l.predict(grasps[i], joints[i]);
     EXPECT_NEAR(a.decision_value, b.decision_value, 1e-6);
+    // The model standardises internally: its decision is the SVM's on the standardised row.
+    EXPECT_NEAR(a.decision_value, m.svm.decision_value(X.row(i).transpose()), 1e-12);
     agree += a.stable == b.stable;
   }
   EXPECT_EQ(agree, 120);
@@ -237,6 +257,90 @@ TEST(StabilityModel, SaveLoadRoundTripGivesSameDecisions) {
     EXPECT_NE(std::string(e.what()).find("dictionary.json"), std::string::npos);
   }
   EXPECT_THROW(StabilityModel::load(dir + "/missing"), Error);
+  // A feature layout that does not fit the dictionary names features.json.
+  m.save(dir);
+  std::ofstream(fs::path(dir) / "features.json") << R"({"kind": "bag_of_words", "joints": 0, "pads": 0, "mean": [0], "scale": [1]})";
+  try {
+    StabilityModel::load(dir);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("features.json"), std::string::npos);
+  }
+}
+
+TEST(StabilityFeature, HandPartHoldsJointsForceSharesAndCellCounts) {
+  ContactDictionary d;
+  d.centres = {Vec3(0, 0, 0.05), Vec3(0.05, 0, 0.1)};
+  const FeatureLayout layout{FeatureKind::bag_of_words_hand, 3, 4};
+  // Pad 0: one cell of 1 N; pad 2: two cells of 1.5 N each. Total 4 N.
+  const std::vector<sim::TactileContact> cs{contact(0, d.centres[0], 1.0), contact(2, d.centres[1], 1.5),
+                                            contact(2, d.centres[1], 1.5)};
+  const Eigen::Vector3d joints(0.1, 0.2, 0.3);
+  const Eigen::VectorXd x = stability_feature(d, layout, cs, joints);
+  ASSERT_EQ(x.size(), 2 + 3 + 8);
+  EXPECT_LT((x.head(2) - grasp_feature(d, cs)).norm(), 1e-15);
+  EXPECT_EQ(x.segment(2, 3), joints);
+  const Eigen::Vector4d share(0.25, 0, 0.75, 0), cells(1.0 / 24, 0, 2.0 / 24, 0);
+  EXPECT_LT((x.segment(5, 4) - share).norm(), 1e-15);
+  EXPECT_LT((x.segment(9, 4) - cells).norm(), 1e-15);
+  // The paper's layout is the bag of words alone.
+  EXPECT_EQ(stability_feature(d, FeatureLayout{}, cs, joints), grasp_feature(d, cs));
+  EXPECT_EQ(feature_kind_from_string("bag_of_words_hand"), FeatureKind::bag_of_words_hand);
+  EXPECT_THROW(feature_kind_from_string("bow"), Error);
+}
+
+TEST(Svm, DenseDecisionEqualsTheModelFilesExpansion) {
+  // Independent oracle: parse libsvm's saved model (coefficients, support vectors, rho,
+  // gamma) and evaluate sum_i coef_i exp(-gamma |x - s_i|^2) - rho directly.
+  FeatureMatrix X;
+  std::vector<int> y;
+  toy_data(150, 21, X, y);
+  SvmParams p;
+  p.C = 2;
+  p.gamma = 3;
+  const SvmClassifier m = SvmClassifier::train(X, y, p);
+  const std::string path = temp_dir("svm_oracle") + "/m.txt";
+  m.save(path);
+  std::ifstream f(path);
+  std::string line, first_label;
+  double gamma = 0, rho = 0;
+  std::vector<double> coef;
+  std::vector<Eigen::VectorXd> sv;
+  bool in_sv = false;
+  while (std::getline(f, line)) {
+    std::istringstream is(line);
+    if (in_sv) {
+      double c;
+      is >> c;
+      Eigen::VectorXd s = Eigen::VectorXd::Zero(X.cols());
+      std::string tok;
+      while (is >> tok) s[std::stoi(tok.substr(0, tok.find(':'))) - 1] = std::stod(tok.substr(tok.find(':') + 1));
+      coef.push_back(c);
+      sv.push_back(s);
+      continue;
+    }
+    std::string key;
+    is >> key;
+    if (key == "gamma") is >> gamma;
+    if (key == "rho") is >> rho;
+    if (key == "label") is >> first_label;
+    if (key == "SV") in_sv = true;
+  }
+  ASSERT_FALSE(sv.empty());
+  ASSERT_EQ(static_cast<int>(sv.size()), m.num_support_vectors());
+  const double sign = first_label == "1" ? 1.0 : -1.0;
+  // libsvm writes support vectors with 8 digits: compare the model loaded from the file.
+  const SvmClassifier l = SvmClassifier::load(path, static_cast<int>(X.cols()));
+  FeatureMatrix Xt;
+  std::vector<int> yt;
+  toy_data(50, 22, Xt, yt);
+  for (int i = 0; i < 50; ++i) {
+    const Eigen::VectorXd x = Xt.row(i).transpose();
+    double v = -rho;
+    for (std::size_t k = 0; k < sv.size(); ++k) v += coef[k] * std::exp(-gamma * (x - sv[k]).squaredNorm());
+    EXPECT_NEAR(l.decision_value(x), sign * v, 1e-9);
+    EXPECT_NEAR(m.decision_value(x), sign * v, 1e-5);
+  }
 }
 
 TEST(Metrics, ConfusionAndRates) {
@@ -283,4 +387,18 @@ TEST(Split, ObjectSplitIsObjectDisjointAndPerFamily) {
   const auto n = std::count(g.begin(), g.end(), true);
   EXPECT_GT(n, 60);
   EXPECT_LT(n, 120);
+}
+
+TEST(Svm, StratifiedSubsampleKeepsClassSharesWithoutRepeats) {
+  std::vector<int> y;
+  for (int i = 0; i < 1000; ++i) y.push_back(i % 4 == 0 ? -1 : 1);  // 250 negatives
+  std::size_t neg = 0;
+  const auto rows = stratified_subsample(y, 200, 3, &neg);
+  ASSERT_EQ(rows.size(), 200u);
+  EXPECT_EQ(neg, 50u);
+  const std::set<std::size_t> distinct(rows.begin(), rows.end());
+  EXPECT_EQ(distinct.size(), rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) EXPECT_EQ(y[rows[k]], k < neg ? -1 : 1);
+  EXPECT_EQ(stratified_subsample(y, 200, 3), rows);  // seeded
+  EXPECT_EQ(stratified_subsample(y, 0, 3).size(), y.size());
 }

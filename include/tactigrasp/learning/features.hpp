@@ -51,6 +51,35 @@ KMeansResult kmeans_pp(std::span<const Vec3> points, const DictionaryOptions& op
 /// feature is the mean over pads: every component lies in [0, 1]. No contacts: zeros.
 Eigen::VectorXd grasp_feature(const ContactDictionary& dictionary, std::span<const sim::TactileContact> contacts);
 
+/// What the classifier's feature vector holds.
+enum class FeatureKind {
+  bag_of_words,       ///< Eqs. 2-4 only (the paper)
+  bag_of_words_hand,  ///< Eqs. 2-4, then the joint values (rad) and, per pad, its share of
+                      ///< the grasp's total tactile force and its activated cells / 24.
+                      ///< Beyond the paper: the joints say how far each finger closed (the
+                      ///< object's size), which contact locations alone blur.
+};
+const char* to_string(FeatureKind k);
+/// "bag_of_words" or "bag_of_words_hand"; throws tg::Error otherwise.
+FeatureKind feature_kind_from_string(const std::string& name);
+
+/// The layout of a feature vector: its kind and the hand's sizes it depends on.
+struct FeatureLayout {
+  FeatureKind kind = FeatureKind::bag_of_words;
+  int joints = 0;  ///< bag_of_words_hand: joint values per grasp (Barrett: 7)
+  int pads = 0;    ///< bag_of_words_hand: tactile pads of the hand (Barrett: 4)
+  int dimension(const ContactDictionary& d) const {
+    return d.size() + (kind == FeatureKind::bag_of_words_hand ? joints + 2 * pads : 0);
+  }
+};
+
+/// The feature of `layout`: grasp_feature, then (bag_of_words_hand) `joints` and the
+/// per-pad force shares and activated-cell counts. A joint vector of another size than
+/// layout.joints contributes zeros (callers validate at their boundary); contacts on pads
+/// >= layout.pads are left out of the pad part.
+Eigen::VectorXd stability_feature(const ContactDictionary& dictionary, const FeatureLayout& layout,
+                                  std::span<const sim::TactileContact> contacts, const Eigen::VectorXd& joints);
+
 /// The palm-frame positions of the contacts.
 std::vector<Vec3> contact_positions(std::span<const sim::TactileContact> contacts);
 

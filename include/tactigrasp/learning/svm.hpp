@@ -44,7 +44,9 @@ class SvmClassifier {
   static SvmClassifier load(const std::string& path, int dimension = 0);
 
   bool trained() const { return model_ != nullptr; }
-  /// > 0: stable. Never throws; x has the training dimension.
+  /// > 0: stable. Never throws; x has the training dimension. Evaluated from a dense copy
+  /// of the support vectors, sum_i coef_i exp(-gamma (|s_i|^2 + |x|^2 - 2 s_i.x)) - rho, as
+  /// one matrix-vector product (libsvm's own sparse loop is several times slower).
   double decision_value(const Eigen::VectorXd& x) const;
   int predict(const Eigen::VectorXd& x) const { return decision_value(x) > 0 ? 1 : -1; }
   int num_support_vectors() const;
@@ -56,14 +58,21 @@ class SvmClassifier {
   std::unique_ptr<Storage> storage_;
   double sign_ = 1.0;  // flips libsvm's decision when its first label is -1
   int dimension_ = 0;
+  // The decision function in dense form, signed so that > 0 means +1 (set by expand()).
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> support_;
+  Eigen::VectorXd coef_, support_norm2_;
+  double rho_ = 0, gamma_ = 0;
+  void expand();
 };
 
 struct GridSearchOptions {
-  std::vector<double> C = {1, 4, 16, 64, 256};
-  /// Features (Eqs. 2-4) are 64 values of order 0.1-1, so |x - y|^2 is of order 1 and
-  /// useful gammas start well below 1 (libsvm's default is 1 / dimension).
-  std::vector<double> gamma = {1.0 / 64, 1.0 / 16, 0.25, 1, 4};
-  std::vector<double> negative_weight = {1, 2, 3};
+  std::vector<double> C = {1, 4, 16, 64};
+  /// For standardised features (TrainOptions::standardize) |x - y|^2 is about twice the
+  /// dimension (64-79 here), so the grid brackets libsvm's default 1 / dimension.
+  std::vector<double> gamma = {1.0 / 1024, 1.0 / 256, 1.0 / 64, 1.0 / 16};
+  /// Up to 8: with ~70 % stable grasps, a weight of ~2.5 balances the classes, and more
+  /// trades accuracy for fewer false positives.
+  std::vector<double> negative_weight = {1, 2, 4, 8};
   /// The chosen point has the best CV accuracy among those with a CV false-positive rate
   /// <= this (none: the lowest false-positive rate). 1: plain best accuracy.
   double max_false_positive_rate = 1.0;
@@ -84,6 +93,12 @@ struct GridSearchResult {
   std::vector<GridPoint> grid;  ///< every (C, gamma, weight), C-major
   std::size_t samples = 0;      ///< rows used
 };
+
+/// A seeded stratified subsample of the rows of labels y: each class keeps its share of
+/// max_samples (every row when max_samples is 0 or >= y.size()). Rows of class -1 come
+/// first (their number in *negatives), then +1, each class in shuffled order.
+std::vector<std::size_t> stratified_subsample(const std::vector<int>& y, std::size_t max_samples, std::uint64_t seed,
+                                              std::size_t* negatives = nullptr);
 
 /// k-fold cross-validation accuracy and false-positive rate of every (C, gamma, weight) on
 /// a seeded stratified subsample; selection as max_false_positive_rate says (ties: the

@@ -1,8 +1,376 @@
 // experience build / info / query, experiment adjust (issue 6).
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
 #include "cli/commands.hpp"
+#include "cli/grasp_options.hpp"
+#include "tactigrasp/core/error.hpp"
+#include "tactigrasp/experience/database.hpp"
+#include "tactigrasp/experience/experiment.hpp"
+#include "tactigrasp/geometry/surface_fit.hpp"
+#include "tactigrasp/sim/tactile.hpp"
 
 namespace tg::cli {
+namespace {
 
-void add_experience_commands(CLI::App& /*app*/) {}
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+namespace ex = tg::experience;
+
+json pose_json(const Pose& T) {
+  const Eigen::Quaterniond q(T.rotation());
+  const Vec3 t = T.translation();
+  return {{"position", {t.x(), t.y(), t.z()}}, {"orientation_xyzw", {q.x(), q.y(), q.z(), q.w()}}};
+}
+
+json vec_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+std::string hand_of(const ex::ExperienceSpec& s) { return s.hand.empty() ? kDefaultHand : s.hand; }
+std::string catalog_of(const ex::ExperienceSpec& s) { return s.catalog.empty() ? kDefaultCatalog : s.catalog; }
+
+json summary_json(const ex::BuildSummary& s, const std::string& out) {
+  return {{"file", out},
+          {"objects", s.objects},
+          {"stable_grasps", s.stable_grasps},
+          {"perturbed_grasps", s.perturbed},
+          {"built_this_run", s.perturbed_built},
+          {"statuses_this_run", s.statuses},
+          {"seconds", s.seconds},
+          {"plan_seconds", s.plan_seconds},
+          {"experience_seconds", s.experience_seconds}};
+}
+
+// ---- experience build ----------------------------------------------------------------
+
+struct BuildArgs {
+  std::string spec, out;
+  int jobs = 0;
+  bool quiet = false;
+};
+
+void run_build(const BuildArgs& a) {
+  if (a.jobs < 0) throw Error("--jobs: expected >= 0");
+  const ex::ExperienceSpec spec = ex::load_experience_spec(a.spec);
+  const hand::HandModel hand = hand::HandModel::load(hand_of(spec));
+  ex::BuildOptions bo;
+  bo.threads = a.jobs;
+  bo.progress = !a.quiet;
+  const ex::BuildSummary s = ex::build_experience(spec, hand, catalog_of(spec), a.out, bo);
+  std::cout << summary_json(s, a.out).dump(2) << "\n";
+}
+
+// ---- experience info -----------------------------------------------------------------
+
+void run_info(const std::string& file) {
+  ex::ExperienceStore store(file, false);
+  const auto meta = store.metadata();
+  json j;
+  j["file"] = file;
+  j["metadata"] = meta;
+  const auto objects = store.objects();
+  json objs = json::array();
+  for (const auto& o : objects) objs.push_back({{"id", o.id}, {"name", o.name}, {"world_object", pose_json(o.T_world_object)}});
+  j["objects"] = objs;
+  json st = json::array();
+  std::size_t expected = 0;
+  const std::size_t space = meta.count("space_size") ? std::stoul(meta.at("space_size")) : 0;
+  for (const auto& g : store.stable_grasps()) {
+    std::map<std::string, int> statuses;
+    int with_contacts = 0;
+    const auto rows = store.experience(g.id, false);
+    for (const auto& r : rows) ++statuses[r.status], with_contacts += !r.contacts.empty();
+    expected += space;
+    std::string name = std::to_string(g.object_id);
+    for (const auto& o : objects)
+      if (o.id == g.object_id) name = o.name;
+    st.push_back({{"id", g.id},
+                  {"object", name},
+                  {"grasp_index", g.grasp_index},
+                  {"status", g.status},
+                  {"epsilon", g.epsilon},
+                  {"volume", g.volume},
+                  {"tactile_contacts", g.contacts.size()},
+                  {"selected", vec_json(g.selected)},
+                  {"palm", pose_json(g.T_object_palm)},
+                  {"perturbed_grasps", rows.size()},
+                  {"perturbed_with_contacts", with_contacts},
+                  {"perturbed_statuses", statuses}});
+  }
+  j["stable_grasps"] = st;
+  j["perturbed_grasps"] = store.count_experience();
+  j["complete"] = space > 0 && store.count_experience() == expected;
+  std::cout << j.dump(2) << "\n";
+}
+
+// ---- experience query ----------------------------------------------------------------
+
+struct QueryArgs {
+  std::string db;
+  GraspArgs grasp;
+  int k = ex::AdjustOptions{}.k;
+  int local = ex::AdjustOptions{}.local;
+  std::string scope = "all";
+  bool brute_force = false;
+  bool json_out = false;
+};
+
+void run_query(const QueryArgs& a) {
+  if (a.scope != "all" && a.scope != "object") throw Error("--scope: expected all or object");
+  const ex::ExperienceData data = ex::load_experience(a.db);
+  const GraspRun run = execute_grasp(a.grasp, true);
+  const auto& hand = run.scene.hand;
+  if (!data.stable.empty() && data.stable[0].dofs.size() != static_cast<Eigen::Index>(hand.dofs.size()))
+    throw Error(a.db + ": built for another hand (DOF count differs from " + hand.name + ")");
+  const sim::TactileSensor sensor(hand);
+  const geometry::SurfaceIndex surface(run.scene.object.mesh);
+  const sim::TactileReading reading = sim::read_tactile(sensor, surface, run.T_world_object, run.result);
+  const auto sel = ex::selected_dofs(hand);
+  const ex::GraspSignature gx = ex::signature(reading.contacts, ex::selected_values(sel, run.result.state.dofs));
+  int object_id = -1;
+  if (a.scope == "object") {
+    for (const auto& o : data.objects)
+      if (o.name == a.grasp.object) object_id = o.id;
+    if (object_id < 0) throw Error("--scope object: '" + a.grasp.object + "' is not in " + a.db);
+  }
+  std::vector<int> ids;
+  const ex::ExperienceIndex index = ex::make_index(data, object_id, &ids);
+  ex::AdjustOptions ao;
+  ao.k = a.k;
+  ao.local = a.local;
+  ao.brute_force = a.brute_force;
+  const auto t0 = std::chrono::steady_clock::now();
+  const ex::AdjustResult r = ex::compute_adjustment(index, gx, ao);
+  const double ms = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  auto name_of = [&](int object) {
+    for (const auto& o : data.objects)
+      if (o.id == object) return o.name;
+    return std::to_string(object);
+  };
+  json nb = json::array();
+  for (std::size_t i = 0; i < r.stable.size(); ++i) {
+    const auto& g = data.stable[ids[r.stable[i].index]];
+    nb.push_back({{"stable_id", g.id}, {"object", name_of(g.object_id)}, {"distance", r.stable[i].distance},
+                  {"local_sum", r.reference[i]}});
+  }
+  json j;
+  j["grasp"] = {{"status", sim::status_name(run.result.status)},
+                {"tactile_contacts", reading.contacts.size()},
+                {"pads_in_contact", reading.pads_in_contact},
+                {"palm", pose_json(run.T_world_object.inverse() * run.result.T_world_palm)}};
+  j["neighbours"] = nb;
+  j["decision"] = ex::to_string(r.decision);
+  j["nearest_local"] = r.nearest_local;
+  j["query_ms"] = ms;
+  if (r.chosen >= 0) {
+    const auto& g = data.stable[ids[r.chosen]];
+    json m = json::array();
+    for (const auto& x : r.matches) m.push_back({{"entry", x.entry}, {"distance", x.distance}});
+    const Pose goal = run.T_world_object.inverse() * run.result.T_world_palm * r.adjustment.motion;
+    j["adjustment"] = {{"stable_id", g.id},
+                       {"object", name_of(g.object_id)},
+                       {"local_matches", m},
+                       {"used", r.used},
+                       {"identity", r.adjustment.is_identity()},
+                       {"motion", pose_json(r.adjustment.motion)},
+                       {"selected_change", vec_json(r.adjustment.selected)},
+                       {"goal_palm", pose_json(goal)}};
+  }
+  if (a.json_out) {
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  std::printf("decision: %s (nearest stable grasp %.4f m, nearest local entry %.4f m, %zu contacts)\n",
+              ex::to_string(r.decision), r.stable.front().distance, r.nearest_local, reading.contacts.size());
+  if (r.chosen >= 0) {
+    const Vec3 p = r.adjustment.motion.translation();
+    std::printf("adjustment: move (%.4f, %.4f, %.4f) m, turn %.4f rad, selected DOFs change %s (%d entries used)\n",
+                p.x(), p.y(), p.z(), rotation_angle(r.adjustment.motion), vec_json(r.adjustment.selected).dump().c_str(),
+                r.used);
+  }
+}
+
+// ---- experiment adjust ---------------------------------------------------------------
+
+struct AdjustArgs {
+  std::string spec, out = "adjust-results", db;
+  std::uint64_t seed = 0;
+  int trials = 0;
+  int jobs = 0;
+  bool quiet = false;
+  bool json_out = false;
+  bool no_plot = false;
+};
+
+json series_json(const ex::StepSummary& s) {
+  json dec = json::array(), st = json::array();
+  for (const auto& d : s.decisions) dec.push_back(d);
+  for (const auto& d : s.statuses) st.push_back(d);
+  json md = json::array();
+  for (double d : s.mean_distance) md.push_back(std::isfinite(d) ? json(d) : json(nullptr));
+  return {{"fraction_stable", s.fraction_stable}, {"mean_distance", md}, {"no_contact", s.no_contact},
+          {"decisions", dec}, {"statuses", st}};
+}
+
+bool database_complete(const std::string& path) {
+  ex::ExperienceStore store(path, false);
+  const auto meta = store.metadata();
+  if (!meta.count("space_size")) return false;
+  const auto stable = store.stable_grasps();
+  return !stable.empty() && store.count_experience() == stable.size() * std::stoul(meta.at("space_size"));
+}
+
+void run_adjust(const AdjustArgs& a) {
+  if (a.jobs < 0) throw Error("--jobs: expected >= 0");
+  if (a.trials < 0) throw Error("--trials: expected >= 1");
+  const ex::SimulationSpec spec = ex::load_simulation_spec(a.spec);
+  if (spec.experience_spec.empty() && a.db.empty())
+    throw Error(a.spec + ": no experience_spec and no --db: nothing says which database to use");
+  const ex::ExperienceSpec espec = spec.experience_spec.empty() ? ex::ExperienceSpec{} : ex::load_experience_spec(spec.experience_spec);
+  fs::create_directories(a.out);
+  const std::string db = a.db.empty() ? (fs::path(a.out) / "experience.sqlite").string() : a.db;
+  if (!fs::exists(db) || !database_complete(db)) {
+    if (spec.experience_spec.empty()) throw Error(db + ": incomplete database and no experience_spec to build it with");
+    std::fprintf(stderr, "experiment adjust: %s %s; building it from %s\n", db.c_str(),
+                 fs::exists(db) ? "is incomplete" : "does not exist", spec.experience_spec.c_str());
+    ex::BuildOptions bo;
+    bo.threads = a.jobs;
+    bo.progress = !a.quiet;
+    const hand::HandModel hand = hand::HandModel::load(hand_of(espec));
+    const auto s = ex::build_experience(espec, hand, catalog_of(espec), db, bo);
+    std::fprintf(stderr, "experiment adjust: database built in %.1f s (%zu perturbed grasps)\n", s.seconds, s.perturbed);
+  }
+  const ex::ExperienceData data = ex::load_experience(db);
+  const hand::HandModel hand = hand::HandModel::load(hand_of(espec));
+  ex::ExperimentOptions eo;
+  eo.threads = a.jobs;
+  eo.progress = !a.quiet;
+  eo.trials_override = a.trials;
+  eo.seed_override = a.seed;
+  const ex::ExperimentResult r = ex::run_adjust_experiment(spec, data, hand, catalog_of(espec), eo);
+  const int steps = static_cast<int>(r.overall.fraction_stable.size()) - 1;
+
+  json j;
+  j["spec"] = a.spec;
+  j["database"] = db;
+  j["trials_per_object"] = r.trials.size() / std::max<std::size_t>(1, r.objects.size());
+  j["steps"] = steps;
+  j["stable_epsilon"] = spec.stable_epsilon;
+  j["quality"] = "point contacts, mu " + std::to_string(data.spec.mu) + ", " + quality::to_string(data.spec.gws) +
+                 " GWS, " + std::to_string(data.spec.cone_edges) + " cone edges";
+  j["seconds"] = r.seconds;
+  json per = json::object();
+  for (std::size_t o = 0; o < r.objects.size(); ++o) per[r.objects[o]] = series_json(r.per_object[o]);
+  j["objects"] = per;
+  j["overall"] = series_json(r.overall);
+  std::ofstream(fs::path(a.out) / "adjust.json") << j.dump(2) << "\n";
+  {
+    std::ofstream csv(fs::path(a.out) / "adjust_summary.csv");
+    csv << "object,step,fraction_stable,mean_distance,no_contact\n";
+    auto rows = [&](const std::string& name, const ex::StepSummary& s) {
+      for (int k = 0; k <= steps; ++k)
+        csv << name << "," << k << "," << s.fraction_stable[k] << "," << s.mean_distance[k] << "," << s.no_contact[k]
+            << "\n";
+    };
+    for (std::size_t o = 0; o < r.objects.size(); ++o) rows(r.objects[o], r.per_object[o]);
+    rows("overall", r.overall);
+  }
+  {
+    std::ofstream csv(fs::path(a.out) / "adjust_trials.csv");
+    csv << "object,trial,x,y,z,roll,pitch,theta,spread,step,status,decision,epsilon,distance,contacts\n";
+    for (const auto& t : r.trials)
+      for (std::size_t k = 0; k < t.steps.size(); ++k) {
+        const auto& e = t.error.error;
+        const auto& s = t.steps[k];
+        csv << r.objects[t.object] << "," << t.trial << "," << e.x << "," << e.y << "," << e.z << "," << e.roll << ","
+            << e.pitch << "," << e.theta << "," << t.error.spread << "," << k << "," << s.status << ","
+            << ex::to_string(s.decision) << "," << s.epsilon << "," << s.distance << "," << s.contacts << "\n";
+      }
+  }
+  if (!a.no_plot) {
+    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string cmd = python + " '" + std::string(TG_SOURCE_DIR) + "/bench/plot_adjust.py' '" +
+                            (fs::path(a.out) / "adjust.json").string() + "' '" + a.out + "'";
+    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "warning: the plots failed (%s)\n", cmd.c_str());
+    else j["plots"] = {(fs::path(a.out) / "adjust_distance.png").string(), (fs::path(a.out) / "adjust_stable.png").string()};
+  }
+  if (a.json_out) {
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  std::printf("Fraction of grasps with epsilon > %.2f after the initial grasp (0) and each adjustment\n",
+              spec.stable_epsilon);
+  std::printf("%-18s", "object");
+  for (int k = 0; k <= steps; ++k) std::printf(" %6d", k);
+  std::printf("\n");
+  auto row = [&](const std::string& n, const std::vector<double>& v, double scale, const char* fmt) {
+    std::printf("%-18s", n.c_str());
+    for (double x : v) std::printf(fmt, scale * x);
+    std::printf("\n");
+  };
+  for (std::size_t o = 0; o < r.objects.size(); ++o) row(r.objects[o], r.per_object[o].fraction_stable, 1, " %6.2f");
+  row("overall", r.overall.fraction_stable, 1, " %6.2f");
+  std::printf("\nMean Eq. 6 distance to the nearest stable grasp (mm)\n");
+  for (std::size_t o = 0; o < r.objects.size(); ++o) row(r.objects[o], r.per_object[o].mean_distance, 1e3, " %6.1f");
+  row("overall", r.overall.mean_distance, 1e3, " %6.1f");
+  std::printf("\n%zu trials in %.1f s; results in %s\n", r.trials.size(), r.seconds, a.out.c_str());
+}
+
+}  // namespace
+
+void add_experience_commands(CLI::App& app) {
+  auto* exp = app.add_subcommand("experience", "Tactile-experience database (paper Sec. 4.1-4.3)");
+  exp->require_subcommand(1);
+
+  auto ba = std::make_shared<BuildArgs>();
+  auto* build = exp->add_subcommand("build", "Build (or resume) the experience database (Algorithm 2)");
+  build->add_option("--spec", ba->spec, "Experience spec YAML (problems/paper/experience.yaml)")->required();
+  build->add_option("--out", ba->out, "SQLite file; an existing one of the same spec is resumed")->required();
+  build->add_option("--jobs", ba->jobs, "OpenMP threads (0: all)")->capture_default_str();
+  build->add_flag("--quiet", ba->quiet, "No progress on stderr");
+  build->callback([ba] { run_build(*ba); });
+
+  auto file = std::make_shared<std::string>();
+  auto* info = exp->add_subcommand("info", "Summary of an experience database (JSON)");
+  info->add_option("file", *file, "Experience database SQLite file")->required();
+  info->callback([file] { run_info(*file); });
+
+  auto qa = std::make_shared<QueryArgs>();
+  auto* query = exp->add_subcommand(
+      "query", "Execute a grasp on the table, read the pads, query the database: neighbours, decision, adjustment");
+  query->add_option("--db", qa->db, "Experience database SQLite file")->required();
+  add_grasp_options(*query, qa->grasp);
+  query->add_option("--k", qa->k, "Stable neighbours (Algorithm 1)")->capture_default_str();
+  query->add_option("--local", qa->local, "Nearest local entries per neighbour")->capture_default_str();
+  query->add_option("--scope", qa->scope, "all: every stable grasp; object: those of --object")->capture_default_str();
+  query->add_flag("--brute-force", qa->brute_force, "Search without the index");
+  query->add_flag("--json", qa->json_out, "JSON on stdout");
+  query->callback([qa] { run_query(*qa); });
+
+  CLI::App* experiment = app.get_subcommand("experiment");
+  auto aa = std::make_shared<AdjustArgs>();
+  auto* adj = experiment->add_subcommand(
+      "adjust", "Hand adjustment in simulation (Sec. 5.2.3, Figs. 13 and 14): pose errors, then 5 adjustments");
+  adj->add_option("--spec", aa->spec, "Simulation spec YAML (problems/paper/simulation.yaml)")->required();
+  adj->add_option("--seed", aa->seed, "Override the spec's seed (> 0)");
+  adj->add_option("--trials", aa->trials, "Override the pose errors per object");
+  adj->add_option("--out", aa->out, "Output folder: adjust.json, adjust_summary.csv, adjust_trials.csv, PNG plots")
+      ->capture_default_str();
+  adj->add_option("--db", aa->db, "Experience database (default OUT/experience.sqlite; built from the spec's "
+                                  "experience_spec when missing or incomplete)");
+  adj->add_option("--jobs", aa->jobs, "OpenMP threads (0: all)")->capture_default_str();
+  adj->add_flag("--quiet", aa->quiet, "No progress on stderr");
+  adj->add_flag("--no-plot", aa->no_plot, "Skip the PNG plots");
+  adj->add_flag("--json", aa->json_out, "JSON on stdout");
+  adj->callback([aa] { run_adjust(*aa); });
+}
 
 }  // namespace tg::cli

@@ -27,7 +27,16 @@ hand::HandState opened_state(const hand::HandModel& hand, const Eigen::VectorXd&
 AutograspResult execute_adjustment(const hand::HandModel& hand, collision::World& world, const Pose& T_world_goal,
                                    const Eigen::VectorXd& goal_dofs, const AdjustmentOptions& options) {
   options.validate();
-  const hand::HandState open = opened_state(hand, goal_dofs);
+  hand::HandState open = opened_state(hand, goal_dofs);
+  if (options.open_dofs.size() != 0) {
+    if (options.open_dofs.size() != hand.num_dofs())
+      throw Error("sim::AdjustmentOptions.open_dofs: expected " + std::to_string(hand.num_dofs()) + " DOF values, got " +
+                  std::to_string(options.open_dofs.size()));
+    Eigen::VectorXd v = open.dofs;
+    for (int d = 0; d < hand.num_dofs(); ++d)
+      if (hand.dofs[d].closes) v[d] = options.open_dofs[d];
+    open = hand.state_from_dofs(v);
+  }
   const Vec3 approach = (T_world_goal.linear() * hand.approach_direction).normalized();
   AutograspOptions guarded = options.autograsp;
   guarded.approach = true;

@@ -19,6 +19,12 @@ struct AdjustmentOptions {
   double max_backoff = 0.25;  ///< metres: the farthest start behind the goal
   /// The closing (approach_distance and approach are set by execute_adjustment).
   AutograspOptions autograsp;
+  /// Optional: the closing DOFs of the opened hand take these values (one per hand DOF; the
+  /// others are ignored) instead of their defaults. The Barrett's defaults are the flat
+  /// hand, whose fingers reach 15 cm in the palm plane: from a side approach on a table
+  /// they overlap the table at every backoff, so the experience database opens to the
+  /// stable grasp's pre-shape. Empty: the defaults.
+  Eigen::VectorXd open_dofs;
   void validate() const;  ///< throws tg::Error naming the field
 };
 

@@ -1,0 +1,133 @@
+// Experience-database query time (issue 6 goals: <= 1 ms median on the five-object
+// database, <= 10 ms on a synthetic database 100x larger). One query = Algorithm 1 with the
+// decision: the k = 20 nearest stable grasps, the 5 nearest local entries of each,
+// Algorithm 3. Queries: 200 perturbed grasps of the database, every contact moved by
+// N(0, 1 mm) per axis (new grasps near the experience, as in the experiment).
+//
+//   TG_EXPERIENCE_DB=FILE [TG_LEAF=16] bench_experience   (default: build-experience/experience.sqlite)
+//
+// real/index, real/brute: the database as built. synthetic100x/*: every stable grasp and
+// its local experience copied 100 times (500 stable grasps, 2.28 M perturbed grasps), each
+// copy shifted rigidly by N(0, 5 mm) per axis plus N(0, 0.5 mm) per contact.
+// Counters: median_us and p90_us over the individual queries; distances (exact Eq. 6
+// evaluations per query).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <memory>
+#include <string>
+
+#include "tactigrasp/core/rng.hpp"
+#include "tactigrasp/experience/database.hpp"
+
+using namespace tg;
+using namespace tg::experience;
+
+namespace {
+
+std::string db_path() {
+  const char* e = std::getenv("TG_EXPERIENCE_DB");
+  return e ? e : TG_SOURCE_DIR "/build-experience/experience.sqlite";
+}
+
+// TG_LEAF: the index's leaf size (default 16).
+int leaf() {
+  const char* e = std::getenv("TG_LEAF");
+  return e ? std::atoi(e) : 16;
+}
+
+GraspSignature jitter(const GraspSignature& s, Rng& rng, double sigma, const Vec3& shift = Vec3::Zero()) {
+  GraspSignature out = s;
+  for (auto& p : out.points) p += shift + sigma * Vec3(rng.normal(), rng.normal(), rng.normal());
+  return out;
+}
+
+struct Setup {
+  std::unique_ptr<ExperienceData> data;
+  std::unique_ptr<ExperienceIndex> real, synthetic;
+  std::vector<GraspSignature> queries;
+  std::string error;
+
+  Setup() {
+    try {
+      data = std::make_unique<ExperienceData>(load_experience(db_path()));
+    } catch (const std::exception& e) {
+      error = e.what();
+      return;
+    }
+    real = std::make_unique<ExperienceIndex>(make_index(*data, -1, nullptr, leaf()));
+    Rng rng(11);
+    for (int i = 0; i < 200; ++i) {
+      const auto& l = data->local[rng.below(data->local.size())];
+      const auto& s = l.signatures[rng.below(l.signatures.size())];
+      if (s.points.empty()) {
+        --i;
+        continue;
+      }
+      queries.push_back(jitter(s, rng, 0.001));
+    }
+  }
+
+  void make_synthetic() {
+    if (synthetic || !data) return;
+    std::vector<GraspSignature> stable;
+    std::vector<LocalExperience> local;
+    Rng rng(12);
+    for (int copy = 0; copy < 100; ++copy)
+      for (std::size_t s = 0; s < data->stable.size(); ++s) {
+        const Vec3 shift = 0.005 * Vec3(rng.normal(), rng.normal(), rng.normal());
+        stable.push_back(jitter(signature(data->stable[s]), rng, 0.0005, shift));
+        LocalExperience l;
+        l.adjustments = data->local[s].adjustments;
+        l.signatures.reserve(data->local[s].signatures.size());
+        for (const auto& e : data->local[s].signatures) l.signatures.push_back(jitter(e, rng, 0.0005, shift));
+        local.push_back(std::move(l));
+      }
+    synthetic = std::make_unique<ExperienceIndex>(std::move(stable), std::move(local), data->spec.distance, leaf());
+  }
+};
+
+Setup& setup() {
+  static Setup s;
+  return s;
+}
+
+void run(benchmark::State& state, bool synthetic, bool brute) {
+  Setup& s = setup();
+  if (!s.error.empty()) {
+    state.SkipWithError(("no database: " + s.error + " (set TG_EXPERIENCE_DB)").c_str());
+    return;
+  }
+  if (synthetic) s.make_synthetic();
+  const ExperienceIndex& index = synthetic ? *s.synthetic : *s.real;
+  AdjustOptions o;
+  o.brute_force = brute;
+  std::vector<double> us;
+  std::size_t q = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const AdjustResult r = compute_adjustment(index, s.queries[q++ % s.queries.size()], o);
+    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    benchmark::DoNotOptimize(r.adjustment.motion.data());
+  }
+  std::sort(us.begin(), us.end());
+  state.counters["median_us"] = us[us.size() / 2];
+  state.counters["p90_us"] = us[us.size() * 9 / 10];
+  state.counters["stable"] = static_cast<double>(index.stable().size());
+  state.counters["perturbed"] = static_cast<double>(index.local_size());
+}
+
+void BM_real_index(benchmark::State& s) { run(s, false, false); }
+void BM_real_brute(benchmark::State& s) { run(s, false, true); }
+void BM_synthetic100x_index(benchmark::State& s) { run(s, true, false); }
+void BM_synthetic100x_brute(benchmark::State& s) { run(s, true, true); }
+
+}  // namespace
+
+BENCHMARK(BM_real_index)->Unit(benchmark::kMicrosecond)->Iterations(1000);
+BENCHMARK(BM_real_brute)->Unit(benchmark::kMicrosecond)->Iterations(200);
+BENCHMARK(BM_synthetic100x_index)->Unit(benchmark::kMicrosecond)->Iterations(1000);
+BENCHMARK(BM_synthetic100x_brute)->Unit(benchmark::kMicrosecond)->Iterations(20);
+BENCHMARK_MAIN();

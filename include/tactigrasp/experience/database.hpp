@@ -1,0 +1,225 @@
+#pragma once
+// The tactile-experience database (paper Sec. 4.1, 5.2.2) and its builder (Algorithm 2).
+//
+// Scene: each object stands on the table z = 0 (sim::table_top_pose). Its stable grasps
+// come from the planner (planning::plan, table feasible, from a side approach), are
+// re-executed on the table and read by the pads. For every perturbation of the
+// uncertainty space the OBJECT is moved by the pose error (sim::apply_pose_error about its
+// centre of mass), the stable grasp's start pose and pre-shape (selected DOFs changed) are
+// executed with the same guarded approach, and the pads are read. Each perturbed grasp
+// stores the Adj that brings the hand, from its current pose, back to the stable grasp
+// relative to the object:  Adj = T_world_palm^-1 * T_world_object' * T_object_palm(stable).
+//
+// Spec YAML (problems/paper/experience.yaml; every field optional, defaults shown):
+//   seed: 1
+//   hand: <path>                    # hand directory, relative to the spec; default Barrett
+//   catalog: <path>                 # object catalog YAML, relative to the spec; default models/objects
+//   objects: [snapple_bottle, box, detergent_bottle, cup, rock]
+//   stable_grasps_per_object: 1
+//   planner:
+//     approach_dir: [1, 0, 0]       # object frame: the palm starts on this side
+//     roll_deg: 0
+//     algorithm: LN_BOBYQA
+//     evaluations: 600
+//     starts: 2
+//   space:                          # [min, max, step]; a single value when min == max
+//     x_mm: [-30, 30, 5]
+//     y_mm: [-30, 30, 5]
+//     z_mm: [0, 0, 0]
+//     roll_deg: [0, 0, 0]
+//     pitch_deg: [0, 0, 0]
+//     theta_deg: [-20, 20, 5]
+//     spread_deg: [-5, 5, 5]        # change of every selected DOF (Barrett: spread)
+//   quality: {mu: 1.0, gws: l1, cone_edges: 8}
+//   distance: {alpha: 0.1}          # m/rad
+//   batch: 512                      # perturbed grasps per transaction
+//
+// SQLite schema (version 1; JSON text columns, readable with the sqlite3 shell):
+//   metadata(key TEXT PRIMARY KEY, value TEXT)
+//       schema_version, spec (ExperienceSpec::to_json), hand, selected_dofs (JSON names),
+//       space_size, created_utc
+//   objects(id INTEGER PRIMARY KEY, name TEXT UNIQUE, source TEXT,
+//           world_object TEXT,   -- JSON [x, y, z, qx, qy, qz, qw]: T_world_object on the table
+//           com TEXT)            -- JSON [x, y, z], object frame
+//   stable_grasps(id INTEGER PRIMARY KEY, object_id INTEGER, grasp_index INTEGER,
+//           start_palm TEXT,     -- JSON pose: planned palm start, object frame
+//           start_dofs TEXT,     -- JSON: planned pre-shape
+//           palm TEXT,           -- JSON pose: T_object_palm after approach and closing
+//           dofs TEXT, joints TEXT, selected TEXT,   -- JSON arrays
+//           frame TEXT,          -- JSON array, one force (N) per tactile cell (Barrett: 96)
+//           contacts TEXT,       -- JSON [[cell, pad, link, x, y, z, qx, qy, qz, qw, force], ...] palm frame
+//           status TEXT, epsilon REAL, volume REAL,
+//           UNIQUE(object_id, grasp_index))
+//   experience(stable_id INTEGER, idx INTEGER,     -- idx: index in the uncertainty space
+//           perturbation TEXT,   -- JSON [x, y, z, roll, pitch, theta, spread] (m, rad)
+//           status TEXT,         -- sim::status_name of the perturbed grasp
+//           palm TEXT,           -- JSON pose: T_object'_palm, perturbed object frame
+//           adj TEXT,            -- JSON pose: Adj, current palm frame
+//           adj_selected TEXT,   -- JSON: change of the selected DOFs (stable - perturbed)
+//           dofs TEXT, joints TEXT, selected TEXT, frame TEXT, contacts TEXT,
+//           PRIMARY KEY (stable_id, idx))
+// Resuming: a rerun with the same spec computes only the (stable_id, idx) rows missing;
+// each batch is one transaction.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "tactigrasp/core/rng.hpp"
+#include "tactigrasp/core/units.hpp"
+#include "tactigrasp/experience/adjustment.hpp"
+#include "tactigrasp/quality/wrench_set.hpp"
+#include "tactigrasp/sim/pose_error.hpp"
+#include "tactigrasp/sim/tactile.hpp"
+
+struct sqlite3;
+
+namespace tg::experience {
+
+/// One axis of the uncertainty space: min, min + step, ..., max (SI units).
+struct SpaceAxis {
+  double min = 0, max = 0, step = 0;  ///< step 0: the single value min (== max)
+  std::vector<double> values() const;
+};
+
+struct Perturbation {
+  sim::PoseError error;
+  double spread = 0;  ///< change of the selected DOFs (rad)
+};
+
+struct UncertaintySpace {
+  SpaceAxis x{-0.03, 0.03, 0.005}, y{-0.03, 0.03, 0.005}, z, roll, pitch;
+  SpaceAxis theta{-deg_to_rad(20), deg_to_rad(20), deg_to_rad(5)};
+  SpaceAxis spread{-deg_to_rad(5), deg_to_rad(5), deg_to_rad(5)};
+  std::size_t size() const;
+  /// Perturbation `i` (0 <= i < size()): spread outermost (Algorithm 2), then theta,
+  /// pitch, roll, z, y, x innermost.
+  Perturbation at(std::size_t i) const;
+  /// A uniform random perturbation within the axes' ranges (the experiment's pose errors).
+  Perturbation sample(Rng& rng) const;
+  void validate() const;  ///< throws tg::Error naming the axis
+};
+
+struct ExperienceSpec {
+  std::uint64_t seed = 1;
+  std::string hand;     ///< empty: the caller's default (resolved against the spec's directory)
+  std::string catalog;  ///< empty: the caller's default
+  std::vector<std::string> objects{"snapple_bottle", "box", "detergent_bottle", "cup", "rock"};
+  int stable_grasps_per_object = 1;
+  Vec3 approach_dir = Vec3::UnitX();
+  double roll = 0;
+  std::string algorithm = "LN_BOBYQA";
+  int evaluations = 600;
+  int starts = 2;
+  UncertaintySpace space;
+  double mu = 1.0;
+  quality::GwsType gws = quality::GwsType::l1;
+  int cone_edges = 8;
+  DistanceOptions distance;
+  int batch = 512;
+  void validate() const;        ///< throws tg::Error naming the field
+  std::string to_json() const;  ///< canonical settings (metadata; a rerun must match)
+};
+
+/// Reads a spec; errors name the file, field and line. Relative hand/catalog paths are
+/// made absolute against the spec's directory.
+ExperienceSpec load_experience_spec(const std::string& path);
+
+struct ObjectRecord {
+  int id = -1;
+  std::string name, source;
+  Pose T_world_object = Pose::Identity();
+  Vec3 center_of_mass = Vec3::Zero();
+};
+
+struct StableGrasp {
+  int id = -1, object_id = -1, grasp_index = -1;
+  Pose T_object_start = Pose::Identity();
+  Eigen::VectorXd start_dofs;
+  Pose T_object_palm = Pose::Identity();
+  Eigen::VectorXd dofs, joints, selected;
+  std::vector<double> frame;
+  std::vector<sim::TactileContact> contacts;
+  std::string status;
+  double epsilon = 0, volume = 0;
+};
+
+struct ExperienceRecord {
+  int stable_id = -1, index = -1;
+  Perturbation perturbation;
+  std::string status;
+  Pose T_object_palm = Pose::Identity();  ///< perturbed object frame
+  Adjustment adj;
+  Eigen::VectorXd dofs, joints, selected;
+  std::vector<double> frame;
+  std::vector<sim::TactileContact> contacts;
+};
+
+class ExperienceStore {
+ public:
+  /// Opens the file (create: make it and the tables if needed; otherwise it must exist and
+  /// hold an experience database). tg::Error names the file.
+  explicit ExperienceStore(const std::string& path, bool create = false);
+  ~ExperienceStore();
+  ExperienceStore(const ExperienceStore&) = delete;
+  ExperienceStore& operator=(const ExperienceStore&) = delete;
+
+  std::map<std::string, std::string> metadata() const;
+  void set_metadata(const std::string& key, const std::string& value);
+  void insert_object(const ObjectRecord& o);
+  std::vector<ObjectRecord> objects() const;
+  /// One transaction (an object's stable grasps); assigns and returns the ids.
+  std::vector<int> insert_stable(const std::vector<StableGrasp>& grasps);
+  std::vector<StableGrasp> stable_grasps() const;
+  /// One transaction.
+  void insert_experience(const std::vector<ExperienceRecord>& records);
+  /// Stored space indices of a stable grasp.
+  std::vector<int> experience_indices(int stable_id) const;
+  std::size_t count_experience() const;
+  /// Every record of a stable grasp, by index; `full` false skips frame, joints and dofs.
+  std::vector<ExperienceRecord> experience(int stable_id, bool full = true) const;
+  const std::string& path() const { return path_; }
+
+ private:
+  void exec(const std::string& sql) const;
+  sqlite3* db_ = nullptr;
+  std::string path_;
+};
+
+struct BuildOptions {
+  int threads = 0;       ///< OpenMP threads; 0: default
+  bool progress = true;  ///< tg::Progress on stderr
+};
+
+struct BuildSummary {
+  int objects = 0, stable_grasps = 0;
+  std::size_t perturbed = 0;          ///< rows in the file after this run
+  std::size_t perturbed_built = 0;    ///< by this run
+  std::map<std::string, std::size_t> statuses;  ///< of the grasps built by this run
+  double seconds = 0, plan_seconds = 0, experience_seconds = 0;
+};
+
+/// Builds or resumes the database (Algorithm 2). Throws tg::Error if the file holds a
+/// database of another spec, or the planner finds no force-closure grasp for an object.
+BuildSummary build_experience(const ExperienceSpec& spec, const hand::HandModel& hand, const std::string& catalog,
+                              const std::string& out, const BuildOptions& options = {});
+
+/// Everything a query needs, read from a file.
+struct ExperienceData {
+  std::map<std::string, std::string> metadata;
+  ExperienceSpec spec;                 ///< from the metadata (hand and catalog empty)
+  std::vector<ObjectRecord> objects;
+  std::vector<StableGrasp> stable;
+  std::vector<LocalExperience> local;  ///< per stable grasp, in space-index order
+};
+ExperienceData load_experience(const std::string& path);
+
+/// The index of the stable grasps of object `object_id` (-1: all) and their experience;
+/// `stable_ids` receives the positions in data.stable of the index's stable grasps.
+ExperienceIndex make_index(const ExperienceData& data, int object_id = -1, std::vector<int>* stable_ids = nullptr,
+                           int leaf_size = 16);
+
+/// The signature of a stable grasp or a perturbed grasp.
+GraspSignature signature(const StableGrasp& g);
+
+}  // namespace tg::experience

@@ -1,0 +1,192 @@
+#include "tactigrasp/experience/adjustment.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "tactigrasp/core/error.hpp"
+
+namespace tg::experience {
+
+bool Adjustment::is_identity() const {
+  return motion.matrix().isIdentity(0.0) && (selected.size() == 0 || selected.isZero(0.0));
+}
+
+ExperienceIndex::ExperienceIndex(std::vector<GraspSignature> stable, std::vector<LocalExperience> local,
+                                 const DistanceOptions& distance, int leaf_size)
+    : stable_(std::move(stable), distance, leaf_size) {
+  if (local.size() != stable_.size())
+    throw Error("experience::ExperienceIndex: " + std::to_string(stable_.size()) + " stable grasps but " +
+                std::to_string(local.size()) + " local experiences");
+  local_index_.reserve(local.size());
+  for (auto& l : local) {
+    if (l.adjustments.size() != l.signatures.size())
+      throw Error("experience::ExperienceIndex: one adjustment per local signature expected");
+    local_index_.emplace_back(std::move(l.signatures), distance, leaf_size);
+    local_adj_.push_back(std::move(l.adjustments));
+  }
+}
+
+std::size_t ExperienceIndex::local_size() const {
+  std::size_t n = 0;
+  for (const auto& l : local_index_) n += l.size();
+  return n;
+}
+
+const char* to_string(Decision d) {
+  switch (d) {
+    case Decision::close_enough: return "close_enough";
+    case Decision::adjust: return "adjust";
+    case Decision::explore: return "explore";
+  }
+  return "?";
+}
+
+void AdjustOptions::validate() const {
+  if (k < 1) throw Error("experience::AdjustOptions.k: expected >= 1");
+  if (local < 1) throw Error("experience::AdjustOptions.local: expected >= 1");
+  if (!(t1 >= 0 && std::isfinite(t1))) throw Error("experience::AdjustOptions.t1: expected a finite distance >= 0");
+  if (!(t2 >= t1 && std::isfinite(t2))) throw Error("experience::AdjustOptions.t2: expected a finite distance >= t1");
+}
+
+Adjustment weighted_transformation(const std::vector<double>& distances, const std::vector<Adjustment>& adjustments,
+                                   double stable_distance, int* used) {
+  if (distances.size() != adjustments.size())
+    throw Error("experience::weighted_transformation: one distance per adjustment expected");
+  // Algorithm 3 lines 1-7: M = the last index whose entry is at least as close to Gx as its
+  // stable grasp (entries are ranked, so with one stable grasp this is a count).
+  int M = 0;
+  for (std::size_t i = 0; i < distances.size(); ++i)
+    if (distances[i] <= stable_distance) M = static_cast<int>(i) + 1;
+  if (used) *used = M;
+  Adjustment out;
+  out.selected = Eigen::VectorXd::Zero(adjustments.empty() ? 0 : adjustments[0].selected.size());
+  if (M == 0) return out;  // lines 8-10: <p = 0, o = (1, 0, 0, 0), s = 0>
+  // Interpretation: weight = 1 / dist is infinite for an entry at distance 0; the limit of
+  // the weighted mean is then that entry (the first such) alone.
+  for (int i = 0; i < M; ++i)
+    if (distances[i] == 0) {
+      out = adjustments[i];
+      return out;
+    }
+  double dist_sum = 0;  // line 11: sum of 1 / dist over the first M
+  for (int i = 0; i < M; ++i) dist_sum += 1.0 / distances[i];
+  Vec3 p = Vec3::Zero();
+  Eigen::Vector4d o = Eigen::Vector4d::Zero();
+  const Eigen::Quaterniond q0(adjustments[0].motion.rotation());
+  for (int i = 0; i < M; ++i) {
+    const double w = (1.0 / distances[i]) / dist_sum;  // line 14, Eq. 7
+    p += w * adjustments[i].motion.translation();
+    Eigen::Quaterniond q(adjustments[i].motion.rotation());
+    // Interpretation: q and -q are the same rotation; the paper sums them as written, so
+    // each is taken in the hemisphere of the first before summing.
+    if (q.coeffs().dot(q0.coeffs()) < 0) q.coeffs() = -q.coeffs();
+    o += w * q.coeffs();
+    // Line 15 adds -(w/sum) s(G_i^l), s being the perturbation of the selected DOFs; the
+    // stored change is already that negative (stable - perturbed), so it is added.
+    out.selected += w * adjustments[i].selected;
+  }
+  Eigen::Quaterniond q;
+  q.coeffs() = o.normalized();  // line 17
+  out.motion = Pose::Identity();
+  out.motion.linear() = q.toRotationMatrix();
+  out.motion.translation() = p;
+  return out;
+}
+
+AdjustResult compute_adjustment(const ExperienceIndex& index, const GraspSignature& gx, const AdjustOptions& options) {
+  options.validate();
+  if (index.stable().size() == 0) throw Error("experience::compute_adjustment: the experience database is empty");
+  const auto& dopt = index.distance();
+  AdjustResult r;
+  // Algorithm 1 line 1: the k nearest stable grasps by Eq. 6.
+  r.stable = options.brute_force ? brute_force_knn(index.stable().entries(), gx, options.k, dopt)
+                                 : index.stable().knn(gx, options.k);
+  r.nearest_local = std::numeric_limits<double>::infinity();
+  r.adjustment.selected = Eigen::VectorXd::Zero(gx.selected.size());
+  if (gx.points.empty()) {
+    // Interpretation: without tactile contacts every distance is the empty constant and
+    // the ranking would be the entries' storage order; nothing locates the grasp.
+    r.decision = Decision::explore;
+    return r;
+  }
+  // Lines 4-9: rank each neighbour's local experience, sum its `local` smallest distances.
+  // The index abandons a neighbourhood whose sum provably exceeds the smallest so far
+  // (reference = infinity): line 10's choice is unchanged.
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<std::vector<Neighbour>> ranked;
+  double smallest = inf;
+  for (const auto& s : r.stable) {
+    const auto& li = index.local(s.index);
+    const int want = std::min<int>(options.local, static_cast<int>(li.size()));
+    ranked.push_back(li.size() == 0 ? std::vector<Neighbour>{}
+                     : options.brute_force ? brute_force_knn(li.entries(), gx, options.local, dopt)
+                                           : li.knn(gx, options.local, nullptr, smallest));
+    double sum = 0;
+    for (const auto& n : ranked.back()) sum += n.distance;
+    // Interpretation: a stable grasp without local experience cannot locate Gx.
+    r.reference.push_back(ranked.back().empty() || static_cast<int>(ranked.back().size()) < want ? inf : sum);
+    smallest = std::min(smallest, r.reference.back());
+  }
+  // Line 10: the smallest sum (first on ties).
+  const auto best = std::min_element(r.reference.begin(), r.reference.end()) - r.reference.begin();
+  if (std::isfinite(r.reference[best])) r.nearest_local = ranked[best].front().distance;
+  // The decision: close to a stable grasp, or no similar experience (neither the stable
+  // neighbours nor the chosen neighbourhood's nearest entry within t2).
+  const double nearest_stable = r.stable.front().distance;
+  if (nearest_stable <= options.t1)
+    r.decision = Decision::close_enough;
+  else if (std::min(nearest_stable, r.nearest_local) > options.t2)
+    r.decision = Decision::explore;
+  else
+    r.decision = Decision::adjust;
+  if (!std::isfinite(r.reference[best])) return r;  // no local experience at all: identity
+  r.chosen = r.stable[best].index;
+  // Line 12: Algorithm 3 on the chosen neighbourhood's nearest entries.
+  std::vector<double> d;
+  std::vector<Adjustment> adj;
+  for (const auto& n : ranked[best]) {
+    r.matches.push_back({n.index, n.distance});
+    d.push_back(n.distance);
+    adj.push_back(index.local_adjustment(r.chosen, n.index));
+  }
+  r.adjustment = weighted_transformation(d, adj, r.stable[best].distance, &r.used);
+  return r;
+}
+
+std::vector<int> selected_dofs(const hand::HandModel& hand) {
+  std::vector<int> s;
+  for (int d = 0; d < hand.num_dofs(); ++d)
+    if (!hand.dofs[d].closes) s.push_back(d);
+  return s;
+}
+
+Eigen::VectorXd selected_values(const std::vector<int>& selected, const Eigen::VectorXd& dofs) {
+  Eigen::VectorXd v(static_cast<Eigen::Index>(selected.size()));
+  for (std::size_t i = 0; i < selected.size(); ++i) v[i] = dofs[selected[i]];
+  return v;
+}
+
+Eigen::VectorXd adjusted_dofs(const hand::HandModel& hand, const std::vector<int>& selected, const Eigen::VectorXd& dofs,
+                              const Adjustment& a) {
+  if (a.selected.size() != static_cast<Eigen::Index>(selected.size()))
+    throw Error("experience::adjusted_dofs: the adjustment changes " + std::to_string(a.selected.size()) +
+                " DOFs, the hand selects " + std::to_string(selected.size()));
+  Eigen::VectorXd out = dofs;
+  for (std::size_t i = 0; i < selected.size(); ++i) {
+    const auto& d = hand.dofs[selected[i]];
+    out[selected[i]] = std::clamp(dofs[selected[i]] + a.selected[i], d.lower, d.upper);
+  }
+  return out;
+}
+
+sim::AutograspResult apply_adjustment(const hand::HandModel& hand, collision::World& world,
+                                      const std::vector<int>& selected, const Pose& T_world_palm,
+                                      const Eigen::VectorXd& dofs, const Adjustment& adjustment,
+                                      const sim::AdjustmentOptions& options) {
+  return sim::execute_adjustment(hand, world, T_world_palm * adjustment.motion,
+                                 adjusted_dofs(hand, selected, dofs, adjustment), options);
+}
+
+}  // namespace tg::experience

@@ -1,0 +1,289 @@
+// Building and loading the experience database (Algorithm 2; database.hpp).
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "experience/scene.hpp"
+#include "experience/spec_json.hpp"
+#include "tactigrasp/core/error.hpp"
+#include "tactigrasp/core/progress.hpp"
+#include "tactigrasp/planning/planner.hpp"
+#include "tactigrasp/quality/grasp_contacts.hpp"
+#include "tactigrasp/sim/placement.hpp"
+
+namespace tg::experience {
+namespace detail {
+
+TableScene::TableScene(const std::string& name, const std::string& catalog, const ExperienceSpec& spec) {
+  geometry::ResolveOptions ro;
+  ro.catalog_path = catalog;
+  object = geometry::resolve_object(name, ro);
+  T_world_object = sim::table_top_pose(object.mesh);
+  surface = std::make_unique<geometry::SurfaceIndex>(object.mesh);
+  wrench = quality::object_wrench_options(object.mesh, object.mass.center_of_mass);
+  wrench.type = spec.gws;
+  wrench.cone_edges = spec.cone_edges;
+  mu = spec.mu;
+}
+
+collision::World TableScene::make_world(const hand::HandModel& hand) const {
+  collision::World w(hand, object.mesh);
+  w.set_object_pose(T_world_object);
+  w.set_table(Vec3::UnitZ(), 0.0);
+  return w;
+}
+
+quality::QualityResult TableScene::quality(const sim::AutograspResult& grasp, const Pose& T_world_obj,
+                                           bool epsilon_only) const {
+  quality::Contact proto;
+  proto.mu = mu;
+  const auto contacts = quality::contacts_from_grasp(grasp.contacts, T_world_obj, proto);
+  quality::QualityOptions qo;
+  qo.epsilon_only = epsilon_only;
+  return quality::evaluate(contacts, wrench, qo);
+}
+
+}  // namespace detail
+
+namespace {
+
+using detail::TableScene;
+using json = nlohmann::json;
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Plans the object's stable grasps (table feasible, side approach) and re-executes each on
+// the table, read by the pads.
+std::vector<StableGrasp> plan_stable_grasps(const ExperienceSpec& spec, const hand::HandModel& hand,
+                                            const TableScene& scene, int object_id, const sim::TactileSensor& sensor,
+                                            int threads) {
+  const auto& obj = scene.object;
+  planning::ObjectiveOptions oo;
+  oo.mu = spec.mu;
+  oo.cone_edges = spec.cone_edges;
+  oo.use_table = true;
+  oo.table_normal = Vec3::UnitZ();
+  oo.table_offset = obj.mesh.bounding_box().min().z();  // table top z = 0 in the object frame
+  const planning::Objective objective(hand, obj.mesh, obj.mass.center_of_mass, oo);
+  const Eigen::VectorXd dofs = hand.default_dofs();
+  const Pose T_side = sim::palm_pose_from_direction(hand, hand.state_from_dofs(dofs), obj.mesh,
+                                                    obj.mass.center_of_mass, spec.approach_dir, spec.roll);
+  const planning::SearchSpace space = planning::make_search_space(hand, T_side, dofs, obj.mass.center_of_mass);
+  planning::PlannerOptions po;
+  po.algorithm = spec.algorithm;
+  po.max_evaluations = spec.evaluations;
+  po.starts = spec.starts;
+  po.seed = spec.seed + static_cast<std::uint64_t>(object_id);
+  po.num_best = spec.stable_grasps_per_object;
+  po.threads = threads;
+  const planning::PlanResult plan = planning::plan(objective, std::span(&space, 1), po);
+  if (plan.best.empty())
+    throw Error("experience build: the planner found no force-closure grasp on the table for '" + obj.info.name +
+                "' in " + std::to_string(plan.evaluations) + " evaluations (raise planner.evaluations)");
+  if (static_cast<int>(plan.best.size()) < spec.stable_grasps_per_object)
+    std::fprintf(stderr, "warning: %s: only %zu distinct stable grasps planned (asked for %d)\n", obj.info.name.c_str(),
+                 plan.best.size(), spec.stable_grasps_per_object);
+  const auto sel = selected_dofs(hand);
+  std::vector<StableGrasp> out;
+  for (std::size_t g = 0; g < plan.best.size(); ++g) {
+    const sim::GraspSpec& gs = plan.best[g].grasp;
+    collision::World world = scene.make_world(hand);
+    const sim::AutograspResult r =
+        sim::autograsp(hand, world, scene.T_world_object * gs.T_object_palm, hand.state_from_dofs(gs.dofs));
+    const sim::TactileReading reading = sim::read_tactile(sensor, *scene.surface, scene.T_world_object, r);
+    const quality::QualityResult q = scene.quality(r, scene.T_world_object, false);
+    StableGrasp s;
+    s.object_id = object_id;
+    s.grasp_index = static_cast<int>(g);
+    s.T_object_start = gs.T_object_palm;
+    s.start_dofs = gs.dofs;
+    s.T_object_palm = scene.T_world_object.inverse() * r.T_world_palm;
+    s.dofs = r.state.dofs;
+    s.joints = r.joints;
+    s.selected = selected_values(sel, s.dofs);
+    s.frame = reading.frame.forces;
+    s.contacts = reading.contacts;
+    s.status = sim::status_name(r.status);
+    s.epsilon = q.epsilon;
+    s.volume = q.volume;
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+// Algorithm 2 lines 6-7 for one perturbation: move the object, execute the stable grasp's
+// start pose and pre-shape (selected DOFs changed), read the pads, store Adj.
+ExperienceRecord perturbed_grasp(const hand::HandModel& hand, const std::vector<int>& sel, const TableScene& scene,
+                                 collision::World& world, const sim::TactileSensor& sensor, const StableGrasp& stable,
+                                 int index, const Perturbation& p) {
+  const Pose T_world_obj = sim::apply_pose_error(scene.T_world_object, p.error, scene.world_com());
+  world.set_object_pose(T_world_obj);
+  Eigen::VectorXd dofs = stable.start_dofs;
+  for (int d : sel) dofs[d] += p.spread;  // clamped to the limits by state_from_dofs
+  const sim::AutograspResult r =
+      sim::autograsp(hand, world, scene.T_world_object * stable.T_object_start, hand.state_from_dofs(dofs));
+  const sim::TactileReading reading = sim::read_tactile(sensor, *scene.surface, T_world_obj, r);
+  ExperienceRecord e;
+  e.stable_id = stable.id;
+  e.index = index;
+  e.perturbation = p;
+  e.status = sim::status_name(r.status);
+  e.T_object_palm = T_world_obj.inverse() * r.T_world_palm;
+  e.dofs = r.state.dofs;
+  e.joints = r.joints;
+  e.selected = selected_values(sel, e.dofs);
+  e.frame = reading.frame.forces;
+  e.contacts = reading.contacts;
+  // Adj: from the current palm to the stable grasp's palm relative to the moved object.
+  e.adj.motion = r.T_world_palm.inverse() * T_world_obj * stable.T_object_palm;
+  e.adj.selected = stable.selected - e.selected;
+  return e;
+}
+
+}  // namespace
+
+BuildSummary build_experience(const ExperienceSpec& spec, const hand::HandModel& hand, const std::string& catalog,
+                              const std::string& out, const BuildOptions& options) {
+  spec.validate();
+  if (options.threads < 0) throw Error("experience::BuildOptions.threads: expected >= 0");
+  const auto t0 = std::chrono::steady_clock::now();
+  const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+  ExperienceStore store(out, true);
+  const auto meta = store.metadata();
+  const std::string spec_text = spec.to_json();
+  if (meta.count("spec") && meta.at("spec") != spec_text)
+    throw Error(out + ": holds an experience database of another spec (metadata 'spec'); use another --out");
+  if (meta.count("hand") && meta.at("hand") != hand.name)
+    throw Error(out + ": built for hand '" + meta.at("hand") + "', not '" + hand.name + "'");
+  const auto sel = selected_dofs(hand);
+  if (!meta.count("spec")) {
+    store.set_metadata("schema_version", "1");
+    store.set_metadata("spec", spec_text);
+    store.set_metadata("hand", hand.name);
+    json names = json::array();
+    for (int d : sel) names.push_back(hand.dofs[d].name);
+    store.set_metadata("selected_dofs", names.dump());
+    store.set_metadata("space_size", std::to_string(spec.space.size()));
+    store.set_metadata("created_utc", utc_now());
+  }
+  const sim::TactileSensor sensor(hand);
+  BuildSummary sum;
+  std::vector<std::unique_ptr<TableScene>> scenes;
+  std::set<std::pair<int, int>> have;
+  for (const auto& g : store.stable_grasps()) have.insert({g.object_id, g.grasp_index});
+  for (std::size_t o = 0; o < spec.objects.size(); ++o) {
+    scenes.push_back(std::make_unique<TableScene>(spec.objects[o], catalog, spec));
+    const TableScene& sc = *scenes.back();
+    store.insert_object({static_cast<int>(o), spec.objects[o], catalog, sc.T_world_object,
+                         sc.object.mass.center_of_mass});
+    if (have.count({static_cast<int>(o), 0})) continue;  // planned by an earlier run (one transaction)
+    const auto tp = std::chrono::steady_clock::now();
+    store.insert_stable(plan_stable_grasps(spec, hand, sc, static_cast<int>(o), sensor, threads));
+    sum.plan_seconds += seconds_since(tp);
+    if (options.progress)
+      std::fprintf(stderr, "experience build: %s: stable grasps planned in %.1f s\n", sc.object.info.name.c_str(),
+                   seconds_since(tp));
+  }
+  const std::vector<StableGrasp> stable = store.stable_grasps();
+  const std::size_t n = spec.space.size();
+  // The work: every (stable grasp, space index) not yet in the file.
+  std::vector<std::pair<int, int>> todo;  // (position in `stable`, index)
+  for (std::size_t s = 0; s < stable.size(); ++s) {
+    const auto done = store.experience_indices(stable[s].id);
+    const std::set<int> done_set(done.begin(), done.end());
+    for (std::size_t i = 0; i < n; ++i)
+      if (!done_set.count(static_cast<int>(i))) todo.push_back({static_cast<int>(s), static_cast<int>(i)});
+  }
+  const auto te = std::chrono::steady_clock::now();
+  {
+    ProgressOptions popt;
+    popt.enabled = options.progress;
+    Progress progress("experience", todo.size(), popt);
+    std::vector<ExperienceRecord> batch;
+    for (std::size_t b0 = 0; b0 < todo.size(); b0 += static_cast<std::size_t>(spec.batch)) {
+      const std::size_t b1 = std::min(todo.size(), b0 + static_cast<std::size_t>(spec.batch));
+      batch.assign(b1 - b0, {});
+#pragma omp parallel num_threads(threads)
+      {
+        // Each thread owns one World per object (built on first use).
+        std::vector<std::unique_ptr<collision::World>> worlds(scenes.size());
+#pragma omp for schedule(dynamic)
+        for (std::size_t j = b0; j < b1; ++j) {
+          const StableGrasp& g = stable[todo[j].first];
+          auto& w = worlds[g.object_id];
+          if (!w) w = std::make_unique<collision::World>(scenes[g.object_id]->make_world(hand));
+          batch[j - b0] = perturbed_grasp(hand, sel, *scenes[g.object_id], *w, sensor, g, todo[j].second,
+                                          spec.space.at(todo[j].second));
+          progress.advance();
+        }
+      }
+      store.insert_experience(batch);
+      for (const auto& r : batch) ++sum.statuses[r.status];
+      sum.perturbed_built += batch.size();
+    }
+  }
+  sum.experience_seconds = seconds_since(te);
+  sum.objects = static_cast<int>(spec.objects.size());
+  sum.stable_grasps = static_cast<int>(stable.size());
+  sum.perturbed = store.count_experience();
+  sum.seconds = seconds_since(t0);
+  return sum;
+}
+
+GraspSignature signature(const StableGrasp& g) { return signature(g.contacts, g.selected); }
+
+ExperienceData load_experience(const std::string& path) {
+  ExperienceStore store(path, false);
+  ExperienceData d;
+  d.metadata = store.metadata();
+  if (!d.metadata.count("spec")) throw Error(path + ": no 'spec' in the metadata (an unfinished or foreign file)");
+  try {
+    d.spec = spec_from_json(json::parse(d.metadata.at("spec")));
+  } catch (const json::exception& e) {
+    throw Error(path + ": malformed metadata 'spec': " + e.what());
+  }
+  d.objects = store.objects();
+  d.stable = store.stable_grasps();
+  for (const auto& g : d.stable) {
+    LocalExperience l;
+    for (auto& r : store.experience(g.id, false)) {
+      l.signatures.push_back(signature(r.contacts, r.selected));
+      l.adjustments.push_back(std::move(r.adj));
+    }
+    d.local.push_back(std::move(l));
+  }
+  return d;
+}
+
+ExperienceIndex make_index(const ExperienceData& data, int object_id, std::vector<int>* stable_ids, int leaf_size) {
+  std::vector<GraspSignature> stable;
+  std::vector<LocalExperience> local;
+  std::vector<int> ids;
+  for (std::size_t s = 0; s < data.stable.size(); ++s) {
+    if (object_id >= 0 && data.stable[s].object_id != object_id) continue;
+    stable.push_back(signature(data.stable[s]));
+    local.push_back(data.local[s]);
+    ids.push_back(static_cast<int>(s));
+  }
+  if (stable.empty())
+    throw Error("experience: no stable grasp in the database" +
+                (object_id >= 0 ? " for object id " + std::to_string(object_id) : std::string()));
+  if (stable_ids) *stable_ids = ids;
+  return ExperienceIndex(std::move(stable), std::move(local), data.spec.distance, leaf_size);
+}
+
+}  // namespace tg::experience

@@ -1,0 +1,134 @@
+#include "tactigrasp/learning/sqlite_store.hpp"
+
+#include <filesystem>
+
+#include "tactigrasp/core/error.hpp"
+
+namespace tg::learning {
+
+using json = nlohmann::json;
+
+SqliteStatement::SqliteStatement(sqlite3* db, const std::string& sql, const std::string& path) : db_(db), path_(path) {
+  if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s_, nullptr) != SQLITE_OK)
+    throw Error(path + ": SQLite: " + sqlite3_errmsg(db) + " (in: " + sql + ")");
+}
+SqliteStatement::~SqliteStatement() { sqlite3_finalize(s_); }
+SqliteStatement& SqliteStatement::bind(int i, int v) { return check(sqlite3_bind_int(s_, i, v)); }
+SqliteStatement& SqliteStatement::bind(int i, double v) { return check(sqlite3_bind_double(s_, i, v)); }
+SqliteStatement& SqliteStatement::bind(int i, const std::string& v) {
+  return check(sqlite3_bind_text(s_, i, v.c_str(), -1, SQLITE_TRANSIENT));
+}
+SqliteStatement& SqliteStatement::bind(int i, const json& v) { return bind(i, v.dump()); }
+bool SqliteStatement::step() {
+  const int rc = sqlite3_step(s_);
+  if (rc == SQLITE_ROW) return true;
+  if (rc == SQLITE_DONE) return false;
+  throw Error(path_ + ": SQLite: " + sqlite3_errmsg(db_));
+}
+void SqliteStatement::reset() {
+  sqlite3_reset(s_);
+  sqlite3_clear_bindings(s_);
+}
+int SqliteStatement::integer(int c) const { return sqlite3_column_int(s_, c); }
+sqlite3_int64 SqliteStatement::integer64(int c) const { return sqlite3_column_int64(s_, c); }
+double SqliteStatement::real(int c) const { return sqlite3_column_double(s_, c); }
+std::string SqliteStatement::text(int c) const {
+  const unsigned char* t = sqlite3_column_text(s_, c);
+  return t ? reinterpret_cast<const char*>(t) : "";
+}
+json SqliteStatement::parsed(int c) const {
+  try {
+    return json::parse(text(c));
+  } catch (const json::exception& e) {
+    throw Error(path_ + ": malformed JSON in column " + sqlite3_column_name(s_, c) + ": " + e.what());
+  }
+}
+SqliteStatement& SqliteStatement::check(int rc) {
+  if (rc != SQLITE_OK) throw Error(path_ + ": SQLite bind: " + sqlite3_errmsg(db_));
+  return *this;
+}
+
+sqlite3* sqlite_open(const std::string& path, bool create, const std::string& what) {
+  if (!create && !std::filesystem::is_regular_file(path)) throw Error(path + ": no such " + what + " file");
+  sqlite3* db = nullptr;
+  const int flags = SQLITE_OPEN_READWRITE | (create ? SQLITE_OPEN_CREATE : 0);
+  if (sqlite3_open_v2(path.c_str(), &db, flags, nullptr) != SQLITE_OK) {
+    const std::string msg = db ? sqlite3_errmsg(db) : "out of memory";
+    sqlite3_close(db);
+    throw Error(path + ": cannot open the " + what + ": " + msg);
+  }
+  sqlite3_busy_timeout(db, 10000);  // parallel writers of one file wait rather than fail
+  return db;
+}
+
+void sqlite_exec(sqlite3* db, const std::string& sql, const std::string& path) {
+  char* err = nullptr;
+  if (sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+    const std::string msg = err ? err : "unknown error";
+    sqlite3_free(err);
+    throw Error(path + ": SQLite: " + msg);
+  }
+}
+
+std::map<std::string, std::string> sqlite_metadata(sqlite3* db, const std::string& path) {
+  std::map<std::string, std::string> m;
+  SqliteStatement s(db, "SELECT key, value FROM metadata", path);
+  while (s.step()) m[s.text(0)] = s.text(1);
+  return m;
+}
+
+void sqlite_set_metadata(sqlite3* db, const std::string& path, const std::string& key, const std::string& value) {
+  SqliteStatement s(db, "INSERT OR REPLACE INTO metadata(key, value) VALUES (?, ?)", path);
+  s.bind(1, key).bind(2, value).step();
+}
+
+json vector_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+Eigen::VectorXd json_vector(const json& j) {
+  const auto v = j.get<std::vector<double>>();
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+json pose_json(const Pose& T) {
+  const Eigen::Quaterniond q(T.rotation());
+  const Vec3 t = T.translation();
+  return {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()};
+}
+
+Pose json_pose(const json& j, const std::string& what) {
+  const auto v = j.get<std::vector<double>>();
+  if (v.size() != 7) throw Error(what + ": expected 7 numbers [x, y, z, qx, qy, qz, qw]");
+  Pose T = Pose::Identity();
+  T.linear() = Eigen::Quaterniond(v[6], v[3], v[4], v[5]).normalized().toRotationMatrix();
+  T.translation() = Vec3(v[0], v[1], v[2]);
+  return T;
+}
+
+json contacts_json(const std::vector<sim::TactileContact>& cs) {
+  json a = json::array();
+  for (const auto& c : cs) {
+    const auto& q = c.orientation;
+    a.push_back({c.cell, c.pad, c.link, c.position.x(), c.position.y(), c.position.z(), q.x(), q.y(), q.z(), q.w(),
+                 c.force});
+  }
+  return a;
+}
+
+std::vector<sim::TactileContact> json_contacts(const json& a) {
+  std::vector<sim::TactileContact> cs;
+  for (const auto& e : a) {
+    const auto v = e.get<std::vector<double>>();
+    if (v.size() != 11) throw Error("contacts: expected 11 numbers per contact");
+    sim::TactileContact c;
+    c.cell = static_cast<int>(v[0]);
+    c.pad = static_cast<int>(v[1]);
+    c.link = static_cast<int>(v[2]);
+    c.position = Vec3(v[3], v[4], v[5]);
+    c.orientation = Eigen::Quaterniond(v[9], v[6], v[7], v[8]);
+    c.force = v[10];
+    cs.push_back(c);
+  }
+  return cs;
+}
+
+}  // namespace tg::learning

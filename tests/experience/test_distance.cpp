@@ -1,0 +1,202 @@
+// Eq. 6, the exact index and Algorithm 3 on hand-made and random data.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "tactigrasp/core/error.hpp"
+#include "tactigrasp/core/rng.hpp"
+#include "tactigrasp/experience/adjustment.hpp"
+#include "tactigrasp/experience/distance.hpp"
+
+namespace tg::experience {
+namespace {
+
+GraspSignature sig(std::vector<Vec3> points, double spread, std::vector<int> pads = {}) {
+  GraspSignature s;
+  s.points = std::move(points);
+  s.pads = pads.empty() ? std::vector<int>(s.points.size(), 0) : std::move(pads);
+  s.selected = Eigen::VectorXd::Constant(1, spread);
+  return s;
+}
+
+TEST(GraspDistance, HandComputedCases) {
+  // A = {0, (10 mm, 0, 0)}, B = {0}: A->B mean 5 mm, B->A 0; spreads differ by 0.1 rad.
+  const auto a = sig({Vec3(0, 0, 0), Vec3(0.01, 0, 0)}, 0.2);
+  const auto b = sig({Vec3(0, 0, 0)}, 0.1);
+  EXPECT_NEAR(grasp_distance(a, b), 0.5 * 0.005 + 0.5 * 0.0 + 0.1 * 0.1, 1e-15);
+  EXPECT_DOUBLE_EQ(grasp_distance(a, b), grasp_distance(b, a));
+  // 3-4-5: A = {(0,0,0), (0,0.04,0)}, B = {(0.03,0,0)}: A->B (0.03 + 0.05)/2, B->A 0.03.
+  const auto c = sig({Vec3(0, 0, 0), Vec3(0, 0.04, 0)}, 0);
+  const auto d = sig({Vec3(0.03, 0, 0)}, 0);
+  EXPECT_NEAR(grasp_distance(c, d), 0.5 * 0.04 + 0.5 * 0.03, 1e-15);
+  // alpha scales only the selected DOFs.
+  DistanceOptions o;
+  o.alpha = 1.0;
+  EXPECT_NEAR(grasp_distance(a, b, o), 0.5 * 0.005 + 0.1, 1e-15);
+  EXPECT_EQ(grasp_distance(a, a), 0.0);
+  // Either set empty: the original's constant, whatever the spreads.
+  EXPECT_EQ(grasp_distance(a, sig({}, 3.0)), 999999.99);
+  EXPECT_EQ(grasp_distance(sig({}, 0.0), sig({}, 0.0)), 999999.99);
+  EXPECT_THROW(grasp_distance(a, GraspSignature{{Vec3::Zero()}, {0}, Eigen::VectorXd::Zero(2)}), tg::Error);
+}
+
+// Random grasps: 4 pads in separate regions, 0-4 points each, a few spreads, some empty.
+std::vector<GraspSignature> random_signatures(int n, std::uint64_t seed) {
+  std::vector<GraspSignature> out;
+  const Vec3 centres[4] = {{0, 0, 0.05}, {0.06, 0.02, 0.1}, {-0.06, 0.02, 0.1}, {0, -0.06, 0.1}};
+  for (int i = 0; i < n; ++i) {
+    Rng rng = Rng::for_item(seed, i);
+    GraspSignature s;
+    const Vec3 shift(rng.uniform(-0.02, 0.02), rng.uniform(-0.02, 0.02), rng.uniform(-0.01, 0.01));
+    if (rng.uniform() > 0.03)
+      for (int p = 0; p < 4; ++p) {
+        const int m = static_cast<int>(rng.below(5));
+        for (int j = 0; j < m; ++j) {
+          s.points.push_back(centres[p] + shift + Vec3(rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01), 0));
+          s.pads.push_back(p);
+        }
+      }
+    s.selected = Eigen::VectorXd::Constant(1, 0.5 + 0.0872665 * static_cast<double>(rng.below(3)));
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+TEST(SignatureIndex, EqualsBruteForceOnRandomData) {
+  const auto entries = random_signatures(3000, 7);
+  const auto queries = random_signatures(60, 99);
+  for (int leaf : {1, 16}) {
+    const SignatureIndex index(entries, {}, leaf);
+    IndexStats stats;
+    for (const auto& q : queries)
+      for (int k : {1, 5, 20}) {
+        const auto fast = index.knn(q, k, &stats);
+        const auto slow = brute_force_knn(entries, q, k);
+        ASSERT_EQ(fast.size(), slow.size());
+        for (std::size_t i = 0; i < fast.size(); ++i) {
+          EXPECT_EQ(fast[i].index, slow[i].index) << "leaf " << leaf << " k " << k << " rank " << i;
+          EXPECT_EQ(fast[i].distance, slow[i].distance);
+        }
+      }
+    // The bounds prune: far fewer exact distances than brute force's.
+    EXPECT_LT(stats.distances_computed, static_cast<long>(entries.size() * queries.size() * 3 / 4));
+  }
+  // Abandoning: an empty answer only when the k-sum really exceeds the limit.
+  const SignatureIndex index(entries);
+  int abandoned = 0;
+  for (const auto& q : queries) {
+    const auto slow = brute_force_knn(entries, q, 5);
+    double sum = 0;
+    for (const auto& n : slow) sum += n.distance;
+    for (double limit : {0.5 * sum, sum, 2 * sum}) {
+      const auto fast = index.knn(q, 5, nullptr, limit);
+      if (fast.empty()) {
+        EXPECT_GT(sum, limit);
+        ++abandoned;
+      } else {
+        ASSERT_EQ(fast.size(), slow.size());
+        for (std::size_t i = 0; i < fast.size(); ++i) EXPECT_EQ(fast[i].index, slow[i].index);
+      }
+    }
+  }
+  EXPECT_GT(abandoned, 0);
+  // Duplicates (ties) come in index order, like brute force.
+  std::vector<GraspSignature> dup(50, entries[3]);
+  const SignatureIndex di(dup);
+  const auto r = di.knn(entries[3], 10);
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(r[i].index, i);
+  // More neighbours asked than entries.
+  EXPECT_EQ(SignatureIndex(std::vector<GraspSignature>(entries.begin(), entries.begin() + 3)).knn(queries[0], 20).size(),
+            3u);
+}
+
+TEST(WeightedTransformation, IdentityWhenNoEntryIsCloserThanItsStableGrasp) {
+  Adjustment a;
+  a.motion = make_pose(Vec3(0.01, 0, 0), Vec3::UnitZ(), 0.2);
+  a.selected = Eigen::VectorXd::Constant(1, 0.05);
+  int used = -1;
+  const Adjustment id = weighted_transformation({0.02, 0.03}, {a, a}, 0.015, &used);
+  EXPECT_EQ(used, 0);
+  EXPECT_TRUE(id.is_identity());
+  EXPECT_TRUE(id.motion.matrix().isIdentity(0.0));
+  EXPECT_EQ(id.selected.size(), 1);
+  EXPECT_EQ(id.selected[0], 0.0);
+}
+
+TEST(WeightedTransformation, InverseDistanceWeights) {
+  Adjustment a, b;
+  a.motion = make_pose(Vec3(0.03, 0, 0), Vec3::UnitZ(), 0.1);
+  b.motion = make_pose(Vec3(0, 0.03, 0), Vec3::UnitZ(), 0.1);
+  a.selected = Eigen::VectorXd::Constant(1, 0.3);
+  b.selected = Eigen::VectorXd::Constant(1, 0.0);
+  // A third entry farther than the stable grasp is not used (M = 2).
+  int used = 0;
+  const Adjustment w = weighted_transformation({0.01, 0.02, 0.05}, {a, b, b}, 0.03, &used);
+  EXPECT_EQ(used, 2);
+  // weights 1/0.01 : 1/0.02 = 2/3 : 1/3
+  EXPECT_NEAR((w.motion.translation() - Vec3(0.02, 0.01, 0)).norm(), 0, 1e-15);
+  EXPECT_NEAR(w.selected[0], 0.2, 1e-15);
+  EXPECT_NEAR(rotation_angle(w.motion.inverse() * a.motion), 0, 1e-12);  // same rotation averaged
+  // Turns by +-3.13 rad about z are 0.02 rad apart; their mean is the half turn, not the
+  // identity that summing opposite-hemisphere quaternions would give.
+  Adjustment c = a, e = a;
+  c.motion = make_pose(Vec3::Zero(), Vec3::UnitZ(), 3.13);
+  e.motion = make_pose(Vec3::Zero(), Vec3::UnitZ(), -3.13);
+  const Adjustment v = weighted_transformation({0.01, 0.01}, {c, e}, 0.02);
+  EXPECT_NEAR(rotation_angle(v.motion), M_PI, 1e-9);
+  EXPECT_NEAR((v.motion.linear() * Vec3::UnitZ() - Vec3::UnitZ()).norm(), 0, 1e-9);
+  // Distance 0: that entry alone.
+  const Adjustment z = weighted_transformation({0.0, 0.01}, {b, a}, 0.02);
+  EXPECT_NEAR((z.motion.translation() - b.motion.translation()).norm(), 0, 1e-15);
+}
+
+TEST(ComputeAdjustment, DecisionAndIndexMatchBruteForce) {
+  const auto stable = random_signatures(30, 5);
+  std::vector<LocalExperience> local;
+  for (int s = 0; s < 30; ++s) {
+    LocalExperience l;
+    l.signatures = random_signatures(200, 1000 + s);
+    for (int i = 0; i < 200; ++i) {
+      Adjustment a;
+      a.motion = make_pose(Vec3(0.001 * i, -0.0005 * s, 0), Vec3::UnitZ(), 0.001 * i);
+      a.selected = Eigen::VectorXd::Constant(1, 0.001 * s);
+      l.adjustments.push_back(a);
+    }
+    local.push_back(std::move(l));
+  }
+  const ExperienceIndex index(stable, local);
+  AdjustOptions fast, slow;
+  slow.brute_force = true;
+  for (const auto& q : random_signatures(20, 77)) {
+    const auto a = compute_adjustment(index, q, fast);
+    const auto b = compute_adjustment(index, q, slow);
+    ASSERT_EQ(a.stable.size(), 20u);
+    EXPECT_EQ(a.chosen, b.chosen);
+    EXPECT_EQ(a.used, b.used);
+    EXPECT_EQ(a.decision, b.decision);
+    // Sums the index did not finish are provably larger than the chosen one.
+    for (std::size_t i = 0; i < a.reference.size(); ++i)
+      if (std::isfinite(a.reference[i])) EXPECT_EQ(a.reference[i], b.reference[i]);
+      else EXPECT_GT(b.reference[i], *std::min_element(b.reference.begin(), b.reference.end()));
+    EXPECT_EQ(a.nearest_local, b.nearest_local);
+    EXPECT_TRUE(a.adjustment.motion.isApprox(b.adjustment.motion, 0));
+  }
+  // A query equal to a stable grasp: close enough, and identity (no local entry is closer
+  // than distance 0 unless it is identical too).
+  const auto r = compute_adjustment(index, stable[4]);
+  EXPECT_EQ(r.decision, Decision::close_enough);
+  EXPECT_EQ(r.stable.front().distance, 0.0);
+  // A query far from everything: explore.
+  const auto far = compute_adjustment(index, sig({Vec3(1, 1, 1)}, 0.5));
+  EXPECT_EQ(far.decision, Decision::explore);
+  // No tactile contact: nothing to locate the grasp by.
+  const auto none = compute_adjustment(index, sig({}, 0.5));
+  EXPECT_EQ(none.decision, Decision::explore);
+  EXPECT_EQ(none.chosen, -1);
+  EXPECT_TRUE(none.adjustment.is_identity());
+  EXPECT_THROW(AdjustOptions{.k = 0}.validate(), tg::Error);
+}
+
+}  // namespace
+}  // namespace tg::experience

@@ -19,6 +19,7 @@
 #include "tactigrasp/core/rng.hpp"
 #include "tactigrasp/core/units.hpp"
 #include "tactigrasp/core/yaml.hpp"
+#include "tactigrasp/planning/patch_planning.hpp"
 #include "tactigrasp/planning/planner.hpp"
 
 namespace tg::cli {
@@ -70,6 +71,8 @@ struct PlanArgs {
   planning::PlannerOptions planner;
   std::string out;
   bool json = false;
+  std::string patches;  ///< plan on explored patches (issue 8) instead of the object
+  double mu = 1.0;      ///< friction with --patches (the object is unknown)
 };
 
 planning::SearchBounds bounds_from(const PlanArgs& a, planning::SearchBounds b) {
@@ -80,7 +83,65 @@ planning::SearchBounds bounds_from(const PlanArgs& a, planning::SearchBounds b) 
   return b;
 }
 
+// `plan --patches`: the adjustment planner on a patch file (issue 8). The adjustment
+// planner's defaults apply unless the planner options are given.
+void run_plan_patches(const PlanArgs& a, const CLI::App& cmd) {
+  for (const char* o : {"--object", "--grasp", "--from-grasp", "--approach-dir", "--global", "--scale-to", "--spread"})
+    if (cmd.count(o)) throw Error(std::string(o) + ": not with --patches (the patch file holds the grasp and frame)");
+  const hand::HandModel hand = hand::HandModel::load(a.grasp.hand);
+  const planning::PatchSet set = planning::load_patch_set(a.patches);
+  planning::AdjustmentPlanOptions o;
+  o.objective.measure = planning::quality_measure_from_string(a.measure);
+  o.objective.mu = a.mu;
+  o.objective.autograsp.approach = !a.grasp.no_approach;
+  o.bounds = bounds_from(a, o.bounds);
+  auto& p = o.planner;
+  const auto& given = a.planner;
+  if (cmd.count("--algorithm")) p.algorithm = given.algorithm;
+  if (cmd.count("--local-algorithm")) p.local_algorithm = given.local_algorithm;
+  if (cmd.count("--max-evals")) p.max_evaluations = given.max_evaluations;
+  if (cmd.count("--max-seconds")) p.max_seconds = given.max_seconds;
+  if (cmd.count("--target-epsilon")) p.target_epsilon = given.target_epsilon;
+  if (cmd.count("--seed")) p.seed = given.seed;
+  if (cmd.count("--num-best")) p.num_best = given.num_best;
+  if (cmd.count("--threads")) p.threads = given.threads;
+  if (a.starts) p.starts = *a.starts;
+  const planning::AdjustmentPlan r = planning::plan_on_patches(hand, set, o);
+  if (!a.json) {
+    std::printf("%s on %s: %s, %ld evaluations in %.3f s, epsilon on the patches %.6g\n", p.algorithm.c_str(),
+                a.patches.c_str(), planning::to_string(r.status), r.plan.evaluations, r.seconds, r.epsilon);
+    return;
+  }
+  json j = {{"status", planning::to_string(r.status)},
+            {"message", r.message},
+            {"patches", a.patches},
+            {"hand", hand.name},
+            {"algorithm", p.algorithm},
+            {"measure", a.measure},
+            {"mode", "local (patches)"},
+            {"seed", p.seed},
+            {"max_evaluations", p.max_evaluations},
+            {"evaluations", r.plan.evaluations},
+            {"seconds", r.seconds},
+            {"torque_centre", {r.torque_centre.x(), r.torque_centre.y(), r.torque_centre.z()}},
+            {"torque_scale", r.torque_scale},
+            {"found", r.found}};
+  if (r.found) {
+    const Eigen::Quaterniond q(r.T_palm_goal.linear());
+    const Vec3 t = r.T_palm_goal.translation();
+    json dofs = json::object();
+    for (int d = 0; d < hand.num_dofs(); ++d) dofs[hand.dofs[d].name] = r.goal_dofs[d];
+    j["epsilon_on_patches"] = r.epsilon;
+    j["planned_epsilon"] = r.planned_epsilon;
+    j["adjustment"] = {{"frame", "current palm frame"},
+                       {"palm", {{"position", {t.x(), t.y(), t.z()}}, {"orientation_xyzw", {q.x(), q.y(), q.z(), q.w()}}}},
+                       {"dofs", dofs}};
+  }
+  std::cout << j.dump(2) << '\n';
+}
+
 void run_plan(PlanArgs a) {
+  if (a.grasp.object.empty()) throw Error("--object: required (unless --patches)");
   if (a.local && a.global) throw Error("--local and --global: use one");
   if (!a.warm_file.empty()) {
     if (!a.grasp.grasp_file.empty()) throw Error("--grasp and --from-grasp both give the start; use one");
@@ -176,6 +237,7 @@ void add_plan_commands(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "plan", "Plan a grasp: NLopt / SA / random search over eigengrasp amplitudes and 6 wrist offsets");
   add_grasp_options(*cmd, a->grasp);
+  cmd->get_option("--object")->required(false);  // not with --patches
   auto& p = a->planner;
   cmd->add_option("--from-grasp", a->warm_file,
                   "Warm start from a grasp file (a failed or a nearby grasp), with shrunk bounds (±10 mm, ±7°, "
@@ -210,7 +272,16 @@ void add_plan_commands(CLI::App& app) {
                                    "Half-width of the amplitudes (default: their whole range; warm 0.3)");
   cmd->add_option("--out", a->out, "Write the best grasp (grasp-file YAML, replayed by grasp/quality --grasp)");
   cmd->add_flag("--json", a->json, "JSON on stdout: best grasps, evaluations, time, convergence trace");
-  cmd->callback([a] { run_plan(*a); });
+  cmd->add_option("--patches", a->patches,
+                  "Plan an adjustment on an explored patch file (tactigrasp explore --out): local mode around its "
+                  "grasp; defaults 400 evaluations, 2 starts, target epsilon 0.2");
+  cmd->add_option("--mu", a->mu, "Friction coefficient with --patches")->capture_default_str();
+  cmd->callback([a, cmd] {
+    if (a->patches.empty())
+      run_plan(*a);
+    else
+      run_plan_patches(*a, *cmd);
+  });
   add_bench_planners_command(app);
 }
 

@@ -1,0 +1,163 @@
+// Exploration and planning on patches (issue 8 items 1, 3, 6): explored points on a
+// cylinder lie on it within a cell's size, in the start palm frame, grouped per sensor
+// link; a grasp planned on a sphere's patches is stable on the sphere; bad options fail
+// with the field named.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tactigrasp/core/error.hpp"
+#include "tactigrasp/geometry/mass_properties.hpp"
+#include "tactigrasp/geometry/primitives.hpp"
+#include "tactigrasp/planning/explore.hpp"
+#include "tactigrasp/planning/patch_planning.hpp"
+#include "tactigrasp/sim/placement.hpp"
+#include "test_models.hpp"
+
+using namespace tg;
+using ::tg::test::barrett;
+
+namespace {
+
+// The object standing in the world at a generic pose, the grasp from the side (+x of the
+// object), executed with autograsp: the start of the exploration.
+struct Scene {
+  geometry::TriMesh mesh;
+  Pose T_world_object = make_pose_rpy(Vec3(0.3, -0.1, 0.2), 0.0, 0.0, 0.6);
+  sim::AutograspResult grasp;
+};
+
+Scene grasped(geometry::TriMesh mesh) {
+  Scene s;
+  s.mesh = std::move(mesh);
+  const auto& h = barrett();
+  const hand::HandState open = h.state_from_dofs(h.default_dofs());
+  const Pose T_object_palm = sim::palm_pose_from_direction(h, open, s.mesh, Vec3::Zero(), Vec3::UnitX(), 0.0);
+  collision::World world(h, s.mesh);
+  world.set_object_pose(s.T_world_object);
+  s.grasp = sim::autograsp(h, world, s.T_world_object * T_object_palm, open);
+  return s;
+}
+
+planning::ExploreOptions coarse_grid() {
+  planning::ExploreOptions o;  // 5 x 5 waypoints over the default extents
+  o.step = 0.0125;
+  o.threads = 2;
+  return o;
+}
+
+}  // namespace
+
+TEST(Explore, PointsOnACylinderLieOnItWithinACellSize) {
+  const double r = 0.035, height = 0.2;
+  const Scene s = grasped(geometry::make_cylinder(r, height, 96));
+  ASSERT_EQ(s.grasp.status, sim::AutograspStatus::ok);
+  const auto& h = barrett();
+  planning::ExploreScene scene{&s.mesh, s.T_world_object};
+  const planning::ExplorationResult e = planning::explore(h, scene, s.grasp.T_world_palm, s.grasp.state.dofs, coarse_grid());
+  ASSERT_EQ(e.status, planning::ExplorationStatus::ok) << e.message;
+  EXPECT_EQ(e.waypoints.size(), 25u);
+  EXPECT_TRUE(e.T_world_frame.isApprox(s.grasp.T_world_palm));
+  ASSERT_EQ(e.groups.size(), 4u);  // palm + 3 fingertips
+  int total = 0, groups_with_points = 0;
+  const Pose T_object_frame = s.T_world_object.inverse() * e.T_world_frame;
+  for (const auto& g : e.groups) {
+    groups_with_points += !g.points.empty();
+    for (const auto& p : g.points) {
+      ASSERT_EQ(p.link, g.link);
+      const Vec3 size = h.cells[p.cell].box.sizes();
+      const double cell = std::max({size.x(), size.y(), size.z()});
+      const Vec3 q = T_object_frame * p.position;  // start palm frame -> object frame
+      EXPECT_LT(std::abs(std::hypot(q.x(), q.y()) - r), cell) << g.name << " cell " << p.cell;
+      // The pad faces the object: its normal points into the cylinder.
+      const Vec3 n = T_object_frame.linear() * p.normal;
+      EXPECT_LT(n.dot(Vec3(q.x(), q.y(), 0).normalized()), 0.0) << g.name;
+      ++total;
+    }
+  }
+  EXPECT_GT(total, 50);
+  EXPECT_GE(groups_with_points, 3);
+  // The same points whatever the thread count.
+  planning::ExploreOptions one = coarse_grid();
+  one.threads = 1;
+  const planning::ExplorationResult e1 = planning::explore(h, scene, s.grasp.T_world_palm, s.grasp.state.dofs, one);
+  ASSERT_EQ(e1.groups.size(), e.groups.size());
+  for (std::size_t g = 0; g < e.groups.size(); ++g) {
+    ASSERT_EQ(e1.groups[g].points.size(), e.groups[g].points.size());
+    for (std::size_t i = 0; i < e.groups[g].points.size(); ++i)
+      EXPECT_EQ(e1.groups[g].points[i].position, e.groups[g].points[i].position);
+  }
+}
+
+TEST(Explore, GraspPlannedOnASpheresPatchesIsStableOnTheSphere) {
+  const auto& h = barrett();
+  const Scene s = grasped(geometry::make_sphere(0.045, 4));
+  ASSERT_EQ(s.grasp.status, sim::AutograspStatus::ok);
+  planning::ExploreScene scene{&s.mesh, s.T_world_object};
+  const Eigen::VectorXd dofs = s.grasp.state.dofs;
+  const planning::ExplorationResult e = planning::explore(h, scene, s.grasp.T_world_palm, dofs, coarse_grid());
+  ASSERT_EQ(e.status, planning::ExplorationStatus::ok);
+  const std::vector<planning::Patch> patches = planning::fit_patches(h, e);
+  const planning::PatchSet set = planning::make_patch_set(h, scene, e, dofs, patches, {});
+  // The patches lie on the sphere (object frame) within 2 mm.
+  const planning::PatchObject po = planning::patch_object(set);
+  const Pose T_object_frame = s.T_world_object.inverse() * set.T_world_frame;
+  double sum = 0;
+  for (const auto& v : po.mesh.vertices) sum += std::pow((T_object_frame * v).norm() - 0.045, 2);
+  EXPECT_LT(std::sqrt(sum / po.mesh.num_vertices()), 2e-3);
+
+  planning::AdjustmentPlanOptions o;
+  o.planner.seed = 3;
+  const planning::AdjustmentPlan plan = planning::plan_on_patches(h, set, o);
+  ASSERT_TRUE(plan.found) << plan.message;
+  EXPECT_GT(plan.epsilon, 0.1);
+  EXPECT_TRUE(plan.T_frame_goal.isApprox(set.T_frame_palm * plan.T_palm_goal));
+  collision::World world(h, s.mesh);
+  world.set_object_pose(s.T_world_object);
+  const planning::ExecutedGrasp g = planning::evaluate_on_object(
+      sim::execute_adjustment(h, world, set.T_world_frame * plan.T_frame_goal, plan.goal_dofs), s.mesh, Vec3::Zero(),
+      s.T_world_object, 1.0);
+  EXPECT_EQ(g.quality.status, quality::QualityStatus::ok);
+  EXPECT_GT(g.quality.epsilon, 0.1);
+}
+
+TEST(Explore, BadInputGetsClearErrors) {
+  const auto& h = barrett();
+  const geometry::TriMesh mesh = geometry::make_sphere(0.04, 2);
+  auto message = [&](const planning::ExploreOptions& o, const planning::ExploreScene& scene, const Eigen::VectorXd& d) {
+    try {
+      planning::explore(h, scene, Pose::Identity(), d, o);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const planning::ExploreScene scene{&mesh};
+  planning::ExploreOptions o;
+  o.step = 0;
+  EXPECT_NE(message(o, scene, h.default_dofs()).find("step"), std::string::npos);
+  o = {};
+  o.z_min = 0.1;
+  EXPECT_NE(message(o, scene, h.default_dofs()).find("z_min"), std::string::npos);
+  o = {};
+  o.move.standoff = -1;
+  EXPECT_NE(message(o, scene, h.default_dofs()).find("standoff"), std::string::npos);
+  EXPECT_NE(message({}, planning::ExploreScene{}, h.default_dofs()).find("object"), std::string::npos);
+  EXPECT_NE(message({}, scene, Eigen::VectorXd::Zero(2)).find("DOF"), std::string::npos);
+  EXPECT_EQ(planning::ExploreOptions{}.waypoints().size(), 121u);
+
+  planning::PatchSet empty;
+  empty.hand = h.name;
+  empty.dofs = h.default_dofs();
+  EXPECT_THROW(planning::plan_on_patches(h, empty), Error);
+  empty.hand = "other";
+  try {
+    planning::plan_on_patches(h, empty);
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("other"), std::string::npos);
+  }
+  planning::AdjustmentPlanOptions po;
+  po.backoff = -0.1;
+  EXPECT_THROW(po.validate(), Error);
+}

@@ -69,6 +69,8 @@ tg_module(learning  DEPS tg_quality tg_libsvm SQLite::SQLite3)
 tg_module(planning  DEPS tg_quality NLopt::nlopt Ceres::ceres)
 # The experience database indexes bag-of-words features and takes its stable grasps from the planner.
 tg_module(experience DEPS tg_learning tg_planning)
+# The closed loop of the paper's Fig. 2 joins everything.
+tg_module(pipeline  DEPS tg_experience tg_physics)
 # CGAL is a private dependency of geometry (mesh I/O) so its heavy headers stay there.
 target_link_libraries(tg_geometry PRIVATE CGAL::CGAL)
 target_include_directories(tg_hand SYSTEM PUBLIC ${urdfdom_INCLUDE_DIRS})

@@ -15,5 +15,6 @@ void add_plan_commands(CLI::App& app);      // plan, bench planners
 void add_stability_commands(CLI::App& app); // dataset generate, stability train/eval/predict
 void add_experience_commands(CLI::App& app);  // experience build/info/query, experiment adjust
 void add_explore_commands(CLI::App& app);     // explore, explore-and-plan, experiment patches
+void add_run_commands(CLI::App& app);         // run PROBLEM.yaml (the closed loop)
 
 }  // namespace tg::cli

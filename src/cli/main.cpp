@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   tg::cli::add_stability_commands(app);
   tg::cli::add_experience_commands(app);
   tg::cli::add_explore_commands(app);
+  tg::cli::add_run_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

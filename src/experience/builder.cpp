@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "experience/scene.hpp"
+#include "tactigrasp/experience/table_scene.hpp"
 #include "experience/spec_json.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/progress.hpp"
@@ -17,7 +17,6 @@
 #include "tactigrasp/sim/placement.hpp"
 
 namespace tg::experience {
-namespace detail {
 
 TableScene::TableScene(const std::string& name, const std::string& catalog, const ExperienceSpec& spec) {
   geometry::ResolveOptions ro;
@@ -48,11 +47,8 @@ quality::QualityResult TableScene::quality(const sim::AutograspResult& grasp, co
   return quality::evaluate(contacts, wrench, qo);
 }
 
-}  // namespace detail
-
 namespace {
 
-using detail::TableScene;
 using json = nlohmann::json;
 
 std::string utc_now() {

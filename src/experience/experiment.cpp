@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <memory>
 
-#include "experience/scene.hpp"
+#include "tactigrasp/experience/table_scene.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/progress.hpp"
 #include "tactigrasp/core/rng.hpp"
@@ -109,14 +109,14 @@ ExperimentResult run_adjust_experiment(const SimulationSpec& spec_in, const Expe
     throw Error("experience adjust: the database was built for another hand (DOF count differs)");
 
   ExperimentResult res;
-  std::vector<std::unique_ptr<detail::TableScene>> scenes;
+  std::vector<std::unique_ptr<TableScene>> scenes;
   std::vector<ExperienceIndex> indices;
   std::vector<std::vector<int>> stable_of;  // positions in data.stable per object
   std::unique_ptr<ExperienceIndex> all;
   if (spec.all_objects) all = std::make_unique<ExperienceIndex>(make_index(data));
   for (const auto& o : data.objects) {
     res.objects.push_back(o.name);
-    scenes.push_back(std::make_unique<detail::TableScene>(o.name, catalog, data.spec));
+    scenes.push_back(std::make_unique<TableScene>(o.name, catalog, data.spec));
     std::vector<int> ids;
     indices.push_back(make_index(data, o.id, &ids));
     stable_of.push_back(ids);
@@ -133,7 +133,7 @@ ExperimentResult run_adjust_experiment(const SimulationSpec& spec_in, const Expe
 #pragma omp for schedule(dynamic)
     for (std::size_t j = 0; j < res.trials.size(); ++j) {
       const int o = static_cast<int>(j / spec.trials), t = static_cast<int>(j % spec.trials);
-      const detail::TableScene& sc = *scenes[o];
+      const TableScene& sc = *scenes[o];
       const ExperienceIndex& index = spec.all_objects ? *all : indices[o];
       auto& w = worlds[o];
       if (!w) w = std::make_unique<collision::World>(sc.make_world(hand));

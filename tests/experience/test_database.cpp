@@ -6,6 +6,7 @@
 #include <fstream>
 #include <set>
 
+#include "test_files.hpp"
 #include "test_models.hpp"
 #include "tactigrasp/collision/world.hpp"
 #include "tactigrasp/core/error.hpp"
@@ -21,15 +22,7 @@ namespace fs = std::filesystem;
 
 const std::string kCatalog = std::string(TG_SOURCE_DIR) + "/models/objects/objects.yaml";
 
-// Per test: ctest runs the tests as parallel processes, each building its own files.
-std::string temp_file(const std::string& name) {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path p = fs::path(TG_BINARY_DIR) / "test_experience" /
-                     (std::string(info->test_suite_name()) + "." + info->name()) / name;
-  fs::create_directories(p.parent_path());
-  fs::remove(p);
-  return p.string();
-}
+std::string temp_file(const std::string& name) { return test::temp_file("experience", name); }
 
 // 3 x positions, 3 thetas, 3 spreads on the box: 27 perturbed grasps.
 ExperienceSpec small_spec() {

@@ -1,5 +1,5 @@
 #pragma once
-// The table-top scene shared by the builder and the adjustment experiment: an object
+// The table-top scene shared by the builder, the adjustment experiment and the closed loop: an object
 // standing on the table z = 0, its surface index for the pads, and the grasp quality of
 // the database's settings (point contacts, the spec's mu, cone edges and GWS).
 #include <memory>
@@ -10,7 +10,7 @@
 #include "tactigrasp/geometry/surface_fit.hpp"
 #include "tactigrasp/quality/quality.hpp"
 
-namespace tg::experience::detail {
+namespace tg::experience {
 
 struct TableScene {
   geometry::ResolvedObject object;
@@ -29,4 +29,4 @@ struct TableScene {
                                  bool epsilon_only) const;
 };
 
-}  // namespace tg::experience::detail
+}  // namespace tg::experience

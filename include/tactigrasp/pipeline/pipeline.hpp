@@ -1,0 +1,144 @@
+#pragma once
+// The closed loop of the paper's Fig. 2 (Sec. 5.2.4): a planned grasp (the object's stable
+// grasp from the experience database) is executed on the object standing on the table
+// under a pose error the robot does not know, then
+//
+//   sense     read the tactile pads (Eq. 1, Algorithm 4); true epsilon and volume are
+//             computed for the trace only (the robot does not see them)
+//   estimate  stability from the tactile frame: the shipped classifier (Sec. 3.3) or, in
+//             mode ground_truth, Eq. 9 on the true quality (epsilon > 0.07 and v > 0.1)
+//   stable -> lift (ODE lift-and-shake, physics::run_lift_test; score 0 / 0.5 / 1)
+//   unstable -> query the experience (Algorithm 1, Eq. 6):
+//             nearest stable grasp within t1 -> close enough: lift
+//             within t2 -> adjust from experience (Algorithms 1-3), apply (Sec. 4.6)
+//             beyond t2 -> explore the local geometry, fit patches (Eq. 8), plan on them
+//             (Sec. 4.5), apply; then sense and estimate again.
+// At most `max_adjustments` adjustments (experience or exploration) per trial. When the
+// loop cannot go on (the cap is reached, the experience gives the identity, the start of
+// the move overlaps the object or the table, exploration finds no patch or no plan) it
+// gives up: the object is not lifted and the trial scores 0, as the paper counts its
+// detergent trials that were never lifted (Table 4: 8 of 10 lifted) -- unless
+// `lift_on_give_up`.
+//
+// Modes (the baselines and ablations):
+//   full              as above
+//   conventional      execute, then lift: no estimation, no adjustment (Fig. 18's baseline)
+//   ground_truth      Eq. 9 on the true quality instead of the classifier
+//   experience_only   never explore: the experience's adjustment is applied whatever the
+//                     distance (identity -> give up)
+//   exploration_only  never query the experience: every unstable grasp is explored
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tactigrasp/collision/world.hpp"
+#include "tactigrasp/experience/database.hpp"
+#include "tactigrasp/experience/table_scene.hpp"
+#include "tactigrasp/learning/stability.hpp"
+#include "tactigrasp/physics/lift_test.hpp"
+#include "tactigrasp/planning/explore.hpp"
+#include "tactigrasp/planning/patch_planning.hpp"
+
+namespace tg::pipeline {
+
+enum class Mode { full, conventional, ground_truth, experience_only, exploration_only };
+const char* to_string(Mode m);
+/// Throws tg::Error listing the valid names.
+Mode parse_mode(const std::string& name);
+
+/// States of Fig. 2 as they appear in a trace.
+enum class State { execute, sense, estimate, query, adjust, explore, lift, give_up };
+const char* to_string(State s);
+State parse_state(const std::string& name);  ///< throws tg::Error
+
+struct PipelineOptions {
+  Mode mode = Mode::full;
+  int max_adjustments = 10;     ///< adjustments (experience or exploration) per trial
+  double stable_epsilon = 0.07; ///< Eq. 9, mode ground_truth
+  double stable_volume = 0.1;   ///< Eq. 9, mode ground_truth
+  int min_pads = 2;             ///< fewer pads in contact: estimated unstable (Sec. 5.1 rejects them)
+  bool lift_on_give_up = false; ///< lift anyway when the loop gives up (default: not lifted, score 0)
+  bool lift_test = true;        ///< false: stop where the lift would start (tests without ODE)
+  bool isolate_lift = true;     ///< run ODE in a forked child (physics::run_lift_test_isolated)
+  experience::AdjustOptions adjust;     ///< k, local, t1 = 10 mm, t2 = 30 mm
+  sim::AdjustmentOptions execution;     ///< Sec. 4.6; open_dofs empty: the planned pre-shape
+  planning::ExploreOptions explore;     ///< 11 x 11 waypoints; threads 1 inside the loop
+  planning::PatchFitOptions fit;
+  planning::AdjustmentPlanOptions plan; ///< objective.mu: replaced by the object's catalog friction
+  physics::LiftOptions lift;            ///< seed replaced per trial
+  PipelineOptions();                    ///< explore and planner threads 1 (trials run in parallel)
+  void validate() const;                ///< throws tg::Error naming the field
+};
+
+/// One visited state. Fields that do not apply to the state are NaN (or -1, empty).
+struct TraceStep {
+  State state = State::execute;
+  int adjustment = 0;        ///< adjustments made before this state
+  double seconds = 0;        ///< wall time of the state
+  int contacts = -1;         ///< sense: activated cells
+  int pads = -1;             ///< sense: pads in contact
+  double epsilon = std::numeric_limits<double>::quiet_NaN();  ///< sense: true quality (point contacts)
+  double volume = std::numeric_limits<double>::quiet_NaN();
+  double estimate = std::numeric_limits<double>::quiet_NaN();  ///< estimate: SVM decision value (> 0 stable;
+                                                                ///< ground truth: epsilon - stable_epsilon)
+  int stable = -1;           ///< estimate: 1 stable, 0 unstable
+  double distance = std::numeric_limits<double>::quiet_NaN();  ///< query: Eq. 6 to the nearest stable grasp
+  std::string decision;      ///< query: close_enough / adjust / explore
+  std::string note;          ///< status of a motion, a planner result, why the loop gave up, a lift status
+  double score = std::numeric_limits<double>::quiet_NaN();     ///< lift: 0, 0.5, 1
+};
+
+struct TrialResult {
+  Mode mode = Mode::full;
+  int adjustments = 0;       ///< experience or exploration adjustments applied
+  int explorations = 0;      ///< of which by exploration
+  bool lifted = false;       ///< the pipeline decided to lift (lift-up; the ODE test runs if lift_test)
+  bool gave_up = false;
+  double score = 0;          ///< lift-and-shake score; 0 when not lifted
+  double epsilon = 0, volume = 0;  ///< true quality of the final grasp
+  double seconds = 0;
+  std::vector<TraceStep> trace;
+  /// Summed wall time per state (index: State).
+  std::vector<double> stage_seconds() const;
+};
+
+/// What one object's trials share (read-only; one per object, shared by threads).
+struct ObjectScene {
+  const hand::HandModel* hand = nullptr;
+  std::unique_ptr<experience::TableScene> table;  ///< the object at its nominal pose on z = 0
+  const experience::ExperienceIndex* experience = nullptr;  ///< the object's stable grasps
+  const experience::StableGrasp* planned = nullptr;         ///< the planned grasp (object frame)
+  const learning::StabilityModel* model = nullptr;          ///< null: only ground_truth/conventional
+
+  /// Resolves `name` in `catalog`; the true quality's settings come from the database's spec.
+  ObjectScene(const hand::HandModel& hand, const std::string& name, const std::string& catalog,
+              const experience::ExperienceSpec& spec);
+  ~ObjectScene();
+  ObjectScene(ObjectScene&&) noexcept;
+  /// A World with the object at its nominal pose and the table.
+  collision::World make_world() const;
+};
+
+/// One trial: the object moved by `error` (about its centre of mass), the planned grasp
+/// executed, the loop of Fig. 2. `world` must come from scene.make_world() (its object pose
+/// is changed). `seed` seeds ODE. Throws tg::Error for invalid options or a scene without
+/// what the mode needs (classifier, experience, planned grasp).
+TrialResult run_trial(const ObjectScene& scene, collision::World& world, const sim::PoseError& error,
+                      const PipelineOptions& options, std::uint64_t seed);
+
+/// Labelled traces: CSV with a header, one row per trace step
+///   object,trial,mode,step,state,adjustment,seconds,contacts,pads,epsilon,volume,estimate,
+///   stable,distance,decision,note,score
+struct LabelledTrace {
+  std::string object;
+  int trial = 0;
+  Mode mode = Mode::full;
+  std::vector<TraceStep> trace;
+};
+void write_traces_csv(const std::string& path, const std::vector<LabelledTrace>& traces);
+/// Reads what write_traces_csv wrote; tg::Error names the file and line.
+std::vector<LabelledTrace> read_traces_csv(const std::string& path);
+
+}  // namespace tg::pipeline

@@ -1,0 +1,341 @@
+// The pipeline experiment (Sec. 5.2.4; experiment.hpp).
+#include "tactigrasp/pipeline/experiment.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <tuple>
+#include <nlohmann/json.hpp>
+
+#include "tactigrasp/core/error.hpp"
+#include "tactigrasp/core/progress.hpp"
+#include "tactigrasp/core/rng.hpp"
+#include "tactigrasp/core/units.hpp"
+#include "tactigrasp/core/yaml.hpp"
+
+namespace tg::pipeline {
+
+void RunSpec::validate() const {
+  if (trials < 1) throw Error("pipeline::RunSpec.trials: expected >= 1");
+  options.validate();
+}
+
+namespace {
+
+std::string relative_to(const std::string& file, const std::string& p) {
+  const std::filesystem::path q = p;
+  return q.is_absolute() ? p : (std::filesystem::path(file).parent_path() / q).lexically_normal().string();
+}
+
+}  // namespace
+
+RunSpec load_run_spec(const std::string& path) {
+  const YamlNode root = load_yaml_file(path);
+  if (!root.is_map()) root.fail("expected a map of settings");
+  root.check_keys({"experience_spec", "stability_model", "seed", "trials", "objects", "mode", "baseline",
+                   "max_adjustments", "lift_on_give_up", "adjust", "execution", "lift"});
+  RunSpec s;
+  if (root.has("experience_spec")) s.experience_spec = relative_to(path, root["experience_spec"].as<std::string>());
+  if (root.has("stability_model")) s.stability_model = relative_to(path, root["stability_model"].as<std::string>());
+  s.seed = root.get<std::uint64_t>("seed", s.seed);
+  s.trials = root.get<int>("trials", s.trials);
+  if (root.has("objects")) s.objects = root["objects"].as<std::vector<std::string>>("a list of object names");
+  auto mode = [&](const char* key, Mode fallback) {
+    if (!root.has(key)) return fallback;
+    try {
+      return parse_mode(root[key].as<std::string>());
+    } catch (const Error& e) {
+      root[key].fail(e.what());
+    }
+  };
+  s.options.mode = mode("mode", s.options.mode);
+  s.baseline = mode("baseline", s.baseline);
+  s.options.max_adjustments = root.get<int>("max_adjustments", s.options.max_adjustments);
+  s.options.lift_on_give_up = root.get<bool>("lift_on_give_up", s.options.lift_on_give_up);
+  if (root.has("adjust")) {
+    const YamlNode a = root["adjust"];
+    a.check_keys({"k", "local", "t1", "t2"});
+    s.options.adjust.k = a.get<int>("k", s.options.adjust.k);
+    s.options.adjust.local = a.get<int>("local", s.options.adjust.local);
+    if (a.has("t1")) s.options.adjust.t1 = a["t1"].as_finite();
+    if (a.has("t2")) s.options.adjust.t2 = a["t2"].as_finite();
+  }
+  if (root.has("execution")) {
+    const YamlNode e = root["execution"];
+    e.check_keys({"standoff", "max_backoff"});
+    if (e.has("standoff")) s.options.execution.standoff = e["standoff"].as_finite();
+    if (e.has("max_backoff")) s.options.execution.max_backoff = e["max_backoff"].as_finite();
+  }
+  if (root.has("lift")) {
+    const YamlNode l = root["lift"];
+    l.check_keys({"squeeze_torque", "shake_deg"});
+    if (l.has("squeeze_torque")) s.options.lift.squeeze_torque = l["squeeze_torque"].as_finite();
+    if (l.has("shake_deg")) s.options.lift.shake_angle = deg_to_rad(l["shake_deg"].as_finite());
+  }
+  try {
+    s.validate();
+  } catch (const Error& e) {
+    throw Error(path + ": " + e.what());
+  }
+  return s;
+}
+
+namespace {
+
+// Mean and 95 % half-width (normal approximation) of xs; NaN half-width below 30 samples.
+std::pair<double, double> mean_ci(const std::vector<double>& xs) {
+  if (xs.empty()) return {0.0, std::nan("")};
+  double m = 0;
+  for (double x : xs) m += x;
+  m /= static_cast<double>(xs.size());
+  if (xs.size() < 30) return {m, std::nan("")};
+  double v = 0;
+  for (double x : xs) v += (x - m) * (x - m);
+  v /= static_cast<double>(xs.size() - 1);
+  return {m, 1.96 * std::sqrt(v / static_cast<double>(xs.size()))};
+}
+
+using json = nlohmann::json;
+
+json real(double x) { return std::isnan(x) ? json(nullptr) : json(x); }
+double real(const json& j) { return j.is_null() ? std::nan("") : j.get<double>(); }
+
+json trial_json(const TrialResult& r) {
+  json trace = json::array();
+  for (const auto& t : r.trace)
+    trace.push_back({to_string(t.state), t.adjustment, real(t.seconds), t.contacts, t.pads, real(t.epsilon),
+                     real(t.volume), real(t.estimate), t.stable, real(t.distance), t.decision, t.note, real(t.score)});
+  return {{"mode", to_string(r.mode)}, {"adjustments", r.adjustments}, {"explorations", r.explorations},
+          {"lifted", r.lifted}, {"gave_up", r.gave_up}, {"score", r.score}, {"epsilon", r.epsilon},
+          {"volume", r.volume}, {"seconds", r.seconds}, {"trace", trace}};
+}
+
+TrialResult trial_from_json(const json& j) {
+  TrialResult r;
+  r.mode = parse_mode(j.at("mode").get<std::string>());
+  r.adjustments = j.at("adjustments").get<int>();
+  r.explorations = j.at("explorations").get<int>();
+  r.lifted = j.at("lifted").get<bool>();
+  r.gave_up = j.at("gave_up").get<bool>();
+  r.score = j.at("score").get<double>();
+  r.epsilon = j.at("epsilon").get<double>();
+  r.volume = j.at("volume").get<double>();
+  r.seconds = j.at("seconds").get<double>();
+  for (const auto& s : j.at("trace")) {
+    TraceStep t;
+    t.state = parse_state(s.at(0).get<std::string>());
+    t.adjustment = s.at(1).get<int>();
+    t.seconds = real(s.at(2));
+    t.contacts = s.at(3).get<int>();
+    t.pads = s.at(4).get<int>();
+    t.epsilon = real(s.at(5));
+    t.volume = real(s.at(6));
+    t.estimate = real(s.at(7));
+    t.stable = s.at(8).get<int>();
+    t.distance = real(s.at(9));
+    t.decision = s.at(10).get<std::string>();
+    t.note = s.at(11).get<std::string>();
+    t.score = real(s.at(12));
+    r.trace.push_back(t);
+  }
+  return r;
+}
+
+// What a checkpoint's runs depend on (the trial count does not matter: trials are keyed).
+json settings_json(const RunSpec& s) {
+  const PipelineOptions& o = s.options;
+  return {{"seed", s.seed}, {"mode", to_string(o.mode)}, {"baseline", to_string(s.baseline)},
+          {"max_adjustments", o.max_adjustments}, {"lift_on_give_up", o.lift_on_give_up},
+          {"adjust", {o.adjust.k, o.adjust.local, o.adjust.t1, o.adjust.t2}},
+          {"execution", {o.execution.standoff, o.execution.max_backoff}},
+          {"lift", {o.lift.squeeze_torque, o.lift.shake_angle}}};
+}
+
+// Runs already in the checkpoint, by (object name, trial, run 0 with / 1 without).
+using Done = std::map<std::tuple<std::string, int, int>, TrialResult>;
+
+// An interrupted run can leave a partial last line: it is cut off so that appending works.
+Done read_checkpoint(const std::string& path, const json& settings) {
+  Done done;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return done;
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  std::size_t pos = 0, valid_end = 0;
+  int lineno = 0;
+  while (pos < text.size()) {
+    const std::size_t nl = text.find('\n', pos);
+    const bool complete = nl != std::string::npos;
+    const std::string line = text.substr(pos, complete ? nl - pos : std::string::npos);
+    ++lineno;
+    const std::string where = path + ":" + std::to_string(lineno) + ": ";
+    json j;
+    try {
+      j = json::parse(line);
+    } catch (const json::exception&) {
+      if (!complete) break;
+      throw Error(where + "not JSON");
+    }
+    if (!complete) break;  // parsed, but its newline never made it: redo that run
+    try {
+      if (lineno == 1) {
+        if (j.at("settings") != settings)
+          throw Error(where + "a checkpoint of other settings (delete it or use another output folder)");
+      } else {
+        done[{j.at("object").get<std::string>(), j.at("trial").get<int>(), j.at("run").get<int>()}] =
+            trial_from_json(j.at("result"));
+      }
+    } catch (const json::exception& e) {
+      throw Error(where + e.what());
+    }
+    pos = valid_end = nl + 1;
+  }
+  if (valid_end < text.size()) std::filesystem::resize_file(path, valid_end);
+  return done;
+}
+
+}  // namespace
+
+Summary summarise(const std::vector<const RunTrial*>& trials, int max_adjustments) {
+  Summary s;
+  s.grasps = static_cast<int>(trials.size());
+  s.stage_seconds.assign(8, 0.0);
+  s.adjustment_histogram.assign(static_cast<std::size_t>(max_adjustments) + 1, 0);
+  std::vector<double> with, without, diff;
+  for (const RunTrial* t : trials) {
+    s.mean_adjustments += t->with.adjustments;
+    s.lift_ups += t->with.lifted;
+    s.baseline_lift_ups += t->without.lifted;
+    s.explorations += t->with.explorations > 0;
+    s.gave_up += t->with.gave_up;
+    s.mean_seconds += t->with.seconds;
+    s.baseline_mean_seconds += t->without.seconds;
+    const auto st = t->with.stage_seconds();
+    for (std::size_t i = 0; i < st.size(); ++i) s.stage_seconds[i] += st[i];
+    ++s.adjustment_histogram[std::min(t->with.adjustments, max_adjustments)];
+    with.push_back(t->with.score);
+    without.push_back(t->without.score);
+    diff.push_back(t->with.score - t->without.score);
+  }
+  if (!trials.empty()) {
+    const double n = static_cast<double>(trials.size());
+    s.mean_adjustments /= n;
+    s.mean_seconds /= n;
+    s.baseline_mean_seconds /= n;
+    for (double& x : s.stage_seconds) x /= n;
+  }
+  std::tie(s.score_with_adjustment, s.ci_with) = mean_ci(with);
+  std::tie(s.score_without_adjustment, s.ci_without) = mean_ci(without);
+  s.ci_difference = mean_ci(diff).second;
+  return s;
+}
+
+RunResult run_experiment(const RunSpec& spec_in, const experience::ExperienceData& data, const hand::HandModel& hand,
+                         const std::string& catalog, const learning::StabilityModel* model,
+                         const RunOptions& options) {
+  RunSpec spec = spec_in;
+  if (options.trials_override > 0) spec.trials = options.trials_override;
+  if (options.seed_override > 0) spec.seed = options.seed_override;
+  spec.validate();
+  if (options.threads < 0) throw Error("pipeline::RunOptions.threads: expected >= 0");
+  if (!data.stable.empty() && static_cast<std::size_t>(data.stable[0].dofs.size()) != hand.dofs.size())
+    throw Error("pipeline run: the experience database was built for another hand (DOF count differs)");
+  const auto t0 = std::chrono::steady_clock::now();
+  const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+
+  // The objects, their own stable grasps as experience and their first as the planned grasp.
+  std::vector<const experience::ObjectRecord*> objects;
+  for (const auto& o : data.objects)
+    if (spec.objects.empty() || std::find(spec.objects.begin(), spec.objects.end(), o.name) != spec.objects.end())
+      objects.push_back(&o);
+  for (const auto& name : spec.objects)
+    if (std::none_of(objects.begin(), objects.end(), [&](const auto* o) { return o->name == name; }))
+      throw Error("pipeline run: object '" + name + "' is not in the experience database");
+  RunResult res;
+  std::vector<experience::ExperienceIndex> indices;
+  std::vector<ObjectScene> scenes;
+  indices.reserve(objects.size());
+  for (const auto* o : objects) {
+    std::vector<int> ids;
+    indices.push_back(experience::make_index(data, o->id, &ids));
+    if (ids.empty()) throw Error("pipeline run: object '" + o->name + "' has no stable grasp in the database");
+    ObjectScene sc(hand, o->name, catalog, data.spec);
+    sc.experience = &indices.back();
+    sc.planned = &data.stable[ids.front()];
+    sc.model = model;
+    scenes.push_back(std::move(sc));
+    res.objects.push_back(o->name);
+  }
+  const int n_obj = static_cast<int>(scenes.size());
+  res.trials.resize(static_cast<std::size_t>(n_obj) * spec.trials);
+  PipelineOptions baseline = spec.options;
+  baseline.mode = spec.baseline;
+  // Each trial draws its error first; the two runs of a trial are separate items.
+  for (std::size_t j = 0; j < res.trials.size(); ++j) {
+    RunTrial& tr = res.trials[j];
+    tr.object = static_cast<int>(j / spec.trials);
+    tr.trial = static_cast<int>(j % spec.trials);
+    // Keyed by the database's object id: a subset of objects sees the same errors.
+    const auto item = (static_cast<std::uint64_t>(objects[tr.object]->id) << 32) | static_cast<std::uint64_t>(tr.trial);
+    Rng rng = Rng::for_item(spec.seed, item);
+    tr.error = data.spec.space.sample(rng).error;
+    tr.lift_seed = rng.next_u64();
+  }
+  const json settings = settings_json(spec);
+  Done done;
+  std::ofstream checkpoint;
+  if (!options.checkpoint.empty()) {
+    done = read_checkpoint(options.checkpoint, settings);
+    const bool fresh = !std::filesystem::exists(options.checkpoint) || std::filesystem::file_size(options.checkpoint) == 0;
+    checkpoint.open(options.checkpoint, std::ios::app);
+    if (!checkpoint) throw Error(options.checkpoint + ": cannot write");
+    if (fresh) checkpoint << json{{"settings", settings}}.dump() << "\n" << std::flush;
+  }
+  ProgressOptions popt;
+  popt.enabled = options.progress;
+  Progress progress("run", 2 * res.trials.size(), popt);
+#pragma omp parallel num_threads(threads)
+  {
+    std::vector<std::unique_ptr<collision::World>> worlds(scenes.size());
+#pragma omp for schedule(dynamic)
+    for (std::size_t k = 0; k < 2 * res.trials.size(); ++k) {
+      RunTrial& tr = res.trials[k / 2];
+      const int run = static_cast<int>(k % 2);
+      TrialResult& out = run == 0 ? tr.with : tr.without;
+      const auto key = std::make_tuple(res.objects[tr.object], tr.trial, run);
+      if (const auto it = done.find(key); it != done.end()) {
+        out = it->second;
+      } else {
+        auto& w = worlds[tr.object];
+        if (!w) w = std::make_unique<collision::World>(scenes[tr.object].make_world());
+        out = run_trial(scenes[tr.object], *w, tr.error, run == 0 ? spec.options : baseline, tr.lift_seed);
+        if (checkpoint.is_open()) {
+          const std::string line =
+              json{{"object", std::get<0>(key)}, {"trial", tr.trial}, {"run", run}, {"result", trial_json(out)}}.dump();
+#pragma omp critical(pipeline_checkpoint)
+          checkpoint << line << "\n" << std::flush;
+        }
+      }
+      progress.advance();
+    }
+  }
+  progress.finish();
+  std::vector<const RunTrial*> all;
+  for (int o = 0; o < n_obj; ++o) {
+    std::vector<const RunTrial*> ts;
+    for (const auto& t : res.trials)
+      if (t.object == o) ts.push_back(&t), all.push_back(&t);
+    res.per_object.push_back(summarise(ts, spec.options.max_adjustments));
+  }
+  res.overall = summarise(all, spec.options.max_adjustments);
+  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace tg::pipeline

@@ -1,0 +1,290 @@
+// The closed loop of Fig. 2: one constructed case per branch on a small real database of
+// the box, trace CSV round trip, problem errors, and a short end-to-end run.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "test_files.hpp"
+#include "test_models.hpp"
+#include "tactigrasp/core/error.hpp"
+#include "tactigrasp/core/units.hpp"
+#include "tactigrasp/pipeline/experiment.hpp"
+
+namespace tg::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+namespace ex = tg::experience;
+
+const std::string kCatalog = std::string(TG_SOURCE_DIR) + "/models/objects/objects.yaml";
+
+std::string temp_file(const std::string& name) { return test::temp_file("pipeline", name); }
+
+// The box, 3 x positions (0, +-10 mm) and 3 thetas (0, +-5 deg), spread unchanged: 9 grasps.
+const ex::ExperienceData& data() {
+  static const ex::ExperienceData d = [] {
+    ex::ExperienceSpec s;
+    s.objects = {"box"};
+    s.evaluations = 300;
+    s.starts = 1;
+    s.space.x = {-0.01, 0.01, 0.01};
+    s.space.y = {0, 0, 0};
+    s.space.theta = {-deg_to_rad(5), deg_to_rad(5), deg_to_rad(5)};
+    s.space.spread = {0, 0, 0};
+    ex::BuildOptions bo;
+    bo.progress = false;
+    const std::string p = temp_file("box.sqlite");
+    ex::build_experience(s, test::barrett(), kCatalog, p, bo);
+    return ex::load_experience(p);
+  }();
+  return d;
+}
+
+struct Fixture {
+  ex::ExperienceIndex index;
+  ObjectScene scene;
+  Fixture() : index(ex::make_index(data(), data().objects.at(0).id)), scene(test::barrett(), "box", kCatalog, data().spec) {
+    scene.experience = &index;
+    scene.planned = &data().stable.at(0);
+  }
+};
+
+Fixture& fixture() {
+  static Fixture f;
+  return f;
+}
+
+std::vector<State> states(const TrialResult& r) {
+  std::vector<State> s;
+  for (const auto& t : r.trace) s.push_back(t.state);
+  return s;
+}
+
+const TraceStep* first(const TrialResult& r, State s) {
+  for (const auto& t : r.trace)
+    if (t.state == s) return &t;
+  return nullptr;
+}
+
+TrialResult run(const PipelineOptions& o, const sim::PoseError& e = {}) {
+  auto w = fixture().scene.make_world();
+  return run_trial(fixture().scene, w, e, o, 1);
+}
+
+PipelineOptions no_ode(Mode mode) {
+  PipelineOptions o;
+  o.mode = mode;
+  o.lift_test = false;
+  return o;
+}
+
+TEST(Pipeline, StableAtOnceLiftsWithoutAdjustment) {
+  const ex::StableGrasp& g = data().stable.at(0);
+  // Eq. 9 truth from the database's own record of the stable grasp.
+  ASSERT_GT(g.epsilon, 0.07);
+  ASSERT_GT(g.volume, 0.1);
+  const TrialResult r = run(no_ode(Mode::ground_truth));
+  EXPECT_EQ(states(r), (std::vector<State>{State::execute, State::sense, State::estimate}));
+  EXPECT_EQ(r.trace.back().stable, 1);
+  EXPECT_TRUE(r.lifted);
+  EXPECT_EQ(r.adjustments, 0);
+  // Without a pose error the planned grasp is the stable grasp the database recorded.
+  EXPECT_NEAR(r.epsilon, g.epsilon, 1e-6);
+}
+
+TEST(Pipeline, CloseToExperienceIsTheT1Branch) {
+  PipelineOptions o = no_ode(Mode::ground_truth);
+  o.stable_epsilon = 10;  // nothing is stable: the experience decides
+  const TrialResult r = run(o);
+  const TraceStep* q = first(r, State::query);
+  ASSERT_NE(q, nullptr);
+  EXPECT_EQ(q->decision, "close_enough");
+  EXPECT_LE(q->distance, o.adjust.t1);
+  EXPECT_TRUE(r.lifted);
+  EXPECT_FALSE(r.gave_up);
+  EXPECT_EQ(r.adjustments, 0);
+  EXPECT_EQ(first(r, State::explore), nullptr);
+}
+
+TEST(Pipeline, WithinT2AdjustsFromExperienceTowardTheStableGrasp) {
+  PipelineOptions o = no_ode(Mode::ground_truth);
+  o.stable_epsilon = 10;
+  o.adjust.t1 = 0;
+  o.adjust.t2 = 1.0;  // everything is "similar experience"
+  o.max_adjustments = 1;
+  sim::PoseError e;
+  e.theta = deg_to_rad(5);  // a perturbation the database holds
+  const TrialResult r = run(o, e);
+  std::vector<const TraceStep*> queries;
+  for (const auto& t : r.trace)
+    if (t.state == State::query) queries.push_back(&t);
+  // query, adjust, sense, estimate, then the cap of 1 ends the loop before a second query.
+  ASSERT_EQ(queries.size(), 1u);
+  EXPECT_EQ(queries[0]->decision, "adjust");
+  EXPECT_GT(queries[0]->distance, 0.0);
+  EXPECT_EQ(r.adjustments, 1);
+  EXPECT_EQ(r.explorations, 0);
+  EXPECT_TRUE(r.gave_up);
+  EXPECT_FALSE(r.lifted);
+  EXPECT_EQ(r.trace.back().state, State::give_up);
+  // The adjustment brings the tactile signature closer to the stable grasp's (Eq. 6).
+  PipelineOptions o2 = o;
+  o2.max_adjustments = 2;
+  const TrialResult r2 = run(o2, e);
+  std::vector<double> d;
+  for (const auto& t : r2.trace)
+    if (t.state == State::query) d.push_back(t.distance);
+  ASSERT_GE(d.size(), 2u);
+  EXPECT_LT(d[1], d[0]);
+}
+
+TEST(Pipeline, FarFromExperienceExplores) {
+  PipelineOptions o = no_ode(Mode::ground_truth);
+  o.stable_epsilon = 10;
+  o.adjust.t1 = 0;
+  o.adjust.t2 = 0;  // nothing is similar: explore
+  o.max_adjustments = 1;
+  sim::PoseError e;
+  e.y = 0.01;
+  const TrialResult r = run(o, e);
+  const TraceStep* q = first(r, State::query);
+  ASSERT_NE(q, nullptr);
+  EXPECT_EQ(q->decision, "explore");
+  EXPECT_NE(first(r, State::explore), nullptr);
+  EXPECT_EQ(r.explorations, 1);
+  EXPECT_EQ(first(r, State::estimate)->stable, 0);
+}
+
+TEST(Pipeline, ConventionalLiftsWithoutEstimating) {
+  const TrialResult r = run(no_ode(Mode::conventional));
+  EXPECT_EQ(states(r), (std::vector<State>{State::execute, State::sense}));
+  EXPECT_TRUE(r.lifted);
+}
+
+TEST(Pipeline, ModesThatNeedAClassifierSayIt) {
+  EXPECT_THROW(run(no_ode(Mode::full)), Error);
+  EXPECT_THROW(parse_mode("fancy"), Error);
+  PipelineOptions o;
+  o.max_adjustments = -1;
+  EXPECT_THROW(o.validate(), Error);
+}
+
+bool same(double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == b; }
+
+TEST(PipelineTrace, CsvRoundTrip) {
+  TrialResult r = run(no_ode(Mode::ground_truth));
+  r.trace.back().note = "a note, with \"quotes\"";
+  const std::vector<LabelledTrace> in = {{"box", 3, Mode::ground_truth, r.trace}, {"cup", 0, Mode::conventional, r.trace}};
+  const std::string p = temp_file("traces.csv");
+  write_traces_csv(p, in);
+  const auto out = read_traces_csv(p);
+  ASSERT_EQ(out.size(), in.size());
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    EXPECT_EQ(out[i].object, in[i].object);
+    EXPECT_EQ(out[i].trial, in[i].trial);
+    EXPECT_EQ(out[i].mode, in[i].mode);
+    ASSERT_EQ(out[i].trace.size(), in[i].trace.size());
+    for (std::size_t k = 0; k < in[i].trace.size(); ++k) {
+      const TraceStep &a = in[i].trace[k], &b = out[i].trace[k];
+      EXPECT_EQ(a.state, b.state);
+      EXPECT_EQ(a.adjustment, b.adjustment);
+      EXPECT_EQ(a.contacts, b.contacts);
+      EXPECT_EQ(a.pads, b.pads);
+      EXPECT_EQ(a.stable, b.stable);
+      EXPECT_EQ(a.decision, b.decision);
+      EXPECT_EQ(a.note, b.note);
+      for (auto [x, y] : {std::pair{a.seconds, b.seconds}, {a.epsilon, b.epsilon}, {a.volume, b.volume},
+                          {a.estimate, b.estimate}, {a.distance, b.distance}, {a.score, b.score}})
+        EXPECT_TRUE(same(x, y)) << x << " vs " << y;
+    }
+  }
+  std::ofstream(p, std::ios::app) << "box,0,full,0,nowhere,0,0,0,0,,,,0,,,,\n";
+  try {
+    read_traces_csv(p);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(p + ":"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PipelineRun, ProblemFileAndErrors) {
+  const RunSpec s = load_run_spec(std::string(TG_SOURCE_DIR) + "/problems/paper/pipeline.yaml");
+  EXPECT_EQ(s.trials, 10);
+  EXPECT_EQ(s.options.mode, Mode::full);
+  EXPECT_EQ(s.baseline, Mode::conventional);
+  EXPECT_EQ(s.options.max_adjustments, 10);
+  EXPECT_TRUE(fs::exists(s.experience_spec));
+  const std::string p = temp_file("bad.yaml");
+  std::ofstream(p) << "trials: 3\nmode: sideways\n";
+  try {
+    load_run_spec(p);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("mode"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+  }
+}
+
+TEST(PipelineRun, ShortEndToEndIsDeterministicWhateverTheThreadsAndResumes) {
+  RunSpec s;
+  s.trials = 2;
+  s.options.mode = Mode::ground_truth;
+  RunOptions ro;
+  ro.progress = false;
+  ro.threads = 1;
+  ro.checkpoint = temp_file("checkpoint.jsonl");
+  const RunResult a = run_experiment(s, data(), test::barrett(), kCatalog, nullptr, ro);
+  // Keep the settings line and the first finished run, plus half a line as an interrupted
+  // run leaves it; the second run computes the other three runs at 2 threads.
+  std::vector<std::string> lines;
+  {
+    std::ifstream in(ro.checkpoint);
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+  }
+  ASSERT_EQ(lines.size(), 5u);
+  {
+    std::ofstream out(ro.checkpoint, std::ios::trunc);
+    out << lines[0] << "\n" << lines[1] << "\n" << lines[2].substr(0, lines[2].size() / 2);
+  }
+  ro.threads = 2;
+  const RunResult b = run_experiment(s, data(), test::barrett(), kCatalog, nullptr, ro);
+  {
+    std::ifstream in(ro.checkpoint);
+    int n = 0;
+    for (std::string l; std::getline(in, l);) n += !l.empty();
+    EXPECT_EQ(n, 2 + 3);  // the half line was cut off and its run redone
+  }
+  const RunResult c = run_experiment(s, data(), test::barrett(), kCatalog, nullptr, ro);  // all reused
+  EXPECT_EQ(c.overall.score_with_adjustment, a.overall.score_with_adjustment);
+  EXPECT_EQ(c.overall.score_without_adjustment, a.overall.score_without_adjustment);
+  RunOptions other = ro;
+  other.seed_override = 7;
+  EXPECT_THROW(run_experiment(s, data(), test::barrett(), kCatalog, nullptr, other), Error);
+  ASSERT_EQ(a.trials.size(), 2u);
+  ASSERT_EQ(a.objects, std::vector<std::string>{"box"});
+  for (std::size_t i = 0; i < a.trials.size(); ++i) {
+    EXPECT_EQ(a.trials[i].with.score, b.trials[i].with.score);
+    EXPECT_EQ(a.trials[i].without.score, b.trials[i].without.score);
+    EXPECT_EQ(a.trials[i].with.adjustments, b.trials[i].with.adjustments);
+    EXPECT_EQ(a.trials[i].with.epsilon, b.trials[i].with.epsilon);
+    EXPECT_EQ(a.trials[i].error.x, b.trials[i].error.x);
+    EXPECT_EQ(a.trials[i].with.trace.size(), b.trials[i].with.trace.size());
+    // Both runs of a trial see the same pose error; the baseline's trace ends in the lift.
+    EXPECT_EQ(a.trials[i].without.trace.back().state, State::lift);
+    for (const TrialResult* t : {&a.trials[i].with, &a.trials[i].without})
+      if (t->lifted) {
+        EXPECT_TRUE(t->score == 0 || t->score == 0.5 || t->score == 1);
+      }
+  }
+  // The summary agrees with the trials it summarises.
+  double with = 0;
+  for (const auto& t : a.trials) with += t.with.score;
+  EXPECT_DOUBLE_EQ(a.overall.score_with_adjustment, with / 2);
+  EXPECT_EQ(a.overall.grasps, 2);
+  EXPECT_TRUE(std::isnan(a.overall.ci_with));  // fewer than 30 trials
+}
+
+}  // namespace
+}  // namespace tg::pipeline

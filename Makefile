@@ -4,8 +4,11 @@ JOBS ?= $(shell nproc)
 
 .PHONY: run test build configure deps bench clean stability-model
 
+# The main job: the closed loop of the paper's Fig. 2 on its five objects against the
+# conventional pipeline (Table 4, Fig. 18). The first run builds the experience database
+# into $(BUILD)/pipeline/ (under a minute); the report is $(BUILD)/pipeline/REPORT.md.
 run: build
-	$(BUILD)/bin/tactigrasp demo
+	$(BUILD)/bin/tactigrasp run problems/paper/pipeline.yaml --out $(BUILD)/pipeline
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

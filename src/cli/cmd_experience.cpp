@@ -158,8 +158,11 @@ void run_query(const QueryArgs& a) {
   json nb = json::array();
   for (std::size_t i = 0; i < r.stable.size(); ++i) {
     const auto& g = data.stable[ids[r.stable[i].index]];
+    // No sum when the query has no tactile contact (reference is empty) or the index
+    // proved the neighbourhood worse than the chosen one (infinite).
+    const bool has_sum = i < r.reference.size() && std::isfinite(r.reference[i]);
     nb.push_back({{"stable_id", g.id}, {"object", name_of(g.object_id)}, {"distance", r.stable[i].distance},
-                  {"local_sum", r.reference[i]}});
+                  {"local_sum", has_sum ? json(r.reference[i]) : json(nullptr)}});
   }
   json j;
   j["grasp"] = {{"status", sim::status_name(run.result.status)},

@@ -1,0 +1,89 @@
+// The closed-loop commands end to end: the shipped classifier, an experience database
+// built and queried, exploration to a patch file and planning on it, and their input
+// errors (exit code 2, the file named).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+
+#include "cli/run_command.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+tg::test::CommandResult run_cli(const std::string& args, bool keep_stderr = false) {
+  return tg::test::run_command(std::string(TG_BINARY_DIR) + "/bin/tactigrasp " + args +
+                               (keep_stderr ? " 2>&1" : " 2>/dev/null"));
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::path(TG_BINARY_DIR) / "cli_loop" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+TEST(LoopCli, ShippedClassifierPredictsByDefault) {
+  const auto r = run_cli("stability predict --object cylinder --approach-dir 1,0,0 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["stable"].get<bool>(), j["decision_value"].get<double>() > 0);
+  EXPECT_EQ(j["tactile_frame"].size(), 96u);
+}
+
+TEST(LoopCli, ExperienceBuildInfoQuery) {
+  const fs::path d = scratch("experience");
+  std::ofstream(d / "spec.yaml") << "seed: 2\nobjects: [box]\nstable_grasps_per_object: 1\n"
+                                    "planner: {evaluations: 200, starts: 1}\n"
+                                    "space: {x_mm: [-10, 10, 10], y_mm: [0, 0, 5], theta_deg: [-5, 5, 5], "
+                                    "spread_deg: [0, 0, 5]}\n";
+  const std::string db = (d / "e.sqlite").string();
+  const auto b = run_cli("experience build --spec " + (d / "spec.yaml").string() + " --out " + db);
+  ASSERT_EQ(b.exit_code, 0) << b.out;
+  const auto i = run_cli("experience info " + db);
+  ASSERT_EQ(i.exit_code, 0) << i.out;
+  EXPECT_NE(i.out.find("box"), std::string::npos);
+  const auto q = run_cli("experience query --db " + db + " --object box --approach-dir 1,0.1,0 --json");
+  ASSERT_EQ(q.exit_code, 0) << q.out;
+  const std::string decision = json::parse(q.out)["decision"].get<std::string>();
+  EXPECT_TRUE((std::set<std::string>{"close_enough", "adjust", "explore"}.count(decision))) << decision;
+  // A file that is not a database is named in the error.
+  std::ofstream(d / "junk.sqlite") << "not a database";
+  const auto bad = run_cli("experience info " + (d / "junk.sqlite").string(), true);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.out.find("junk.sqlite"), std::string::npos);
+}
+
+TEST(LoopCli, ExploreThenPlanOnThePatches) {
+  const fs::path d = scratch("explore");
+  const std::string patches = (d / "p.json").string();
+  const auto e = run_cli("explore --object cylinder --out " + patches + " --mesh-out " + (d / "p.obj").string());
+  ASSERT_EQ(e.exit_code, 0) << e.out;
+  std::ifstream f(patches);
+  const json p = json::parse(f);
+  ASSERT_FALSE(p["patches"].empty());
+  EXPECT_TRUE(fs::exists(d / "p.obj"));
+  const auto pl = run_cli("plan --patches " + patches + " --max-evals 60 --json");
+  ASSERT_EQ(pl.exit_code, 0) << pl.out;
+  EXPECT_FALSE(json::parse(pl.out).empty());
+  std::ofstream(d / "bad.json") << R"({"format": "tactigrasp-patches"})";
+  const auto bad = run_cli("plan --patches " + (d / "bad.json").string(), true);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.out.find("bad.json"), std::string::npos);
+}
+
+TEST(LoopCli, RunRejectsABadProblemFile) {
+  const fs::path d = scratch("run");
+  std::ofstream(d / "p.yaml") << "seed: 1\nmode: sometimes\n";
+  const auto r = run_cli("run " + (d / "p.yaml").string() + " --out " + (d / "out").string(), true);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("p.yaml"), std::string::npos);
+  EXPECT_EQ(run_cli("run " + (d / "absent.yaml").string()).exit_code, 2);
+}
+
+}  // namespace

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <set>
 
+#include "experience_fixtures.hpp"
 #include "test_files.hpp"
 #include "test_models.hpp"
 #include "tactigrasp/collision/world.hpp"
@@ -26,13 +27,7 @@ std::string temp_file(const std::string& name) { return test::temp_file("experie
 
 // 3 x positions, 3 thetas, 3 spreads on the box: 27 perturbed grasps.
 ExperienceSpec small_spec() {
-  ExperienceSpec s;
-  s.objects = {"box"};
-  s.evaluations = 300;
-  s.starts = 1;
-  s.space.x = {-0.01, 0.01, 0.01};
-  s.space.y = {0, 0, 0};
-  s.space.theta = {-deg_to_rad(5), deg_to_rad(5), deg_to_rad(5)};
+  ExperienceSpec s = test::small_box_spec();
   s.batch = 10;
   return s;
 }

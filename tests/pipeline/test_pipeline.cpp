@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "experience_fixtures.hpp"
 #include "test_files.hpp"
 #include "test_models.hpp"
 #include "tactigrasp/core/error.hpp"
@@ -25,13 +26,7 @@ std::string temp_file(const std::string& name) { return test::temp_file("pipelin
 // The box, 3 x positions (0, +-10 mm) and 3 thetas (0, +-5 deg), spread unchanged: 9 grasps.
 const ex::ExperienceData& data() {
   static const ex::ExperienceData d = [] {
-    ex::ExperienceSpec s;
-    s.objects = {"box"};
-    s.evaluations = 300;
-    s.starts = 1;
-    s.space.x = {-0.01, 0.01, 0.01};
-    s.space.y = {0, 0, 0};
-    s.space.theta = {-deg_to_rad(5), deg_to_rad(5), deg_to_rad(5)};
+    ex::ExperienceSpec s = test::small_box_spec();
     s.space.spread = {0, 0, 0};
     ex::BuildOptions bo;
     bo.progress = false;

@@ -37,6 +37,8 @@ struct LiftArgs {
   double lift_height = physics::LiftOptions{}.lift_height;
   double shake_deg = physics::LiftOptions{}.shake_angle * 180.0 / M_PI;
   double record_interval = 0.01;
+  double torsion = physics::LiftOptions{}.torsion;
+  bool non_backdrivable = false, exact_solver = false;
   std::uint64_t seed = 1;
   bool in_process = false;
   bool as_json = false;
@@ -76,6 +78,9 @@ void run_lift(const LiftArgs& a) {
   lo.squeeze_force = a.squeeze_force;
   lo.lift_height = a.lift_height;
   lo.shake_angle = a.shake_deg * M_PI / 180.0;
+  lo.torsion = a.torsion;
+  lo.non_backdrivable = a.non_backdrivable;
+  lo.exact_solver = a.exact_solver;
   lo.seed = a.seed;
   lo.record_interval = a.record.empty() ? 0.0 : a.record_interval;
   lo.validate();
@@ -114,6 +119,8 @@ void run_lift(const LiftArgs& a) {
 
 // Spec keys that set LiftOptions fields (angles in degrees).
 void apply_option(physics::LiftOptions& o, const std::string& key, const YamlNode& v) {
+  if (key == "non_backdrivable") return void(o.non_backdrivable = v.as<bool>());
+  if (key == "exact_solver") return void(o.exact_solver = v.as<bool>());
   const double x = v.as_finite();
   if (key == "mu") o.mu = x;
   else if (key == "table_mu") o.table_mu = x;
@@ -135,9 +142,11 @@ void apply_option(physics::LiftOptions& o, const std::string& key, const YamlNod
   else if (key == "link_contact_buffer") o.link_contact_buffer = v.as<int>("an integer");
   else if (key == "contact_stiffness") o.contact_stiffness = x;
   else if (key == "contact_damping") o.contact_damping = x;
+  else if (key == "torsion") o.torsion = x;
   else v.fail("unknown lift option (mu, table_mu, squeeze_torque, squeeze_force, squeeze_speed, settle_time, "
               "squeeze_time, lift_height, lift_time, shake_deg, shake_time, hold_time, slip_mm, slip_deg, "
-              "time_step, iterations, link_contacts, link_contact_buffer, contact_stiffness, contact_damping)");
+              "time_step, iterations, link_contacts, link_contact_buffer, contact_stiffness, contact_damping, "
+              "torsion, non_backdrivable, exact_solver)");
 }
 
 struct BatchRun {
@@ -329,6 +338,11 @@ void add_lift_commands(CLI::App& app) {
           "MU >= 0"));
   cmd->add_option("--lift-height", a->lift_height, "Lift height, m")->capture_default_str();
   cmd->add_option("--shake", a->shake_deg, "Shake amplitude about the approach axis, degrees")->capture_default_str();
+  cmd->add_option("--torsion", a->torsion, "Torsional friction at finger contacts, m (torque <= torsion * N; 0: off)")
+      ->capture_default_str();
+  cmd->add_flag("--non-backdrivable", a->non_backdrivable,
+                "Worm-drive fingers: the squeezing fingers cannot be pushed open (a ratchet with backlash)");
+  cmd->add_flag("--exact-solver", a->exact_solver, "ODE's dWorldStep instead of QuickStep (slower, less creep)");
   cmd->add_option("--seed", a->seed, "ODE random seed")->capture_default_str();
   cmd->add_option("--record", a->record, "Write the object pose relative to the palm over time (CSV)");
   cmd->add_option("--record-interval", a->record_interval, "Seconds between recorded samples")->capture_default_str();

@@ -27,6 +27,14 @@ struct DofDrive {
   std::vector<double> follower_delta;  // executed offset from the coupling
 };
 
+// Ratchet of a non-backdrivable joint: the most closed value reached so far becomes its
+// opening-side stop.
+void ratchet(detail::OdeScene& scene, int joint, bool closes_positive, double backlash, std::vector<double>& furthest) {
+  const double q = scene.joint_value(joint);
+  furthest[joint] = closes_positive ? std::max(furthest[joint], q) : std::min(furthest[joint], q);
+  scene.set_opening_stop(joint, furthest[joint] + (closes_positive ? -backlash : backlash), closes_positive);
+}
+
 int to_steps(double seconds, double h) { return static_cast<int>(std::lround(seconds / h)); }
 
 }  // namespace
@@ -36,6 +44,7 @@ void LiftOptions::validate() const {
   auto non_negative = [](double v) { return std::isfinite(v) && v >= 0; };
   require(non_negative(mu), "mu", "must be >= 0");
   require(non_negative(table_mu), "table_mu", "must be >= 0");
+  require(non_negative(torsion), "torsion", "must be >= 0 (m)");
   require(positive(contact_stiffness), "contact_stiffness", "must be > 0 (N/m)");
   require(non_negative(contact_damping), "contact_damping", "must be >= 0 (N s/m)");
   require(link_contact_buffer >= 1 && link_contact_buffer <= 256, "link_contact_buffer", "must be in [1, 256]");
@@ -56,6 +65,8 @@ void LiftOptions::validate() const {
   require(positive(squeeze_speed), "squeeze_speed", "must be > 0");
   require(non_negative(hold_torque), "hold_torque", "must be >= 0");
   require(positive(servo_time), "servo_time", "must be > 0 (s)");
+  require(non_negative(ratchet_backlash), "ratchet_backlash", "must be >= 0 (rad)");
+  require(non_negative(ratchet_backlash_prismatic), "ratchet_backlash_prismatic", "must be >= 0 (m)");
   require(std::isfinite(coupling_factor) && coupling_factor > 1, "coupling_factor", "must be > 1");
   require(positive(link_density), "link_density", "must be > 0 (kg/m^3)");
   require(non_negative(settle_time), "settle_time", "must be >= 0 (s)");
@@ -213,6 +224,7 @@ void simulate(const hand::HandModel& hand, const LiftObject& object, const Pose&
     ref_height = scene.object_com().z();
   }
 
+  std::vector<double> furthest(q0.data(), q0.data() + q0.size());  // ratchet positions
   int n = 0;
   for (; n < n_total; ++n) {
     const LiftPhase phase = phase_of(n);
@@ -255,6 +267,20 @@ void simulate(const hand::HandModel& hand, const LiftObject& object, const Pose&
       break;
     }
 
+    if (opt.non_backdrivable && phase != LiftPhase::settle) {
+      for (const DofDrive& dr : drives) {
+        if (!dr.closes) continue;
+        auto backlash = [&](int j) {
+          return hand.joints[j].type == hand::Joint::Type::prismatic ? opt.ratchet_backlash_prismatic
+                                                                     : opt.ratchet_backlash;
+        };
+        // Coupled followers are held by their servo (the gear train); after breakaway
+        // they have a drive of their own, non-backdrivable as well.
+        ratchet(scene, dr.leader, true, backlash(dr.leader), furthest);
+        if (dr.broken)
+          for (const int j : dr.followers) ratchet(scene, j, true, backlash(j), furthest);
+      }
+    }
     const auto& link_normal = scene.link_normal_force();
     double total_normal = 0;
     for (std::size_t l = 0; l < link_normal.size(); ++l) {

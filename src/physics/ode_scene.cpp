@@ -153,6 +153,13 @@ void OdeScene::build(const LiftObject& object, const Pose& T_world_palm, const E
   finger_surface_.soft_cfm = 1.0 / (h * kp + kd);
   table_surface_ = finger_surface_;
   table_surface_.mu = opt_.table_mu;
+  if (opt_.torsion > 0) {
+    // Soft finger: only spin about the normal is resisted (rho, rho2 stay 0).
+    // dContactAxisDep is the same bit as dContactMu2, so mu2 must be set as well.
+    finger_surface_.mode |= dContactRolling | dContactAxisDep;
+    finger_surface_.mu2 = opt_.mu;
+    finger_surface_.rhoN = opt_.torsion;
+  }
 
   auto tag = [this](dGeomID g, GeomKind kind, int link) {
     tags_.push_back(std::make_unique<GeomTag>(GeomTag{kind, link}));
@@ -268,6 +275,8 @@ void OdeScene::build(const LiftObject& object, const Pose& T_world_palm, const E
       dJointSetSliderAxis(d.id, axis.x(), axis.y(), axis.z());
       dJointSetSliderParam(d.id, dParamLoStop, lo);
       dJointSetSliderParam(d.id, dParamHiStop, hi);
+      d.lo = lo;
+      d.hi = hi;
     } else {
       lo = std::max(lo, -M_PI);
       hi = std::min(hi, M_PI);
@@ -277,6 +286,8 @@ void OdeScene::build(const LiftObject& object, const Pose& T_world_palm, const E
       dJointSetHingeAxis(d.id, axis.x(), axis.y(), axis.z());
       dJointSetHingeParam(d.id, dParamLoStop, lo);
       dJointSetHingeParam(d.id, dParamHiStop, hi);
+      d.lo = lo;
+      d.hi = hi;
     }
     dJointSetFeedback(d.id, &joint_feedback_[j]);
     set_motor(static_cast<int>(j), 0.0, 0.0);
@@ -344,7 +355,10 @@ void OdeScene::add_contact(const dContactGeom& g, dGeomID a, dGeomID b, bool tab
 void OdeScene::step() {
   hand_contacts_ = 0;
   dSpaceCollide(space_, this, &near_callback);
-  dWorldQuickStep(world_, opt_.time_step);
+  if (opt_.exact_solver)
+    dWorldStep(world_, opt_.time_step);
+  else
+    dWorldQuickStep(world_, opt_.time_step);
   std::fill(link_normal_.begin(), link_normal_.end(), 0.0);
   for (int i = 0; i < hand_contacts_; ++i)
     link_normal_[contact_link_[i]] += std::abs(vec(contact_feedback_[i].f1).dot(contact_normal_[i]));
@@ -386,6 +400,16 @@ void OdeScene::set_motor(int j, double velocity, double limit) {
     dJointSetHingeParam(d.id, dParamVel, velocity);
     dJointSetHingeParam(d.id, dParamFMax, limit);
   }
+}
+
+void OdeScene::set_opening_stop(int j, double q, bool closes_positive) {
+  const JointDrive& d = joints_[j];
+  const double stop = std::clamp(q - d.q0, d.lo, d.hi);
+  const int param = closes_positive ? dParamLoStop : dParamHiStop;
+  if (d.prismatic)
+    dJointSetSliderParam(d.id, param, stop);
+  else
+    dJointSetHingeParam(d.id, param, stop);
 }
 
 Pose OdeScene::body_pose(dBodyID b) {

@@ -36,6 +36,7 @@ struct JointDrive {
   dJointID id = nullptr;
   bool prismatic = false;
   double q0 = 0.0;         ///< joint value at creation (ODE's zero)
+  double lo = 0.0, hi = 0.0;  ///< the URDF stops in ODE's coordinates (relative to q0)
 };
 
 class OdeScene {
@@ -55,6 +56,11 @@ class OdeScene {
   /// Motor torque (revolute) or force (prismatic) the joint delivered in the last step.
   double joint_effort(int j) const;
   void set_motor(int j, double velocity, double limit);
+  /// Non-backdrivable drive: moves the opening-side stop to q (HandModel convention),
+  /// the lower stop for a joint that closes toward +q, the upper one otherwise; clamped
+  /// to the URDF range. The motor keeps pushing closed: ODE applies a powered joint's
+  /// torque explicitly while it rests on a stop, so the preload stays.
+  void set_opening_stop(int j, double q, bool closes_positive);
 
   /// Kinematic palm: velocities that bring it to `target` in one step.
   void track_palm(const Pose& T_world_palm_target);

@@ -74,9 +74,12 @@ RunSpec load_run_spec(const std::string& path) {
   }
   if (root.has("lift")) {
     const YamlNode l = root["lift"];
-    l.check_keys({"squeeze_torque", "shake_deg"});
+    l.check_keys({"squeeze_torque", "shake_deg", "torsion", "non_backdrivable", "exact_solver"});
     if (l.has("squeeze_torque")) s.options.lift.squeeze_torque = l["squeeze_torque"].as_finite();
     if (l.has("shake_deg")) s.options.lift.shake_angle = deg_to_rad(l["shake_deg"].as_finite());
+    if (l.has("torsion")) s.options.lift.torsion = l["torsion"].as_finite();
+    s.options.lift.non_backdrivable = l.get<bool>("non_backdrivable", s.options.lift.non_backdrivable);
+    s.options.lift.exact_solver = l.get<bool>("exact_solver", s.options.lift.exact_solver);
   }
   try {
     s.validate();
@@ -154,7 +157,8 @@ json settings_json(const RunSpec& s) {
           {"max_adjustments", o.max_adjustments}, {"lift_on_give_up", o.lift_on_give_up},
           {"adjust", {o.adjust.k, o.adjust.local, o.adjust.t1, o.adjust.t2}},
           {"execution", {o.execution.standoff, o.execution.max_backoff}},
-          {"lift", {o.lift.squeeze_torque, o.lift.shake_angle}}};
+          {"lift", {o.lift.squeeze_torque, o.lift.shake_angle, o.lift.torsion, o.lift.non_backdrivable,
+                    o.lift.exact_solver}}};
 }
 
 // Runs already in the checkpoint, by (object name, trial, run 0 with / 1 without).

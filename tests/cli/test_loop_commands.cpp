@@ -87,3 +87,22 @@ TEST(LoopCli, RunRejectsABadProblemFile) {
 }
 
 }  // namespace
+
+namespace {
+
+// The optional drive and solver fidelity of the lift test (off by default): worm-drive
+// fingers, torsional friction and the exact solver together cut the cup's creep in the hand.
+TEST(LoopCli, LiftFidelityOptionsCutTheCreep) {
+  auto slip = [](const std::string& extra) {
+    const auto r = run_cli("lift --object cup --approach-dir 1,0,0 --json " + extra);
+    EXPECT_EQ(r.exit_code, 0) << r.out;
+    const json l = json::parse(r.out)["lift"];
+    EXPECT_EQ(l["status"], "ok");
+    return l["peak_slip_distance"].get<double>();
+  };
+  const double plain = slip(""), faithful = slip("--non-backdrivable --torsion 0.003 --exact-solver");
+  EXPECT_LT(faithful, 0.5 * plain) << plain << " m against " << faithful << " m";
+  EXPECT_EQ(run_cli("lift --object cup --torsion -1").exit_code, 2);
+}
+
+}  // namespace

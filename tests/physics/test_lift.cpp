@@ -181,6 +181,12 @@ TEST(LiftTest, BadInputIsAnError) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("time_step"), std::string::npos) << e.what();
   }
+  for (auto set : {+[](LiftOptions& x) { x.torsion = -1e-3; }, +[](LiftOptions& x) { x.ratchet_backlash = -0.1; },
+                    +[](LiftOptions& x) { x.ratchet_backlash_prismatic = std::nan(""); }}) {
+    LiftOptions bad;
+    set(bad);
+    EXPECT_THROW(bad.validate(), Error);
+  }
   hand::HandState wrong = s.state;
   wrong.dofs.resize(3);
   EXPECT_THROW(run_lift_test(gripper(), s.object, s.T_world_palm, wrong, {}), Error);

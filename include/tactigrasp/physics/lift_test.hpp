@@ -37,7 +37,11 @@
 // The closing DOFs keep squeezing with their limit throughout: a rigid position lock (the
 // BH8's worm drives taken literally) loses the preload at the first tenth of a millimetre
 // of slip, since nothing in the model has the drivetrain's compliance; on 100 sampled
-// grasps it let 94 fall against 63 with the squeeze held (bench/RESULTS.md).
+// grasps it let 94 fall against 63 with the squeeze held (bench/RESULTS.md). With
+// non_backdrivable (opt-in) the worm drive is modelled as a ratchet instead: the
+// opening-side joint stop follows each closing joint as it closes, the motor still pushes
+// with its limit (ODE applies it explicitly while the joint rests on the stop), so the
+// preload stays and a load can no longer back-drive the finger open.
 //
 // Protocol (phases in this order): settle (hand holds its pose, object settles), squeeze
 // (motors close), lift (palm rises lift_height along world +z, minimum-jerk profile),
@@ -80,6 +84,12 @@ struct LiftOptions {
   double table_mu = 0.5;           ///< object-table and hand-table coefficient
   double contact_stiffness = 1e5;  ///< kp, N/m per contact point (working range 5e3-1e5)
   double contact_damping = 20;     ///< kd, N s/m per contact point
+  /// m; torsional friction of finger contacts (soft finger): spin about the contact normal
+  /// is resisted up to torsion * N per point (dContactRolling | dContactAxisDep, rhoN with
+  /// dContactApprox1_N, rolling itself free). 0: point contacts, the object can spin about
+  /// the finger-to-finger line (reference facts). Opt-in (3e-3 was measured,
+  /// only together with non_backdrivable).
+  double torsion = 0.0;
   int link_contact_buffer = 16;    ///< link shape-object contacts collided before culling
   int link_contacts = 4;           ///< of which kept (deepest, then spread out)
   int table_contacts = 8;          ///< object-table contacts kept after culling
@@ -88,6 +98,12 @@ struct LiftOptions {
   // Integrator
   double time_step = 1e-3;         ///< s (2 ms: the pinch agrees, a Barrett grasp diverged; 5 ms slips)
   int iterations = 50;             ///< QuickStep iterations
+  /// dWorldStep (direct LCP, exact friction cones of the linearised problem) instead of
+  /// QuickStep; QuickStep's unconverged friction rows let a held object creep at a steady
+  /// 2-3 mm/s relative to the palm (Barrett grasps, even in the hold phase). Opt-in: up to 2x
+  /// the wall time (one grasp 9 s), and its per-step normal forces sway more (pinch end
+  /// force -15..+17 % against the test's 10 %).
+  bool exact_solver = false;
   double erp = 0.2;
   double cfm = 1e-5;
   double surface_layer = 1e-4;     ///< m, dWorldSetContactSurfaceLayer
@@ -105,6 +121,17 @@ struct LiftOptions {
   double hold_torque = 10.0;       ///< N m or N holding non-closing DOFs (spread)
   double coupling_factor = 10.0;   ///< mimic joints' servo limit / their leader's limit (> 1)
   double servo_time = 0.02;        ///< s, time constant of the position servos
+  /// Non-backdrivable closing joints (the BH8's worm drives): from the start of the
+  /// squeeze each closing joint's opening-side stop follows it as it closes (a ratchet),
+  /// while its motor keeps the squeeze torque, so the preload stays but a load cannot push
+  /// the finger open (coupled followers stay on their servo; after breakaway they ratchet
+  /// too). false (default): fingers are held by their torque-limited motors alone.
+  bool non_backdrivable = false;
+  /// Ratchet backlash: the stop sits this far on the open side of the most closed value
+  /// reached (rad for revolute, m for prismatic joints). Without it the ratchet catches
+  /// the soft contacts' jitter and winds the squeeze up to kilonewtons.
+  double ratchet_backlash = 0.01;
+  double ratchet_backlash_prismatic = 1e-3;
   double link_density = 1000.0;    ///< kg/m^3 for links without a URDF mass
 
   // Protocol, seconds and metres

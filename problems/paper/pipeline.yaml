@@ -15,4 +15,6 @@ max_adjustments: 10
 lift_on_give_up: false      # a trial the pipeline gives up on is not lifted (score 0)
 adjust: {k: 20, local: 5, t1: 0.010, t2: 0.030}   # Algorithm 1; t1, t2 of Eq. 6 in metres
 execution: {standoff: 0.05, max_backoff: 0.25}    # Sec. 4.6
-lift: {squeeze_torque: 1.0, shake_deg: 60}   # also: torsion (m), non_backdrivable, exact_solver (off by default)
+# The lift test at its higher fidelity (worm-drive fingers, soft-finger torsion, ODE's exact
+# solver): with the defaults held Barrett grasps creep in the hand and almost all score 0.5.
+lift: {squeeze_torque: 1.0, shake_deg: 60, torsion: 0.003, non_backdrivable: true, exact_solver: true}

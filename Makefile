@@ -6,9 +6,10 @@ JOBS ?= $(shell nproc)
 
 # The main job: the closed loop of the paper's Fig. 2 on its five objects against the
 # conventional pipeline (Table 4, Fig. 18). The first run builds the experience database
-# into $(BUILD)/pipeline/ (under a minute); the report is $(BUILD)/pipeline/REPORT.md.
+# into $(BUILD)/pipeline/ (under a minute; later runs reuse it) and recomputes every trial
+# (--fresh: the results never mix settings); the report is $(BUILD)/pipeline/REPORT.md.
 run: build
-	$(BUILD)/bin/tactigrasp run problems/paper/pipeline.yaml --out $(BUILD)/pipeline
+	$(BUILD)/bin/tactigrasp run problems/paper/pipeline.yaml --out $(BUILD)/pipeline --fresh
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

@@ -172,8 +172,8 @@ void BM_predict_libsvm(benchmark::State& state) {
   }
   std::vector<std::vector<svm_node>> nodes;
   for (std::size_t k = 0; k < r.readings.size(); ++k) {
-    Eigen::VectorXd x = learning::stability_feature(r.model.dictionary, r.model.layout, r.readings[k].contacts, r.joints[k]);
-    x = ((x - r.model.feature_mean).array() / r.model.feature_scale.array()).matrix();
+    const Eigen::VectorXd x = r.model.standardized(
+        learning::stability_feature(r.model.dictionary, r.model.layout, r.readings[k].contacts, r.joints[k]));
     std::vector<svm_node> n;
     for (Eigen::Index j = 0; j < x.size(); ++j) n.push_back({static_cast<int>(j) + 1, x[j]});
     n.push_back({-1, 0});

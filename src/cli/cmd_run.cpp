@@ -32,9 +32,9 @@ std::string build_fingerprint() {
   std::ifstream f("/proc/self/exe", std::ios::binary);
   std::uint64_t h = 1469598103934665603ull;
   char buf[1 << 16];
-  while (f.read(buf, sizeof buf) || f.gcount() > 0) {
+  while (f) {
+    f.read(buf, sizeof buf);
     for (std::streamsize i = 0; i < f.gcount(); ++i) h = (h ^ static_cast<unsigned char>(buf[i])) * 1099511628211ull;
-    if (!f) break;
   }
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));

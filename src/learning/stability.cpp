@@ -18,12 +18,14 @@ StabilityPrediction StabilityModel::predict(std::span<const sim::TactileContact>
                                             const Eigen::VectorXd& joints) const {
   StabilityPrediction p;
   p.feature = stability_feature(dictionary, layout, contacts, joints);
-  if (feature_mean.size() == p.feature.size())
-    p.decision_value = svm.decision_value(((p.feature - feature_mean).array() / feature_scale.array()).matrix());
-  else
-    p.decision_value = svm.decision_value(p.feature);
+  p.decision_value = svm.decision_value(standardized(p.feature));
   p.stable = p.decision_value > 0;
   return p;
+}
+
+Eigen::VectorXd StabilityModel::standardized(const Eigen::VectorXd& raw) const {
+  if (feature_mean.size() != raw.size()) return raw;
+  return ((raw - feature_mean).array() / feature_scale.array()).matrix();
 }
 
 void StabilityModel::save(const std::string& dir) const {

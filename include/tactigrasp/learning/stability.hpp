@@ -36,6 +36,9 @@ class StabilityModel {
   /// returned feature is the raw one, before standardisation. Never throws once trained or
   /// loaded.
   StabilityPrediction predict(std::span<const sim::TactileContact> contacts, const Eigen::VectorXd& joints) const;
+  /// A raw feature standardised as the SVM was trained ((x - mean) / scale; unchanged when
+  /// the model has no standardisation).
+  Eigen::VectorXd standardized(const Eigen::VectorXd& raw) const;
   void save(const std::string& dir) const;  ///< creates DIR; tg::Error names the file
   static StabilityModel load(const std::string& dir);
 };

@@ -1,6 +1,7 @@
 # Tactile-experience database of the paper's simulation experiment (Sec. 5.2.2):
 # `tactigrasp experience build --spec THIS --out FILE.sqlite`.
-# Five objects on a table, one stable grasp each (planned from a side approach), and
+# Five objects on a table, one stable grasp each (planned from a side approach: the best of
+# 8 distinct plans whose tactile frame touches at least 2 pads), and
 # 13 x 13 x 9 x 3 = 4,563 perturbed grasps per stable grasp (22,815 in all).
 seed: 1
 objects: [snapple_bottle, box, detergent_bottle, cup, rock]
@@ -11,6 +12,8 @@ planner:
   algorithm: LN_BOBYQA
   evaluations: 600
   starts: 2
+  candidates: 8             # distinct plans re-executed on the table
+  min_pads: 2               # pads the kept stable grasp must touch (the pipeline's rule)
 space:                      # [min, max, step]
   x_mm: [-30, 30, 5]
   y_mm: [-30, 30, 5]

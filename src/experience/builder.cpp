@@ -62,8 +62,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Plans the object's stable grasps (table feasible, side approach) and re-executes each on
-// the table, read by the pads.
+// Plans the object's candidate stable grasps (table feasible, side approach), re-executes
+// each on the table, reads the pads, and keeps the best seen by at least min_pads pads.
 std::vector<StableGrasp> plan_stable_grasps(const ExperienceSpec& spec, const hand::HandModel& hand,
                                             const TableScene& scene, int object_id, const sim::TactileSensor& sensor,
                                             int threads) {
@@ -84,27 +84,28 @@ std::vector<StableGrasp> plan_stable_grasps(const ExperienceSpec& spec, const ha
   po.max_evaluations = spec.evaluations;
   po.starts = spec.starts;
   po.seed = spec.seed + static_cast<std::uint64_t>(object_id);
-  po.num_best = spec.stable_grasps_per_object;
+  po.num_best = spec.candidates;
   po.threads = threads;
   const planning::PlanResult plan = planning::plan(objective, std::span(&space, 1), po);
   if (plan.best.empty())
     throw Error("experience build: the planner found no force-closure grasp on the table for '" + obj.info.name +
                 "' in " + std::to_string(plan.evaluations) + " evaluations (raise planner.evaluations)");
-  if (static_cast<int>(plan.best.size()) < spec.stable_grasps_per_object)
-    std::fprintf(stderr, "warning: %s: only %zu distinct stable grasps planned (asked for %d)\n", obj.info.name.c_str(),
-                 plan.best.size(), spec.stable_grasps_per_object);
   const auto sel = selected_dofs(hand);
-  std::vector<StableGrasp> out;
-  for (std::size_t g = 0; g < plan.best.size(); ++g) {
-    const sim::GraspSpec& gs = plan.best[g].grasp;
+  struct Candidate {
+    StableGrasp grasp;
+    int pads = 0;
+  };
+  std::vector<Candidate> candidates;
+  for (const auto& planned : plan.best) {
+    const sim::GraspSpec& gs = planned.grasp;
     collision::World world = scene.make_world(hand);
     const sim::AutograspResult r =
         sim::autograsp(hand, world, scene.T_world_object * gs.T_object_palm, hand.state_from_dofs(gs.dofs));
     const sim::TactileReading reading = sim::read_tactile(sensor, *scene.surface, scene.T_world_object, r);
     const quality::QualityResult q = scene.quality(r, scene.T_world_object, false);
-    StableGrasp s;
+    Candidate c;
+    StableGrasp& s = c.grasp;
     s.object_id = object_id;
-    s.grasp_index = static_cast<int>(g);
     s.T_object_start = gs.T_object_palm;
     s.start_dofs = gs.dofs;
     s.T_object_palm = scene.T_world_object.inverse() * r.T_world_palm;
@@ -116,7 +117,29 @@ std::vector<StableGrasp> plan_stable_grasps(const ExperienceSpec& spec, const ha
     s.status = sim::status_name(r.status);
     s.epsilon = q.epsilon;
     s.volume = q.volume;
-    out.push_back(std::move(s));
+    c.pads = reading.pads_in_contact;
+    candidates.push_back(std::move(c));
+  }
+  // Seen by enough pads first, then by epsilon on the table (stable: planner order on ties).
+  std::stable_sort(candidates.begin(), candidates.end(), [&](const Candidate& a, const Candidate& b) {
+    const bool sa = a.pads >= spec.min_pads, sb = b.pads >= spec.min_pads;
+    if (sa != sb) return sa;
+    if (!sa && a.pads != b.pads) return a.pads > b.pads;
+    return a.grasp.epsilon > b.grasp.epsilon;
+  });
+  const int kept = std::min<int>(spec.stable_grasps_per_object, static_cast<int>(candidates.size()));
+  if (kept < spec.stable_grasps_per_object)
+    std::fprintf(stderr, "warning: %s: only %zu distinct stable grasps planned (asked for %d)\n", obj.info.name.c_str(),
+                 candidates.size(), spec.stable_grasps_per_object);
+  std::vector<StableGrasp> out;
+  for (int g = 0; g < kept; ++g) {
+    if (candidates[g].pads < spec.min_pads)
+      std::fprintf(stderr,
+                   "warning: %s: stable grasp %d touches %d pads (planner.min_pads %d): no candidate of %zu does "
+                   "better (raise planner.candidates)\n",
+                   obj.info.name.c_str(), g, candidates[g].pads, spec.min_pads, candidates.size());
+    candidates[g].grasp.grasp_index = g;
+    out.push_back(std::move(candidates[g].grasp));
   }
   return out;
 }

@@ -94,6 +94,10 @@ void ExperienceSpec::validate() const {
     throw Error("experience::ExperienceSpec.planner.algorithm: unknown algorithm '" + algorithm + "'");
   if (evaluations < 1) throw Error("experience::ExperienceSpec.planner.evaluations: expected >= 1");
   if (starts < 1) throw Error("experience::ExperienceSpec.planner.starts: expected >= 1");
+  if (candidates < stable_grasps_per_object)
+    throw Error("experience::ExperienceSpec.planner.candidates: expected >= stable_grasps_per_object (" +
+                std::to_string(stable_grasps_per_object) + ")");
+  if (min_pads < 0) throw Error("experience::ExperienceSpec.planner.min_pads: expected >= 0");
   space.validate();
   if (!(mu >= 0 && std::isfinite(mu))) throw Error("experience::ExperienceSpec.quality.mu: expected a finite value >= 0");
   if (cone_edges < 3) throw Error("experience::ExperienceSpec.quality.cone_edges: expected >= 3");
@@ -115,7 +119,9 @@ nlohmann::json spec_json(const ExperienceSpec& s) {
             {"roll", s.roll},
             {"algorithm", s.algorithm},
             {"evaluations", s.evaluations},
-            {"starts", s.starts}}},
+            {"starts", s.starts},
+            {"candidates", s.candidates},
+            {"min_pads", s.min_pads}}},
           {"space", space},
           {"quality", {{"mu", s.mu}, {"gws", quality::to_string(s.gws)}, {"cone_edges", s.cone_edges}}},
           {"distance", {{"alpha", s.distance.alpha}, {"empty_distance", s.distance.empty_distance}}}};
@@ -133,6 +139,9 @@ ExperienceSpec spec_from_json(const nlohmann::json& j) {
   s.algorithm = p.at("algorithm").get<std::string>();
   s.evaluations = p.at("evaluations").get<int>();
   s.starts = p.at("starts").get<int>();
+  // Databases written before these two fields planned exactly the grasps they kept.
+  s.candidates = p.value("candidates", s.stable_grasps_per_object);
+  s.min_pads = p.value("min_pads", 0);
   for (const auto& a : kAxes) {
     const auto v = j.at("space").at(a.name).get<std::vector<double>>();
     s.space.*a.axis = {v.at(0), v.at(1), v.at(2)};
@@ -170,7 +179,7 @@ ExperienceSpec load_experience_spec(const std::string& path) {
   s.stable_grasps_per_object = root.get<int>("stable_grasps_per_object", s.stable_grasps_per_object);
   if (root.has("planner")) {
     const YamlNode p = root["planner"];
-    p.check_keys({"approach_dir", "roll_deg", "algorithm", "evaluations", "starts"});
+    p.check_keys({"approach_dir", "roll_deg", "algorithm", "evaluations", "starts", "candidates", "min_pads"});
     if (p.has("approach_dir")) {
       const auto v = p["approach_dir"].as_numbers(3);
       s.approach_dir = Vec3(v[0], v[1], v[2]);
@@ -179,6 +188,8 @@ ExperienceSpec load_experience_spec(const std::string& path) {
     s.algorithm = p.get<std::string>("algorithm", s.algorithm);
     s.evaluations = p.get<int>("evaluations", s.evaluations);
     s.starts = p.get<int>("starts", s.starts);
+    s.candidates = p.get<int>("candidates", s.candidates);
+    s.min_pads = p.get<int>("min_pads", s.min_pads);
   }
   if (root.has("space")) {
     const YamlNode sp = root["space"];

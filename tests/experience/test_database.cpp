@@ -267,6 +267,30 @@ TEST(ExperienceBuild, LoadedIndexFindsTheStableGraspItself) {
   EXPECT_THROW(make_index(d, 7), tg::Error);
 }
 
+int pads_touched(const StableGrasp& g) {
+  std::set<int> pads;
+  for (const auto& c : g.contacts) pads.insert(c.pad);
+  return static_cast<int>(pads.size());
+}
+
+TEST(ExperienceBuild, KeepsTheBestCandidateTheTactilePadsSee) {
+  const ExperienceData d = load_experience(built());
+  ASSERT_EQ(d.stable.size(), 1u);
+  EXPECT_EQ(d.spec.candidates, small_spec().candidates);
+  EXPECT_GE(pads_touched(d.stable[0]), small_spec().min_pads);
+  EXPECT_GT(d.stable[0].epsilon, 0.07);
+  // The planner's own best box grasp, kept without the rule, touches a single fingertip
+  // pad (the others touch links without pads): the rule is what changes the choice.
+  ExperienceSpec plain = small_spec();
+  plain.candidates = 1;
+  plain.min_pads = 0;
+  plain.space.x = plain.space.theta = plain.space.spread = {0, 0, 0};
+  const std::string p = temp_file("plain.sqlite");
+  build_experience(plain, test::barrett(), kCatalog, p, quiet(2));
+  const ExperienceData dp = load_experience(p);
+  EXPECT_LT(pads_touched(dp.stable.at(0)), small_spec().min_pads);
+}
+
 TEST(AdjustExperiment, SameResultsWhateverTheThreadCount) {
   const ExperienceData d = load_experience(built());
   SimulationSpec spec;
@@ -317,6 +341,9 @@ TEST(ExperienceErrors, BadFilesNameTheFileAndField) {
   std::ofstream(spec) << "seed: 1\nplaner: {}\n";
   const std::string m2 = message([&] { load_experience_spec(spec); });
   EXPECT_NE(m2.find("planer"), std::string::npos) << m2;
+  std::ofstream(spec) << "stable_grasps_per_object: 3\nplanner: {candidates: 2}\n";
+  const std::string m4 = message([&] { load_experience_spec(spec).validate(); });
+  EXPECT_NE(m4.find("candidates"), std::string::npos) << m4;
   std::ofstream(spec) << "trials: 0\n";
   const std::string m3 = message([&] { load_simulation_spec(spec); });
   EXPECT_NE(m3.find("trials"), std::string::npos) << m3;

@@ -2,8 +2,12 @@
 // The tactile-experience database (paper Sec. 4.1, 5.2.2) and its builder (Algorithm 2).
 //
 // Scene: each object stands on the table z = 0 (sim::table_top_pose). Its stable grasps
-// come from the planner (planning::plan, table feasible, from a side approach), are
-// re-executed on the table and read by the pads. For every perturbation of the
+// come from the planner (planning::plan, table feasible, from a side approach): the
+// `candidates` best distinct plans are re-executed on the table and read by the pads, and
+// the best by epsilon among those whose tactile frame touches at least `min_pads` pads are
+// kept. A grasp the pads barely see is useless as experience: the classifier rejects it
+// (the pipeline's min_pads rule) and Eq. 6 matches it to any grasp that touches the same
+// pad, held or not (the planner's best box grasp touched only one fingertip pad). For every perturbation of the
 // uncertainty space the OBJECT is moved by the pose error (sim::apply_pose_error about its
 // centre of mass), the stable grasp's start pose and pre-shape (selected DOFs changed) are
 // executed with the same guarded approach, and the pads are read. Each perturbed grasp
@@ -22,6 +26,8 @@
 //     algorithm: LN_BOBYQA
 //     evaluations: 600
 //     starts: 2
+//     candidates: 8                 # distinct planned grasps re-executed on the table
+//     min_pads: 2                   # the stable grasps kept must touch this many pads
 //   space:                          # [min, max, step]; a single value when min == max
 //     x_mm: [-30, 30, 5]
 //     y_mm: [-30, 30, 5]
@@ -111,6 +117,8 @@ struct ExperienceSpec {
   std::string algorithm = "LN_BOBYQA";
   int evaluations = 600;
   int starts = 2;
+  int candidates = 8;   ///< distinct plans re-executed (>= stable_grasps_per_object)
+  int min_pads = 2;     ///< pads in contact a kept stable grasp needs (fewer: a warning, best kept)
   UncertaintySpace space;
   double mu = 1.0;
   quality::GwsType gws = quality::GwsType::l1;

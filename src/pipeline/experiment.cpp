@@ -18,6 +18,7 @@
 #include "tactigrasp/core/rng.hpp"
 #include "tactigrasp/core/units.hpp"
 #include "tactigrasp/core/yaml.hpp"
+#include "tactigrasp/physics/lift_json.hpp"
 
 namespace tg::pipeline {
 
@@ -39,7 +40,8 @@ RunSpec load_run_spec(const std::string& path) {
   const YamlNode root = load_yaml_file(path);
   if (!root.is_map()) root.fail("expected a map of settings");
   root.check_keys({"experience_spec", "stability_model", "seed", "trials", "objects", "mode", "baseline",
-                   "max_adjustments", "lift_on_give_up", "adjust", "execution", "lift"});
+                   "max_adjustments", "stall_adjustments", "stall_distance", "lift_on_give_up", "adjust", "execution",
+                   "lift"});
   RunSpec s;
   if (root.has("experience_spec")) s.experience_spec = relative_to(path, root["experience_spec"].as<std::string>());
   if (root.has("stability_model")) s.stability_model = relative_to(path, root["stability_model"].as<std::string>());
@@ -57,6 +59,8 @@ RunSpec load_run_spec(const std::string& path) {
   s.options.mode = mode("mode", s.options.mode);
   s.baseline = mode("baseline", s.baseline);
   s.options.max_adjustments = root.get<int>("max_adjustments", s.options.max_adjustments);
+  s.options.stall_adjustments = root.get<int>("stall_adjustments", s.options.stall_adjustments);
+  if (root.has("stall_distance")) s.options.stall_distance = root["stall_distance"].as_finite();
   s.options.lift_on_give_up = root.get<bool>("lift_on_give_up", s.options.lift_on_give_up);
   if (root.has("adjust")) {
     const YamlNode a = root["adjust"];
@@ -150,15 +154,22 @@ TrialResult trial_from_json(const json& j) {
   return r;
 }
 
+// Every lift option but the seed (the trial sets it).
+json lift_settings(const physics::LiftOptions& lift) {
+  json j = physics::to_json(lift);
+  j.erase("seed");
+  return j;
+}
+
 // What a checkpoint's runs depend on (the trial count does not matter: trials are keyed).
 json settings_json(const RunSpec& s) {
   const PipelineOptions& o = s.options;
   return {{"seed", s.seed}, {"mode", to_string(o.mode)}, {"baseline", to_string(s.baseline)},
-          {"max_adjustments", o.max_adjustments}, {"lift_on_give_up", o.lift_on_give_up},
+          {"max_adjustments", o.max_adjustments}, {"stall", {o.stall_adjustments, o.stall_distance}},
+          {"lift_on_give_up", o.lift_on_give_up},
           {"adjust", {o.adjust.k, o.adjust.local, o.adjust.t1, o.adjust.t2}},
           {"execution", {o.execution.standoff, o.execution.max_backoff}},
-          {"lift", {o.lift.squeeze_torque, o.lift.shake_angle, o.lift.torsion, o.lift.non_backdrivable,
-                    o.lift.exact_solver}}};
+          {"lift", lift_settings(o.lift)}};
 }
 
 // Runs already in the checkpoint, by (object name, trial, run 0 with / 1 without).

@@ -54,6 +54,9 @@ void PipelineOptions::validate() const {
   if (!(stable_volume >= 0 && std::isfinite(stable_volume)))
     throw Error("pipeline::PipelineOptions.stable_volume: expected a finite value >= 0");
   if (min_pads < 0) throw Error("pipeline::PipelineOptions.min_pads: expected >= 0");
+  if (stall_adjustments < 0) throw Error("pipeline::PipelineOptions.stall_adjustments: expected >= 0");
+  if (!(stall_distance >= 0 && std::isfinite(stall_distance)))
+    throw Error("pipeline::PipelineOptions.stall_distance: expected a finite value >= 0 (m)");
   adjust.validate();
   execution.validate();
   explore.validate();
@@ -179,11 +182,31 @@ class Loop {
       t.distance = a.stable.empty() ? std::numeric_limits<double>::quiet_NaN() : a.stable.front().distance;
       t.decision = experience::to_string(a.decision);
       if (a.decision == experience::Decision::close_enough) return "close_enough";
-      // Full mode explores beyond t2 and when the experience has nothing to offer.
+      // Full mode explores beyond t2, when the experience has nothing to offer, and when
+      // its adjustments have stopped bringing the grasp closer.
       explore = opt_.mode != Mode::experience_only &&
-                (a.decision == experience::Decision::explore || a.adjustment.is_identity());
+                (a.decision == experience::Decision::explore || a.adjustment.is_identity() || stalled(t.distance));
+      if (explore && a.decision == experience::Decision::adjust) {
+        t.decision = experience::to_string(experience::Decision::explore);
+        t.note = "stalled: " + std::to_string(opt_.stall_adjustments) + " adjustments without getting closer";
+      }
+    }
+    if (explore) {
+      best_distance_ = std::numeric_limits<double>::infinity();
+      stalled_ = 0;
     }
     return explore ? explore_and_apply() : apply_experience(a.adjustment);
+  }
+
+  // Counts the experience adjustments in a row that did not improve on the best distance.
+  bool stalled(double distance) {
+    if (opt_.mode == Mode::experience_only || opt_.stall_adjustments == 0) return false;
+    if (distance < best_distance_ - opt_.stall_distance) {
+      best_distance_ = distance;
+      stalled_ = 0;
+      return false;
+    }
+    return ++stalled_ >= opt_.stall_adjustments;
   }
 
   std::string apply_experience(const experience::Adjustment& adj) {
@@ -277,6 +300,8 @@ class Loop {
   sim::AutograspResult grasp_;
   sim::TactileReading reading_;
   TrialResult res_;
+  double best_distance_ = std::numeric_limits<double>::infinity();
+  int stalled_ = 0;
 };
 
 }  // namespace

@@ -152,6 +152,33 @@ TEST(Pipeline, FarFromExperienceExplores) {
   EXPECT_EQ(first(r, State::estimate)->stable, 0);
 }
 
+TEST(Pipeline, ExperienceThatStopsHelpingGoesToExploration) {
+  PipelineOptions o = no_ode(Mode::ground_truth);
+  o.stable_epsilon = 10;
+  o.adjust.t1 = 0;
+  o.adjust.t2 = 1.0;       // everything is "similar experience"
+  o.stall_adjustments = 1;
+  o.stall_distance = 1.0;  // no adjustment counts as getting closer
+  o.max_adjustments = 2;
+  sim::PoseError e;  // off the database's grid: adjustments do not land on the stable grasp
+  e.x = 0.025;
+  e.theta = deg_to_rad(8);
+  const TrialResult r = run(o, e);
+  std::vector<const TraceStep*> queries;
+  for (const auto& t : r.trace)
+    if (t.state == State::query) queries.push_back(&t);
+  ASSERT_GE(queries.size(), 2u);
+  EXPECT_EQ(queries[0]->decision, "adjust");
+  EXPECT_EQ(queries[1]->decision, "explore");
+  EXPECT_NE(queries[1]->note.find("stalled"), std::string::npos);
+  EXPECT_EQ(r.explorations, 1);
+  // The same loop without the guard keeps adjusting from experience up to the cap.
+  o.stall_adjustments = 0;
+  const TrialResult plain = run(o, e);
+  EXPECT_EQ(plain.explorations, 0);
+  EXPECT_EQ(plain.adjustments, 2);
+}
+
 TEST(Pipeline, ConventionalLiftsWithoutEstimating) {
   const TrialResult r = run(no_ode(Mode::conventional));
   EXPECT_EQ(states(r), (std::vector<State>{State::execute, State::sense}));

@@ -13,6 +13,11 @@
 //             within t2 -> adjust from experience (Algorithms 1-3), apply (Sec. 4.6)
 //             beyond t2 -> explore the local geometry, fit patches (Eq. 8), plan on them
 //             (Sec. 4.5), apply; then sense and estimate again.
+//             Experience that stops helping counts as "nothing close" too: after
+//             `stall_adjustments` experience adjustments in a row that bring the nearest
+//             stable grasp no closer than the best distance so far minus `stall_distance`,
+//             the next unstable grasp is explored (the irregular rock otherwise circles at
+//             18-20 mm, between t1 and t2, until the cap).
 // At most `max_adjustments` adjustments (experience or exploration) per trial. When the
 // loop cannot go on (the cap is reached, the experience gives the identity, the start of
 // the move overlaps the object or the table, exploration finds no patch or no plan) it
@@ -56,6 +61,8 @@ State parse_state(const std::string& name);  ///< throws tg::Error
 struct PipelineOptions {
   Mode mode = Mode::full;
   int max_adjustments = 10;     ///< adjustments (experience or exploration) per trial
+  int stall_adjustments = 3;    ///< explore after this many non-improving experience adjustments (0: never; not experience_only)
+  double stall_distance = 1e-3; ///< m; an adjustment improves when Eq. 6 falls by more than this
   double stable_epsilon = 0.07; ///< Eq. 9, mode ground_truth
   double stable_volume = 0.1;   ///< Eq. 9, mode ground_truth
   int min_pads = 2;             ///< fewer pads in contact: estimated unstable (Sec. 5.1 rejects them)

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/experience_db.hpp"
 #include "cli/grasp_options.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/experience/database.hpp"
@@ -34,8 +35,6 @@ json pose_json(const Pose& T) {
 
 json vec_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
-std::string hand_of(const ex::ExperienceSpec& s) { return s.hand.empty() ? kDefaultHand : s.hand; }
-std::string catalog_of(const ex::ExperienceSpec& s) { return s.catalog.empty() ? kDefaultCatalog : s.catalog; }
 
 json summary_json(const ex::BuildSummary& s, const std::string& out) {
   return {{"file", out},
@@ -223,14 +222,6 @@ json series_json(const ex::StepSummary& s) {
           {"decisions", dec}, {"statuses", st}};
 }
 
-bool database_complete(const std::string& path) {
-  ex::ExperienceStore store(path, false);
-  const auto meta = store.metadata();
-  if (!meta.count("space_size")) return false;
-  const auto stable = store.stable_grasps();
-  return !stable.empty() && store.count_experience() == stable.size() * std::stoul(meta.at("space_size"));
-}
-
 void run_adjust(const AdjustArgs& a) {
   if (a.jobs < 0) throw Error("--jobs: expected >= 0");
   if (a.trials < 0) throw Error("--trials: expected >= 1");
@@ -239,18 +230,8 @@ void run_adjust(const AdjustArgs& a) {
     throw Error(a.spec + ": no experience_spec and no --db: nothing says which database to use");
   const ex::ExperienceSpec espec = spec.experience_spec.empty() ? ex::ExperienceSpec{} : ex::load_experience_spec(spec.experience_spec);
   fs::create_directories(a.out);
-  const std::string db = a.db.empty() ? (fs::path(a.out) / "experience.sqlite").string() : a.db;
-  if (!fs::exists(db) || !database_complete(db)) {
-    if (spec.experience_spec.empty()) throw Error(db + ": incomplete database and no experience_spec to build it with");
-    std::fprintf(stderr, "experiment adjust: %s %s; building it from %s\n", db.c_str(),
-                 fs::exists(db) ? "is incomplete" : "does not exist", spec.experience_spec.c_str());
-    ex::BuildOptions bo;
-    bo.threads = a.jobs;
-    bo.progress = !a.quiet;
-    const hand::HandModel hand = hand::HandModel::load(hand_of(espec));
-    const auto s = ex::build_experience(espec, hand, catalog_of(espec), db, bo);
-    std::fprintf(stderr, "experiment adjust: database built in %.1f s (%zu perturbed grasps)\n", s.seconds, s.perturbed);
-  }
+  const std::string db =
+      ensure_experience_db({"experiment adjust", a.db, a.out, spec.experience_spec, a.jobs, a.quiet}, espec);
   const ex::ExperienceData data = ex::load_experience(db);
   const hand::HandModel hand = hand::HandModel::load(hand_of(espec));
   ex::ExperimentOptions eo;

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/experience_db.hpp"
 #include "cli/grasp_options.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/units.hpp"
@@ -164,39 +165,16 @@ void write_report(const std::string& path, const RunArgs& a, const pl::RunSpec& 
         "trial, both runs), `checkpoint.jsonl` (finished runs; a rerun reuses them).\n";
 }
 
-std::string ensure_database(const RunArgs& a, const pl::RunSpec& spec, const ex::ExperienceSpec& espec,
-                            const hand::HandModel& hand) {
-  // A --db file is used as it is; the default OUT/experience.sqlite is built or resumed
-  // (an interrupted build completes; a complete one is checked against the spec in < 1 s).
-  const std::string db = a.db.empty() ? (fs::path(a.out) / "experience.sqlite").string() : a.db;
-  const bool exists = fs::exists(db);
-  if (exists && !a.db.empty()) return db;
-  if (spec.experience_spec.empty()) {
-    if (exists) return db;
-    throw Error(db + ": no experience database and the problem names no experience_spec to build it with");
-  }
-  if (!exists)
-    std::fprintf(stderr, "run: %s does not exist; building it from %s (about a minute on 2 cores)\n", db.c_str(),
-                 spec.experience_spec.c_str());
-  ex::BuildOptions bo;
-  bo.threads = a.jobs;
-  bo.progress = !a.quiet;
-  const auto s = ex::build_experience(espec, hand, espec.catalog.empty() ? kDefaultCatalog : espec.catalog, db, bo);
-  if (s.perturbed_built > 0)
-    std::fprintf(stderr, "run: database built in %.1f s (%zu perturbed grasps)\n", s.seconds, s.perturbed);
-  return db;
-}
-
 void run(const RunArgs& a) {
   if (a.jobs < 0) throw Error("--jobs: expected >= 0");
   if (a.trials < 0) throw Error("--trials: expected >= 1");
   const pl::RunSpec spec = pl::load_run_spec(a.problem);
   const ex::ExperienceSpec espec =
       spec.experience_spec.empty() ? ex::ExperienceSpec{} : ex::load_experience_spec(spec.experience_spec);
-  const hand::HandModel hand = hand::HandModel::load(espec.hand.empty() ? kDefaultHand : espec.hand);
-  const std::string catalog = espec.catalog.empty() ? kDefaultCatalog : espec.catalog;
+  const hand::HandModel hand = hand::HandModel::load(hand_of(espec));
+  const std::string catalog = catalog_of(espec);
   fs::create_directories(a.out);
-  const std::string db = ensure_database(a, spec, espec, hand);
+  const std::string db = ensure_experience_db({"run", a.db, a.out, spec.experience_spec, a.jobs, a.quiet}, espec);
   const ex::ExperienceData data = ex::load_experience(db);
 
   const std::string model_dir =

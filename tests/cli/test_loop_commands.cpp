@@ -86,6 +86,35 @@ TEST(LoopCli, RunRejectsABadProblemFile) {
   EXPECT_EQ(run_cli("run " + (d / "absent.yaml").string()).exit_code, 2);
 }
 
+// OUT's own experience database is derived: a change of the experience spec rebuilds it;
+// a --db file is used as it is.
+TEST(LoopCli, RunRebuildsItsDatabaseWhenTheSpecChanges) {
+  const fs::path d = scratch("run_db");
+  auto experience = [&](int evaluations) {
+    std::ofstream(d / "e.yaml") << "objects: [box]\nplanner: {evaluations: " << evaluations
+                                << ", starts: 1}\nspace: {x_mm: [0, 0, 0], y_mm: [0, 0, 0], theta_deg: [0, 0, 0], "
+                                   "spread_deg: [0, 0, 0]}\n";
+  };
+  std::ofstream(d / "p.yaml") << "experience_spec: e.yaml\nstability_model: " << TG_SOURCE_DIR
+                              << "/models/stability\ntrials: 1\n";
+  const std::string cmd = "run " + (d / "p.yaml").string() + " --out " + (d / "out").string() + " --json --no-plot";
+  experience(100);
+  const auto first = run_cli(cmd, false);
+  ASSERT_EQ(first.exit_code, 0) << first.out;
+  const auto again = run_cli(cmd, true);
+  EXPECT_EQ(again.out.find("another experience spec"), std::string::npos) << again.out;
+  experience(120);
+  const auto changed = run_cli(cmd, true);
+  EXPECT_EQ(changed.exit_code, 0) << changed.out;
+  EXPECT_NE(changed.out.find("was built from another experience spec"), std::string::npos) << changed.out;
+  // A --db file of the old spec is used as it is.
+  fs::copy_file(d / "out" / "experience.sqlite", d / "mine.sqlite");
+  experience(100);
+  const auto given = run_cli(cmd + " --db " + (d / "mine.sqlite").string(), true);
+  EXPECT_EQ(given.exit_code, 0) << given.out;
+  EXPECT_EQ(given.out.find("another experience spec"), std::string::npos) << given.out;
+}
+
 }  // namespace
 
 namespace {

@@ -35,6 +35,20 @@ void ratchet(detail::OdeScene& scene, int joint, bool closes_positive, double ba
   scene.set_opening_stop(joint, furthest[joint] + (closes_positive ? -backlash : backlash), closes_positive);
 }
 
+// Worm-drive lock of a stalled closing joint (LiftOptions::worm_lock): a spring of
+// stiffness k and damping c through the stalled value q_s, preloaded with the stalled
+// motor's torque (force), its limit; i.e. the opening-side stop at q_s + limit / k with the
+// soft-contact mapping ERP = h k / (h k + c), CFM = 1 / (h k + c). (Joint feedback would
+// not do for the preload: a motor pushing into its own stop is applied outside the
+// solver and reads as 0.)
+void lock(detail::OdeScene& scene, const hand::HandModel& hand, int joint, double limit, const LiftOptions& o) {
+  const bool prismatic = hand.joints[joint].type == hand::Joint::Type::prismatic;
+  const double k = prismatic ? o.lock_stiffness_prismatic : o.lock_stiffness;
+  const double c = prismatic ? o.lock_damping_prismatic : o.lock_damping;
+  const double h = o.time_step;
+  scene.lock_joint(joint, scene.joint_value(joint) + limit / k, h * k / (h * k + c), 1.0 / (h * k + c));
+}
+
 int to_steps(double seconds, double h) { return static_cast<int>(std::lround(seconds / h)); }
 
 }  // namespace
@@ -67,6 +81,10 @@ void LiftOptions::validate() const {
   require(positive(servo_time), "servo_time", "must be > 0 (s)");
   require(non_negative(ratchet_backlash), "ratchet_backlash", "must be >= 0 (rad)");
   require(non_negative(ratchet_backlash_prismatic), "ratchet_backlash_prismatic", "must be >= 0 (m)");
+  require(positive(lock_stiffness), "lock_stiffness", "must be > 0 (N m/rad)");
+  require(non_negative(lock_damping), "lock_damping", "must be >= 0 (N m s/rad)");
+  require(positive(lock_stiffness_prismatic), "lock_stiffness_prismatic", "must be > 0 (N/m)");
+  require(non_negative(lock_damping_prismatic), "lock_damping_prismatic", "must be >= 0 (N s/m)");
   require(std::isfinite(coupling_factor) && coupling_factor > 1, "coupling_factor", "must be > 1");
   require(positive(link_density), "link_density", "must be > 0 (kg/m^3)");
   require(non_negative(settle_time), "settle_time", "must be >= 0 (s)");
@@ -224,8 +242,23 @@ void simulate(const hand::HandModel& hand, const LiftObject& object, const Pose&
     ref_height = scene.object_com().z();
   }
 
+  // A joint is blocked (stalled) below this fraction of squeeze_speed.
+  auto stalled = [&](int j) { return std::abs(scene.joint_rate(j)) < 0.05 * opt.squeeze_speed; };
+  std::vector<bool> locked(hand.joints.size(), false);
   std::vector<double> furthest(q0.data(), q0.data() + q0.size());  // ratchet positions
   int n = 0;
+  // A closing joint squeezes with its limit; with worm_lock it locks at the first step from
+  // lift-off on at which it is stalled, so a finger still closing at the end of the squeeze
+  // goes on until it grips.
+  auto close_joint = [&](int j, double limit) {
+    if (locked[j]) return;
+    if (opt.worm_lock && n >= n_lift_start && stalled(j)) {
+      lock(scene, hand, j, limit, opt);
+      locked[j] = true;
+    } else {
+      scene.set_motor(j, opt.squeeze_speed, limit);
+    }
+  };
   for (; n < n_total; ++n) {
     const LiftPhase phase = phase_of(n);
     const bool squeezing = phase != LiftPhase::settle;
@@ -235,10 +268,9 @@ void simulate(const hand::HandModel& hand, const LiftObject& object, const Pose&
       const bool closing = dr.closes && squeezing;
       const double limit = dr.closes ? dr.limit : opt.hold_torque;
       if (closing) {
-        scene.set_motor(dr.leader, opt.squeeze_speed, limit);
+        close_joint(dr.leader, limit);
         // Breakaway: the leader is blocked, so the clutch slips and the followers go on.
-        if (dr.can_break && !dr.broken && n >= n_settle + to_steps(0.05, h) &&
-            std::abs(scene.joint_rate(dr.leader)) < 0.05 * opt.squeeze_speed) {
+        if (dr.can_break && !dr.broken && n >= n_settle + to_steps(0.05, h) && stalled(dr.leader)) {
           dr.broken = true;
           r.breakaway_joints.insert(r.breakaway_joints.end(), dr.followers.begin(), dr.followers.end());
         }
@@ -248,7 +280,7 @@ void simulate(const hand::HandModel& hand, const LiftObject& object, const Pose&
       for (std::size_t i = 0; i < dr.followers.size(); ++i) {
         const int j = dr.followers[i];
         if (closing && dr.broken) {
-          scene.set_motor(j, opt.squeeze_speed, limit);
+          close_joint(j, limit);
           continue;
         }
         const auto& J = hand.joints[j];
@@ -268,17 +300,18 @@ void simulate(const hand::HandModel& hand, const LiftObject& object, const Pose&
     }
 
     if (opt.non_backdrivable && phase != LiftPhase::settle) {
+      auto ratchet_unlocked = [&](int j) {
+        if (locked[j]) return;  // the lock's spring owns the stop
+        const bool prismatic = hand.joints[j].type == hand::Joint::Type::prismatic;
+        ratchet(scene, j, true, prismatic ? opt.ratchet_backlash_prismatic : opt.ratchet_backlash, furthest);
+      };
       for (const DofDrive& dr : drives) {
         if (!dr.closes) continue;
-        auto backlash = [&](int j) {
-          return hand.joints[j].type == hand::Joint::Type::prismatic ? opt.ratchet_backlash_prismatic
-                                                                     : opt.ratchet_backlash;
-        };
         // Coupled followers are held by their servo (the gear train); after breakaway
         // they have a drive of their own, non-backdrivable as well.
-        ratchet(scene, dr.leader, true, backlash(dr.leader), furthest);
+        ratchet_unlocked(dr.leader);
         if (dr.broken)
-          for (const int j : dr.followers) ratchet(scene, j, true, backlash(j), furthest);
+          for (const int j : dr.followers) ratchet_unlocked(j);
       }
     }
     const auto& link_normal = scene.link_normal_force();

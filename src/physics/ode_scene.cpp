@@ -412,6 +412,20 @@ void OdeScene::set_opening_stop(int j, double q, bool closes_positive) {
     dJointSetHingeParam(d.id, param, stop);
 }
 
+void OdeScene::lock_joint(int j, double q_stop, double erp, double cfm) {
+  const JointDrive& d = joints_[j];
+  set_motor(j, 0.0, 0.0);
+  // Hinge stops must stay within [-pi, pi] for ODE to test them.
+  const double lo = d.prismatic ? q_stop - d.q0 : std::min(q_stop - d.q0, M_PI - 1e-6);
+  // Strictly above: with lo == hi ODE makes the row two-sided.
+  const double hi = std::max(d.hi, lo + 1e-6);
+  auto set = d.prismatic ? &dJointSetSliderParam : &dJointSetHingeParam;
+  set(d.id, dParamHiStop, hi);
+  set(d.id, dParamLoStop, lo);
+  set(d.id, dParamStopERP, erp);
+  set(d.id, dParamStopCFM, cfm);
+}
+
 Pose OdeScene::body_pose(dBodyID b) {
   Pose T = Pose::Identity();
   T.linear() = from_ode(dBodyGetRotation(b));

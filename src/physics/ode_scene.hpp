@@ -61,6 +61,13 @@ class OdeScene {
   /// to the URDF range. The motor keeps pushing closed: ODE applies a powered joint's
   /// torque explicitly while it rests on a stop, so the preload stays.
   void set_opening_stop(int j, double q, bool closes_positive);
+  /// Compliant worm-drive lock of a joint that closes toward +q: the motor is switched off
+  /// and the opening-side (lower) stop moves to q_stop (HandModel convention) with the given
+  /// stop ERP and CFM, so that the stop acts as a one-sided spring pushing toward q_stop.
+  /// The closing-side stop is moved out to at least q_stop (ODE ignores the stops of an
+  /// unpowered joint whose lower stop lies above its upper one) and becomes as soft (ODE
+  /// has one stop ERP/CFM pair per joint).
+  void lock_joint(int j, double q_stop, double erp, double cfm);
 
   /// Kinematic palm: velocities that bring it to `target` in one step.
   void track_palm(const Pose& T_world_palm_target);

@@ -182,7 +182,9 @@ TEST(LiftTest, BadInputIsAnError) {
     EXPECT_NE(std::string(e.what()).find("time_step"), std::string::npos) << e.what();
   }
   for (auto set : {+[](LiftOptions& x) { x.torsion = -1e-3; }, +[](LiftOptions& x) { x.ratchet_backlash = -0.1; },
-                    +[](LiftOptions& x) { x.ratchet_backlash_prismatic = std::nan(""); }}) {
+                    +[](LiftOptions& x) { x.ratchet_backlash_prismatic = std::nan(""); },
+                    +[](LiftOptions& x) { x.lock_stiffness = 0; },
+                    +[](LiftOptions& x) { x.lock_damping_prismatic = std::nan(""); }}) {
     LiftOptions bad;
     set(bad);
     EXPECT_THROW(bad.validate(), Error);

@@ -37,11 +37,23 @@
 // The closing DOFs keep squeezing with their limit throughout: a rigid position lock (the
 // BH8's worm drives taken literally) loses the preload at the first tenth of a millimetre
 // of slip, since nothing in the model has the drivetrain's compliance; on 100 sampled
-// grasps it let 94 fall against 63 with the squeeze held (bench/RESULTS.md). With
-// non_backdrivable (opt-in) the worm drive is modelled as a ratchet instead: the
-// opening-side joint stop follows each closing joint as it closes, the motor still pushes
-// with its limit (ODE applies it explicitly while the joint rests on the stop), so the
-// preload stays and a load can no longer back-drive the finger open.
+// grasps it let 94 fall against 63 with the squeeze held (bench/RESULTS.md). Two opt-in
+// models of the worm drive, which can be combined:
+//   non_backdrivable  a ratchet: the opening-side joint stop follows each closing joint
+//                  as it closes, the motor still pushes with its limit (ODE applies it
+//                  explicitly while the joint rests on the stop), so the preload stays and
+//                  a load can no longer back-drive the finger open.
+//   worm_lock      a compliant lock: from lift-off on, as soon as a closing joint is stalled
+//                  its motor stops pushing and the joint is held at its stalled value q_s
+//                  by its opening-side stop, placed at q_s + tau0 / k on the closing side
+//                  with stop ERP/CFM that make it a spring of stiffness k and damping c
+//                  (as the soft contacts: ERP = h k / (h k + c), CFM = 1 / (h k + c)); tau0
+//                  is the motor's limit. So the preload is tau0 at q_s, falls if the object
+//                  slips inward (to 0 at q_s + tau0 / k: the stop is one-sided) and rises if
+//                  a load pushes the finger open; the fingertips no longer wind in along a
+//                  curved surface dragging the object, as the pushing motors do. Coupled
+//                  followers stay on their servo (after breakaway they lock the same way).
+//                  With non_backdrivable too, the ratchet holds until a joint locks.
 //
 // Protocol (phases in this order): settle (hand holds its pose, object settles), squeeze
 // (motors close), lift (palm rises lift_height along world +z, minimum-jerk profile),
@@ -87,8 +99,7 @@ struct LiftOptions {
   /// m; torsional friction of finger contacts (soft finger): spin about the contact normal
   /// is resisted up to torsion * N per point (dContactRolling | dContactAxisDep, rhoN with
   /// dContactApprox1_N, rolling itself free). 0: point contacts, the object can spin about
-  /// the finger-to-finger line (reference facts). Opt-in (3e-3 was measured,
-  /// only together with non_backdrivable).
+  /// the finger-to-finger line (reference facts). Opt-in (3e-3 was measured).
   double torsion = 0.0;
   int link_contact_buffer = 16;    ///< link shape-object contacts collided before culling
   int link_contacts = 4;           ///< of which kept (deepest, then spread out)
@@ -132,6 +143,16 @@ struct LiftOptions {
   /// the soft contacts' jitter and winds the squeeze up to kilonewtons.
   double ratchet_backlash = 0.01;
   double ratchet_backlash_prismatic = 1e-3;
+  /// Compliant worm-drive lock (header comment): from lift-off on, each stalled closing
+  /// joint's motor stops and a one-sided spring (lock_stiffness, lock_damping) preloaded
+  /// with the squeeze limit holds it. false (default): the motors squeeze throughout.
+  bool worm_lock = false;
+  /// Lock spring of revolute closing joints, N m/rad; the preload (1 N m by default) winds
+  /// it 3.3 mrad. On problems/physics/lift_fidelity.yaml 100 and 1000 did worse.
+  double lock_stiffness = 300.0;
+  double lock_damping = 0.05;              ///< N m s/rad
+  double lock_stiffness_prismatic = 1e4;   ///< N/m (10 N: 1 mm)
+  double lock_damping_prismatic = 20.0;    ///< N s/m
   double link_density = 1000.0;    ///< kg/m^3 for links without a URDF mass
 
   // Protocol, seconds and metres

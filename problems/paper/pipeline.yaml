@@ -15,6 +15,10 @@ max_adjustments: 10
 lift_on_give_up: false      # a trial the pipeline gives up on is not lifted (score 0)
 adjust: {k: 20, local: 5, t1: 0.010, t2: 0.030}   # Algorithm 1; t1, t2 of Eq. 6 in metres
 execution: {standoff: 0.05, max_backoff: 0.25}    # Sec. 4.6
-# The lift test at its higher fidelity (worm-drive fingers, soft-finger torsion, ODE's exact
-# solver): with the defaults held Barrett grasps creep in the hand and almost all score 0.5.
-lift: {squeeze_torque: 1.0, shake_deg: 60, torsion: 0.003, non_backdrivable: true, exact_solver: true}
+stall_adjustments: 3        # explore after 3 experience adjustments that get no closer
+stall_distance: 0.001       # m
+# The lift test with the BH8's worm drives (a ratchet until each finger stalls, then a
+# compliant lock carrying the squeeze's preload) and ODE's exact solver; every LiftOptions
+# key can be set here. With the default model held Barrett grasps creep in the hand and
+# almost all score 0.5.
+lift: {squeeze_torque: 1.0, shake_deg: 60, non_backdrivable: true, worm_lock: true, exact_solver: true, link_contacts: 3}

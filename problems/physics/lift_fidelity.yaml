@@ -1,5 +1,6 @@
 # Lift-test fidelity comparison (bench/RESULTS.md, "Lift test creep"): 10 side grasps of the
-# paper objects. Add to options: non_backdrivable: true, torsion: 0.003, exact_solver: true.
+# paper objects. Add to options e.g. non_backdrivable: true, worm_lock: true, exact_solver: true
+# (the pipeline's set; every LiftOptions key can be given, see README "Lift test").
 # tactigrasp lift-batch --spec problems/physics/lift_fidelity.yaml --jobs 2 --csv OUT.csv
 hand: ../../models/hands/barrett_bh8_280
 seed: 1

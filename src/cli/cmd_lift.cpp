@@ -19,6 +19,7 @@
 #include "tactigrasp/hand/hand_model.hpp"
 #include "tactigrasp/physics/lift_json.hpp"
 #include "tactigrasp/physics/lift_test.hpp"
+#include "tactigrasp/physics/lift_yaml.hpp"
 #include "tactigrasp/physics/pinch.hpp"
 #include "tactigrasp/sim/autograsp.hpp"
 #include "tactigrasp/sim/placement.hpp"
@@ -38,7 +39,8 @@ struct LiftArgs {
   double shake_deg = physics::LiftOptions{}.shake_angle * 180.0 / M_PI;
   double record_interval = 0.01;
   double torsion = physics::LiftOptions{}.torsion;
-  bool non_backdrivable = false, exact_solver = false;
+  double lock_stiffness = physics::LiftOptions{}.lock_stiffness;
+  bool non_backdrivable = false, worm_lock = false, exact_solver = false;
   std::uint64_t seed = 1;
   bool in_process = false;
   bool as_json = false;
@@ -80,6 +82,8 @@ void run_lift(const LiftArgs& a) {
   lo.shake_angle = a.shake_deg * M_PI / 180.0;
   lo.torsion = a.torsion;
   lo.non_backdrivable = a.non_backdrivable;
+  lo.worm_lock = a.worm_lock;
+  lo.lock_stiffness = a.lock_stiffness;
   lo.exact_solver = a.exact_solver;
   lo.seed = a.seed;
   lo.record_interval = a.record.empty() ? 0.0 : a.record_interval;
@@ -117,38 +121,6 @@ void run_lift(const LiftArgs& a) {
               r.simulated_time, r.wall_time);
 }
 
-// Spec keys that set LiftOptions fields (angles in degrees).
-void apply_option(physics::LiftOptions& o, const std::string& key, const YamlNode& v) {
-  if (key == "non_backdrivable") return void(o.non_backdrivable = v.as<bool>());
-  if (key == "exact_solver") return void(o.exact_solver = v.as<bool>());
-  const double x = v.as_finite();
-  if (key == "mu") o.mu = x;
-  else if (key == "table_mu") o.table_mu = x;
-  else if (key == "squeeze_torque") o.squeeze_torque = x;
-  else if (key == "squeeze_force") o.squeeze_force = x;
-  else if (key == "squeeze_speed") o.squeeze_speed = x;
-  else if (key == "settle_time") o.settle_time = x;
-  else if (key == "squeeze_time") o.squeeze_time = x;
-  else if (key == "lift_height") o.lift_height = x;
-  else if (key == "lift_time") o.lift_time = x;
-  else if (key == "shake_deg") o.shake_angle = x * M_PI / 180.0;
-  else if (key == "shake_time") o.shake_time = x;
-  else if (key == "hold_time") o.hold_time = x;
-  else if (key == "slip_mm") o.slip_distance = x * 1e-3;
-  else if (key == "slip_deg") o.slip_angle = x * M_PI / 180.0;
-  else if (key == "time_step") o.time_step = x;
-  else if (key == "iterations") o.iterations = v.as<int>("an integer");
-  else if (key == "link_contacts") o.link_contacts = v.as<int>("an integer");
-  else if (key == "link_contact_buffer") o.link_contact_buffer = v.as<int>("an integer");
-  else if (key == "contact_stiffness") o.contact_stiffness = x;
-  else if (key == "contact_damping") o.contact_damping = x;
-  else if (key == "torsion") o.torsion = x;
-  else v.fail("unknown lift option (mu, table_mu, squeeze_torque, squeeze_force, squeeze_speed, settle_time, "
-              "squeeze_time, lift_height, lift_time, shake_deg, shake_time, hold_time, slip_mm, slip_deg, "
-              "time_step, iterations, link_contacts, link_contact_buffer, contact_stiffness, contact_damping, "
-              "torsion, non_backdrivable, exact_solver)");
-}
-
 struct BatchRun {
   GraspArgs grasp;
   physics::LiftOptions options;
@@ -171,7 +143,7 @@ void run_batch(const std::string& spec_path, int jobs, const std::string& csv_pa
   bool base_mu = false;
   if (spec.has("options")) {
     const YamlNode opts = spec["options"];
-    for (const auto& k : opts.keys()) apply_option(base, k, opts[k]);
+    physics::read_lift_options(opts, base);
     base_mu = opts.has("mu");
   }
   const std::uint64_t seed = spec.get<std::uint64_t>("seed", 1);
@@ -200,7 +172,7 @@ void run_batch(const std::string& spec_path, int jobs, const std::string& csv_pa
     b.mu_given = base_mu;
     for (const char* k : {"mu", "squeeze_torque", "squeeze_force", "lift_height", "shake_deg"}) {
       if (!r.has(k)) continue;
-      apply_option(b.options, k, r[k]);
+      physics::set_lift_option(b.options, k, r[k]);
       if (std::string(k) == "mu") b.mu_given = true;
     }
     try {
@@ -342,6 +314,11 @@ void add_lift_commands(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--non-backdrivable", a->non_backdrivable,
                 "Worm-drive fingers: the squeezing fingers cannot be pushed open (a ratchet with backlash)");
+  cmd->add_flag("--worm-lock", a->worm_lock,
+                "Worm-drive lock: from lift-off on, each stalled closing joint's motor stops and a compliant "
+                "lock carrying the squeeze's preload holds it");
+  cmd->add_option("--lock-stiffness", a->lock_stiffness, "Worm-drive lock spring, N m/rad (with --worm-lock)")
+      ->capture_default_str();
   cmd->add_flag("--exact-solver", a->exact_solver, "ODE's dWorldStep instead of QuickStep (slower, less creep)");
   cmd->add_option("--seed", a->seed, "ODE random seed")->capture_default_str();
   cmd->add_option("--record", a->record, "Write the object pose relative to the palm over time (CSV)");

@@ -19,6 +19,7 @@
 #include "tactigrasp/core/units.hpp"
 #include "tactigrasp/core/yaml.hpp"
 #include "tactigrasp/physics/lift_json.hpp"
+#include "tactigrasp/physics/lift_yaml.hpp"
 
 namespace tg::pipeline {
 
@@ -76,15 +77,7 @@ RunSpec load_run_spec(const std::string& path) {
     if (e.has("standoff")) s.options.execution.standoff = e["standoff"].as_finite();
     if (e.has("max_backoff")) s.options.execution.max_backoff = e["max_backoff"].as_finite();
   }
-  if (root.has("lift")) {
-    const YamlNode l = root["lift"];
-    l.check_keys({"squeeze_torque", "shake_deg", "torsion", "non_backdrivable", "exact_solver"});
-    if (l.has("squeeze_torque")) s.options.lift.squeeze_torque = l["squeeze_torque"].as_finite();
-    if (l.has("shake_deg")) s.options.lift.shake_angle = deg_to_rad(l["shake_deg"].as_finite());
-    if (l.has("torsion")) s.options.lift.torsion = l["torsion"].as_finite();
-    s.options.lift.non_backdrivable = l.get<bool>("non_backdrivable", s.options.lift.non_backdrivable);
-    s.options.lift.exact_solver = l.get<bool>("exact_solver", s.options.lift.exact_solver);
-  }
+  if (root.has("lift")) physics::read_lift_options(root["lift"], s.options.lift);
   try {
     s.validate();
   } catch (const Error& e) {

@@ -238,7 +238,19 @@ TEST(PipelineRun, ProblemFileAndErrors) {
   EXPECT_EQ(s.baseline, Mode::conventional);
   EXPECT_EQ(s.options.max_adjustments, 10);
   EXPECT_TRUE(fs::exists(s.experience_spec));
+  // The shipped lift block: worm-drive ratchet and lock, exact solver, 3 contacts per link.
+  EXPECT_TRUE(s.options.lift.non_backdrivable && s.options.lift.worm_lock && s.options.lift.exact_solver);
+  EXPECT_EQ(s.options.lift.link_contacts, 3);
+  EXPECT_EQ(s.options.stall_adjustments, 3);
   const std::string p = temp_file("bad.yaml");
+  std::ofstream(p) << "lift: {worm_lock: true, squeez_torque: 2}\n";
+  try {
+    load_run_spec(p);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("squeez_torque"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+  }
   std::ofstream(p) << "trials: 3\nmode: sideways\n";
   try {
     load_run_spec(p);

@@ -242,22 +242,18 @@ TEST(PipelineRun, ProblemFileAndErrors) {
   EXPECT_TRUE(s.options.lift.non_backdrivable && s.options.lift.worm_lock && s.options.lift.exact_solver);
   EXPECT_EQ(s.options.lift.link_contacts, 3);
   EXPECT_EQ(s.options.stall_adjustments, 3);
+  // Errors name the file and the offending key.
   const std::string p = temp_file("bad.yaml");
-  std::ofstream(p) << "lift: {worm_lock: true, squeez_torque: 2}\n";
-  try {
-    load_run_spec(p);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("squeez_torque"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
-  }
-  std::ofstream(p) << "trials: 3\nmode: sideways\n";
-  try {
-    load_run_spec(p);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("mode"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+  for (const auto& [text, key] : {std::pair{"lift: {worm_lock: true, squeez_torque: 2}\n", "squeez_torque"},
+                                  std::pair{"trials: 3\nmode: sideways\n", "mode"}}) {
+    std::ofstream(p) << text;
+    try {
+      load_run_spec(p);
+      ADD_FAILURE() << text;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -191,11 +191,18 @@ class Loop {
         t.note = "stalled: " + std::to_string(opt_.stall_adjustments) + " adjustments without getting closer";
       }
     }
-    if (explore) {
-      best_distance_ = std::numeric_limits<double>::infinity();
-      stalled_ = 0;
-    }
-    return explore ? explore_and_apply() : apply_experience(a.adjustment);
+    if (!explore) return apply_experience(a.adjustment);
+    best_distance_ = std::numeric_limits<double>::infinity();
+    stalled_ = 0;
+    const std::string why = explore_and_apply();
+    // Exploration that finds no patch or no plan falls back on the experience's own
+    // adjustment, which Algorithm 1 proposes beyond t2 too (on the box, whose pose errors
+    // put the tactile contacts beyond t2, it is what recovers most grasps: issue 6's
+    // experiment), rather than giving up.
+    const bool failed = why.rfind("exploration:", 0) == 0;
+    if (failed && opt_.mode != Mode::exploration_only && !a.adjustment.is_identity())
+      return apply_experience(a.adjustment, "after failed exploration: ");
+    return why;
   }
 
   // Counts the experience adjustments in a row that did not improve on the best distance.
@@ -209,13 +216,13 @@ class Loop {
     return ++stalled_ >= opt_.stall_adjustments;
   }
 
-  std::string apply_experience(const experience::Adjustment& adj) {
+  std::string apply_experience(const experience::Adjustment& adj, const std::string& why = "") {
     if (adj.is_identity()) return "identity adjustment";
     const auto t0 = Clock::now();
     sim::AutograspResult next =
         experience::apply_adjustment(hand_, world_, sel_, grasp_.T_world_palm, grasp_.state.dofs, adj, exec_);
     TraceStep& t = push(State::adjust, t0);
-    t.note = sim::status_name(next.status);
+    t.note = why + sim::status_name(next.status);
     if (next.status == sim::AutograspStatus::in_collision_at_start) return "adjustment start in collision";
     grasp_ = std::move(next);
     ++res_.adjustments;

@@ -179,6 +179,25 @@ TEST(Pipeline, ExperienceThatStopsHelpingGoesToExploration) {
   EXPECT_EQ(plain.adjustments, 2);
 }
 
+TEST(Pipeline, FailedExplorationFallsBackOnTheExperience) {
+  PipelineOptions o = no_ode(Mode::ground_truth);
+  o.stable_epsilon = 10;
+  o.adjust.t1 = 0;
+  o.adjust.t2 = 0;              // nothing is similar: explore
+  o.fit.min_points = 1000000;   // and exploration can fit no patch
+  o.max_adjustments = 1;
+  sim::PoseError e;
+  e.y = 0.01;  // off the database's grid (y = 0 only)
+  const TrialResult r = run(o, e);
+  ASSERT_NE(first(r, State::explore), nullptr);
+  EXPECT_EQ(first(r, State::explore)->note, "no patch fitted");
+  const TraceStep* adjust = first(r, State::adjust);
+  ASSERT_NE(adjust, nullptr);
+  EXPECT_EQ(adjust->note.rfind("after failed exploration: ", 0), 0u) << adjust->note;
+  EXPECT_EQ(r.adjustments, 1);
+  EXPECT_EQ(r.explorations, 1);
+}
+
 TEST(Pipeline, ConventionalLiftsWithoutEstimating) {
   const TrialResult r = run(no_ode(Mode::conventional));
   EXPECT_EQ(states(r), (std::vector<State>{State::execute, State::sense}));

@@ -18,9 +18,13 @@
 //             stable grasp no closer than the best distance so far minus `stall_distance`,
 //             the next unstable grasp is explored (the irregular rock otherwise circles at
 //             18-20 mm, between t1 and t2, until the cap).
+//             When exploration finds no patch or no plan, the experience's adjustment
+//             (Algorithm 1 proposes one beyond t2 too) is applied instead, if it is not the
+//             identity (not in exploration_only).
 // At most `max_adjustments` adjustments (experience or exploration) per trial. When the
 // loop cannot go on (the cap is reached, the experience gives the identity, the start of
-// the move overlaps the object or the table, exploration finds no patch or no plan) it
+// the move overlaps the object or the table, exploration finds no patch or no plan and the experience has
+// no adjustment either) it
 // gives up: the object is not lifted and the trial scores 0, as the paper counts its
 // detergent trials that were never lifted (Table 4: 8 of 10 lifted) -- unless
 // `lift_on_give_up`.

@@ -230,10 +230,10 @@ void run_adjust(const AdjustArgs& a) {
     throw Error(a.spec + ": no experience_spec and no --db: nothing says which database to use");
   const ex::ExperienceSpec espec = spec.experience_spec.empty() ? ex::ExperienceSpec{} : ex::load_experience_spec(spec.experience_spec);
   fs::create_directories(a.out);
-  const std::string db =
-      ensure_experience_db({"experiment adjust", a.db, a.out, spec.experience_spec, a.jobs, a.quiet}, espec);
-  const ex::ExperienceData data = ex::load_experience(db);
   const hand::HandModel hand = hand::HandModel::load(hand_of(espec));
+  const std::string db =
+      ensure_experience_db({"experiment adjust", a.db, a.out, spec.experience_spec, a.jobs, a.quiet}, espec, hand);
+  const ex::ExperienceData data = ex::load_experience(db);
   ex::ExperimentOptions eo;
   eo.threads = a.jobs;
   eo.progress = !a.quiet;

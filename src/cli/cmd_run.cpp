@@ -174,7 +174,7 @@ void run(const RunArgs& a) {
   const hand::HandModel hand = hand::HandModel::load(hand_of(espec));
   const std::string catalog = catalog_of(espec);
   fs::create_directories(a.out);
-  const std::string db = ensure_experience_db({"run", a.db, a.out, spec.experience_spec, a.jobs, a.quiet}, espec);
+  const std::string db = ensure_experience_db({"run", a.db, a.out, spec.experience_spec, a.jobs, a.quiet}, espec, hand);
   const ex::ExperienceData data = ex::load_experience(db);
 
   const std::string model_dir =

@@ -25,7 +25,8 @@ bool complete(const ex::ExperienceStore& store) {
 
 }  // namespace
 
-std::string ensure_experience_db(const DatabaseRequest& r, const ex::ExperienceSpec& spec) {
+std::string ensure_experience_db(const DatabaseRequest& r, const ex::ExperienceSpec& spec,
+                                 const hand::HandModel& hand) {
   const bool given = !r.db.empty();
   const std::string db = given ? r.db : (fs::path(r.out) / "experience.sqlite").string();
   const char* what = "does not exist";
@@ -46,7 +47,6 @@ std::string ensure_experience_db(const DatabaseRequest& r, const ex::ExperienceS
   ex::BuildOptions bo;
   bo.threads = r.jobs;
   bo.progress = !r.quiet;
-  const hand::HandModel hand = hand::HandModel::load(hand_of(spec));
   const auto s = ex::build_experience(spec, hand, catalog_of(spec), db, bo);
   std::fprintf(stderr, "%s: database built in %.1f s (%zu perturbed grasps)\n", r.command, s.seconds, s.perturbed);
   return db;

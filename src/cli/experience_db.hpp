@@ -8,6 +8,7 @@
 #include <string>
 
 #include "tactigrasp/experience/database.hpp"
+#include "tactigrasp/hand/hand_model.hpp"
 
 namespace tg::cli {
 
@@ -23,7 +24,9 @@ struct DatabaseRequest {
   bool quiet = false;
 };
 
-/// Returns the path of a complete database, building what is missing (progress on stderr).
-std::string ensure_experience_db(const DatabaseRequest& r, const experience::ExperienceSpec& spec);
+/// Returns the path of a complete database, building what is missing with `hand` (the
+/// spec's; progress on stderr).
+std::string ensure_experience_db(const DatabaseRequest& r, const experience::ExperienceSpec& spec,
+                                 const hand::HandModel& hand);
 
 }  // namespace tg::cli

@@ -194,15 +194,7 @@ class Loop {
     if (!explore) return apply_experience(a.adjustment);
     best_distance_ = std::numeric_limits<double>::infinity();
     stalled_ = 0;
-    const std::string why = explore_and_apply();
-    // Exploration that finds no patch or no plan falls back on the experience's own
-    // adjustment, which Algorithm 1 proposes beyond t2 too (on the box, whose pose errors
-    // put the tactile contacts beyond t2, it is what recovers most grasps: issue 6's
-    // experiment), rather than giving up.
-    const bool failed = why.rfind("exploration:", 0) == 0;
-    if (failed && opt_.mode != Mode::exploration_only && !a.adjustment.is_identity())
-      return apply_experience(a.adjustment, "after failed exploration: ");
-    return why;
+    return explore_and_apply(a.adjustment);
   }
 
   // Counts the experience adjustments in a row that did not improve on the best distance.
@@ -231,7 +223,14 @@ class Loop {
   }
 
   // Sec. 4.4-4.5: explore from the current grasp, fit patches, plan on them, apply.
-  std::string explore_and_apply() {
+  // Exploration that finds no patch or no plan falls back on `fallback`, the experience's
+  // own adjustment, which Algorithm 1 proposes beyond t2 too (on the box, whose pose errors
+  // put the tactile contacts beyond t2, it recovers most grasps: issue 6's experiment),
+  // rather than giving up; the identity (no experience, as in exploration_only) gives up.
+  std::string explore_and_apply(const experience::Adjustment& fallback) {
+    auto failed = [&](const std::string& why) {
+      return fallback.is_identity() ? "exploration: " + why : apply_experience(fallback, "after failed exploration: ");
+    };
     const auto t0 = Clock::now();
     const planning::ExploreScene es{&sc_.table->object.mesh, T_world_object_, true, Vec3::UnitZ(), 0.0};
     const planning::ExplorationResult e = planning::explore(hand_, es, grasp_.T_world_palm, grasp_.state.dofs, explore_);
@@ -242,14 +241,14 @@ class Loop {
                                  [](const planning::Patch& q) { return q.status == planning::PatchStatus::ok; });
     if (!any) {
       push(State::explore, t0).note = "no patch fitted";
-      return "exploration: no patch fitted";
+      return failed("no patch fitted");
     }
     const planning::AdjustmentPlan plan = planning::plan_on_patches(hand_, set, plan_);
     // The planned grasp's epsilon on the patches stands in the estimate column.
     TraceStep& t = push(State::explore, t0);
     t.estimate = plan.worst_replay_epsilon;
     t.note = plan.found ? (plan.kept_current ? "kept_current" : "planned") : "no_plan";
-    if (!plan.found) return "exploration: no force-closure plan";
+    if (!plan.found) return failed("no force-closure plan");
     if (plan.kept_current) return "kept_current";
     const auto t1 = Clock::now();
     sim::AutograspResult next =

@@ -57,20 +57,23 @@ function(tg_module name)
   set(TG_MODULES ${TG_MODULES} tg_${name} PARENT_SCOPE)
 endfunction()
 
-tg_module(core      DEPS Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+tg_module(core      DEPS Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json SQLite::SQLite3 OpenMP::OpenMP_CXX)
+# Wrench-space quality works on wrench sets alone: no hand, mesh or collision library.
+tg_module(quality   DEPS tg_core)
 tg_module(geometry  DEPS tg_core)
 tg_module(hand      DEPS tg_geometry ${urdfdom_LIBRARIES})
 tg_module(collision DEPS tg_hand fcl)
-tg_module(sim       DEPS tg_collision)
-tg_module(quality   DEPS tg_sim)  # wrench sets alone need only core; grasp_contacts uses sim
+tg_module(sim       DEPS tg_collision tg_quality)
 tg_module(physics   DEPS tg_sim PkgConfig::ODE)
 # Learning labels grasps with the wrench-space quality, and the planner scores with it.
-tg_module(learning  DEPS tg_quality tg_libsvm SQLite::SQLite3)
-tg_module(planning  DEPS tg_quality NLopt::nlopt Ceres::ceres)
-# The experience database indexes bag-of-words features and takes its stable grasps from the planner.
-tg_module(experience DEPS tg_learning tg_planning)
-# The closed loop of the paper's Fig. 2 joins everything.
-tg_module(pipeline  DEPS tg_experience tg_physics)
+tg_module(learning  DEPS tg_sim tg_libsvm)
+tg_module(planning  DEPS tg_sim NLopt::nlopt Ceres::ceres)
+# The experience database's query side indexes bag-of-words features; it needs no optimiser.
+tg_module(experience DEPS tg_learning)
+# The closed loop of the paper's Fig. 2 joins experience, planning and the lift test.
+tg_module(pipeline  DEPS tg_experience tg_planning tg_physics)
+# Datasets, the experience builder (Algorithm 2), every experiment and benchmark.
+tg_module(experiments DEPS tg_pipeline)
 # CGAL is a private dependency of geometry (mesh I/O) so its heavy headers stay there.
 target_link_libraries(tg_geometry PRIVATE CGAL::CGAL)
 target_include_directories(tg_hand SYSTEM PUBLIC ${urdfdom_INCLUDE_DIRS})

@@ -5,7 +5,7 @@
 // Each benchmark cycles through 12 palm poses (6 directions x 2 rolls, as `grasp
 // --approach-dir`) and reports, besides Google Benchmark's mean time, the median and 90th
 // percentile of the thread CPU time per grasp (median_ms, p90_ms) and the mean FCL queries per grasp. Modes:
-//   close: from the pose the approach reached (the "open to contact" figure of issue 2)
+//   close: from the pose the approach reached (the "open to contact" figure)
 //   full:  guarded approach from outside the object, then close
 // same_as_1mm: fraction of close-mode grasps whose final DOFs are within 5e-3 rad (a
 // 0.1 mm gap at a 20 mm lever) of closing with 1 mm steps; max_dev_rad: the largest

@@ -1,4 +1,4 @@
-// Experience-database query time (issue 6 goals: <= 1 ms median on the five-object
+// Experience-database query time (target: <= 1 ms median on the five-object
 // database, <= 10 ms on a synthetic database 100x larger). One query = Algorithm 1 with the
 // decision: the k = 20 nearest stable grasps, the 5 nearest local entries of each,
 // Algorithm 3. Queries: 200 perturbed grasps of the database, every contact moved by

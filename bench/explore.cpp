@@ -1,4 +1,4 @@
-// Exploration, patch fitting and planning on patches (issue 8 goal: exploration + fits +
+// Exploration, patch fitting and planning on patches (target: exploration + fits +
 // planning <= 2 s for the default 121 waypoints on 2 cores), Barrett BH8-280 on the
 // paper's five objects standing on the table, grasped from the side (+x) at the nominal
 // pose (the rock, too low for the flat open hand beside it, at 45 deg from above, as in
@@ -21,6 +21,7 @@
 #include "tactigrasp/sim/autograsp.hpp"
 #include "tactigrasp/sim/placement.hpp"
 #include "tactigrasp/sim/pose_error.hpp"
+#include "tactigrasp/sim/scene.hpp"
 
 using namespace tg;
 
@@ -29,8 +30,7 @@ namespace {
 const char* const kObjects[] = {"snapple_bottle", "box", "detergent_bottle", "cup", "rock"};
 
 struct Case {
-  geometry::ResolvedObject object;
-  planning::ExploreScene scene;
+  sim::Scene scene;
   sim::AutograspResult grasp;
   planning::ExplorationResult exploration;
   planning::PatchSet set;
@@ -45,25 +45,18 @@ struct Fixture {
     cases.reserve(5);
     for (const char* name : kObjects) {
       const Vec3 direction = std::string(name) == "rock" ? Vec3(1, 0, 1) : Vec3::UnitX();
-      Case c;
-      c.object = geometry::resolve_object(name, ro);
-      const Pose T_world_object = sim::table_top_pose(c.object.mesh);
-      c.scene = {&c.object.mesh, T_world_object, true, Vec3::UnitZ(), 0.0};
+      Case c{sim::Scene::on_table(hand, sim::load_object(name, ro)), {}, {}, {}};
+      const auto& obj = c.scene.object();
+      const Pose& T_world_object = c.scene.nominal_object_pose();
       const auto open = hand.state_from_dofs(hand.default_dofs());
-      collision::World world(hand, c.object.mesh);
-      world.set_object_pose(T_world_object);
-      world.set_table(Vec3::UnitZ(), 0.0);
-      c.grasp = sim::autograsp(hand, world,
-                               T_world_object * sim::palm_pose_from_direction(hand, open, c.object.mesh,
-                                                                              c.object.mass.center_of_mass,
-                                                                              direction, 0.0),
+      c.grasp = sim::autograsp(hand, c.scene.world(),
+                               T_world_object * sim::palm_pose_from_direction(hand, open, obj.mesh,
+                                                                              obj.mass.center_of_mass, direction, 0.0),
                                open);
+      c.exploration = planning::explore(c.scene, c.grasp.T_world_palm, c.grasp.state.dofs, {});
+      c.set = planning::make_patch_set(c.scene, c.exploration, c.grasp.state.dofs,
+                                       planning::fit_patches(hand, c.exploration), {});
       cases.push_back(std::move(c));
-      Case& k = cases.back();
-      k.scene.object = &k.object.mesh;
-      k.exploration = planning::explore(hand, k.scene, k.grasp.T_world_palm, k.grasp.state.dofs, {});
-      k.set = planning::make_patch_set(hand, k.scene, k.exploration, k.grasp.state.dofs,
-                                       planning::fit_patches(hand, k.exploration), {});
     }
   }
 };
@@ -79,7 +72,7 @@ void BM_Explore(benchmark::State& state) {
   planning::ExploreOptions o;
   o.threads = static_cast<int>(state.range(1));
   planning::ExplorationResult e;
-  for (auto _ : state) e = planning::explore(f.hand, c.scene, c.grasp.T_world_palm, c.grasp.state.dofs, o);
+  for (auto _ : state) e = planning::explore(c.scene, c.grasp.T_world_palm, c.grasp.state.dofs, o);
   int points = 0;
   for (const auto& g : e.groups) points += static_cast<int>(g.points.size());
   state.counters["points"] = points;
@@ -98,7 +91,7 @@ void BM_Plan(benchmark::State& state) {
   const Fixture& f = fixture();
   const Case& c = f.cases[state.range(0)];
   planning::AdjustmentPlanOptions o;
-  o.objective.mu = c.object.info.friction;
+  o.objective.mu = c.scene.friction();
   planning::AdjustmentPlan p;
   for (auto _ : state) {
     try {

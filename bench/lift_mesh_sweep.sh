@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The lift test on every loadable mesh of Debian's libcgal-demo data, scaled to 6, 12 and
 # 20 cm in turn and grasped from +x or from above: checks that no mesh makes ODE abort,
-# diverge or return non-finite numbers (issue 7's robustness goal).
+# diverge or return non-finite numbers (the lift test's robustness goal).
 # Usage: bench/lift_mesh_sweep.sh [BUILD_DIR=build] [OUT_DIR=build/lift-mesh-sweep]
 # Needs bench/mesh_sweep.sh's summary (run first if missing). Writes OUT_DIR/spec.yaml,
 # OUT_DIR/lift.json and OUT_DIR/lift.csv, and prints the counts per lift status.

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Plot lift score against static grasp quality (issue 7).
+"""Plot lift score against static grasp quality.
 
 Reads the CSV written by `tactigrasp experiment lift-vs-quality` and writes a PNG with two
 panels, score vs epsilon and score vs volume: every grasp as a point (score jittered

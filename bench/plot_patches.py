@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Pictures of `tactigrasp experiment patches` (issue 8): for each object, the explored tactile
+"""Pictures of `tactigrasp experiment patches` (Sec. 4.4-4.5): for each object, the explored tactile
 points and the fitted quadric patch meshes on the true object (all in the start palm frame),
 and the bars of the fraction of grasps with epsilon > 0.1 on the true object (no adjustment,
 planned on the patches, planned on the true mesh).

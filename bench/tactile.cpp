@@ -1,4 +1,4 @@
-// Tactile simulation time per grasp (issue 5 goal: <= 50 us for Algorithm 4 itself) with
+// Tactile simulation time per grasp (target: <= 50 us for Algorithm 4 itself) with
 // the Barrett BH8-280 on the catalog objects. Grasps: 6 approach directions x 2 rolls per
 // object, executed once by sim::autograsp outside the timed loop. Benchmarks:
 //   simulate/<grid>:  TactileSensor::simulate (forward kinematics + Algorithm 4) of a
@@ -7,7 +7,7 @@
 //   read_tactile:     soft contacts + frame + Eq. 1 contacts with a prepared sensor/index
 //   read_tactile_cold: the convenience overload that builds sensor and index every call
 //   predict:          StabilityModel::predict with the shipped model (models/stability):
-//                     feature + standardisation + the dense SVM decision (issue 5 goal:
+//                     feature + standardisation + the dense SVM decision (target:
 //                     <= 100 us)
 //   predict_libsvm:   the baseline: the same model's decision by libsvm's own
 //                     svm_predict_values (the implementation before the dense one)

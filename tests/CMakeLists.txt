@@ -26,6 +26,7 @@ tg_module_tests(learning)
 tg_module_tests(planning)
 tg_module_tests(experience)
 tg_module_tests(pipeline)
+tg_module_tests(experiments)
 tg_module_tests(cli)
 
 # The CLI tests run the tactigrasp binary.

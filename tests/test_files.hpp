@@ -1,6 +1,7 @@
 #pragma once
 // Scratch files for tests. ctest runs every test as its own process, in parallel, so each
-// test gets its own folder: build/test_files/<suite>/<Suite.Test>/NAME (the file removed).
+// test gets its own folder: build/test_files/<suite>/<Suite.Test>/NAME (a file or folder of
+// that name from an earlier run is removed).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -13,7 +14,7 @@ inline std::string temp_file(const std::string& suite, const std::string& name) 
   const std::filesystem::path p = std::filesystem::path(TG_BINARY_DIR) / "test_files" / suite /
                                   (std::string(info->test_suite_name()) + "." + info->name()) / name;
   std::filesystem::create_directories(p.parent_path());
-  std::filesystem::remove(p);
+  std::filesystem::remove_all(p);
   return p.string();
 }
 

@@ -1,4 +1,4 @@
-# tactigrasp experiment patches (issue 8, paper Sec. 4.4-4.5 and 5.2.3): planning on explored
+# tactigrasp experiment patches (paper Sec. 4.4-4.5 and 5.2.3): planning on explored
 # quadric patches against planning on the true mesh (upper bound) and no adjustment (lower
 # bound), on the paper's five objects standing on a table with pose errors.
 objects: [snapple_bottle, box, detergent_bottle, cup, rock]

@@ -1,4 +1,4 @@
-# Convergence benchmark of the grasp planners (issue 4): `tactigrasp bench planners --spec
+# Convergence benchmark of the grasp planners: `tactigrasp bench planners --spec
 # problems/planning/convergence.yaml --out DIR [--jobs N] [--repeats N]`.
 #
 # cold: the problem's reference palm pose (palm_pose_from_direction along approach_dir,

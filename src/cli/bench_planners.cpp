@@ -1,176 +1,21 @@
-// `tactigrasp bench planners`: the planners' convergence benchmark (issue 4 item 7).
-//
-// For each problem of the spec and each algorithm, `repeats` seeded runs:
-//   cold: from the problem's reference palm pose perturbed by a pose error (uniform
-//         translation in a cube of ±cold.position, rotation about a uniform axis through
-//         the object's centre of mass by an angle uniform in ±cold.angle_deg) and a
-//         uniform random pre-shape, local bounds around that start;
-//   warm: from a nearby stable grasp, i.e. the problem's stable grasp (planned once from
-//         the unperturbed reference) moved by a smaller pose error (warm.position,
-//         warm.angle_deg), warm-start bounds.
-// The pose error of repeat r is the same for every algorithm. Runs are spread over --jobs
-// threads (one plan() per thread, deterministic per seed whatever the job count).
-#include <omp.h>
-
-#include <algorithm>
-#include <cmath>
+// `tactigrasp bench planners`: the planners' convergence benchmark
+// (experiments/planner_benchmark.hpp).
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <limits>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <optional>
 
 #include "cli/commands.hpp"
 #include "cli/grasp_options.hpp"
 #include "tactigrasp/core/error.hpp"
-#include "tactigrasp/core/progress.hpp"
-#include "tactigrasp/core/rng.hpp"
-#include "tactigrasp/core/units.hpp"
-#include "tactigrasp/core/yaml.hpp"
-#include "tactigrasp/planning/planner.hpp"
+#include "tactigrasp/experiments/planner_benchmark.hpp"
 
 namespace tg::cli {
 
 namespace {
 
-using nlohmann::json;
 namespace fs = std::filesystem;
-
-constexpr const char* kCgalData = "/usr/share/doc/libcgal-dev/data.tar.gz";
-
-struct Problem {
-  std::string name, object, cgal_mesh;
-  double scale_to = 0;
-  Vec3 approach = Vec3::UnitX();
-  double roll = 0;
-  bool paper = false;
-};
-
-struct Spec {
-  std::uint64_t seed = 1;
-  int repeats = 10;
-  int budget = 2000;
-  double target = 0.1;
-  bool stop_at_target = true;
-  std::vector<std::string> algorithms;
-  double cold_position = 0.02, cold_angle = deg_to_rad(10);
-  std::vector<std::string> warm_algorithms;
-  int warm_budget = 300;
-  double warm_position = 0.005, warm_angle = deg_to_rad(3);
-  int reference_budget = 1000, reference_starts = 4;
-  std::string reference_algorithm = "LN_SBPLX";
-  std::vector<Problem> problems;
-};
-
-Spec load_spec(const std::string& path) {
-  const YamlNode root = load_yaml_file(path);
-  root.check_keys({"seed", "repeats", "budget", "target_epsilon", "stop_at_target", "algorithms", "cold", "warm",
-                   "problems"});
-  Spec s;
-  s.seed = root.get<std::uint64_t>("seed", s.seed);
-  s.repeats = root.get<int>("repeats", s.repeats);
-  s.budget = root.get<int>("budget", s.budget);
-  s.target = root.get<double>("target_epsilon", s.target);
-  s.stop_at_target = root.get<bool>("stop_at_target", s.stop_at_target);
-  if (s.repeats < 1) root["repeats"].fail("expected at least 1");
-  if (s.budget < 1) root["budget"].fail("expected at least 1");
-  if (!(s.target > 0)) root["target_epsilon"].fail("expected a value > 0");
-  auto algorithms = [](const YamlNode& n) {
-    std::vector<std::string> v;
-    if (!n.is_sequence()) n.fail("expected a list of algorithm names");
-    for (std::size_t i = 0; i < n.size(); ++i) {
-      v.push_back(n[i].as<std::string>());
-      if (!planning::is_known_algorithm(v.back())) n[i].fail("unknown algorithm '" + v.back() + "'");
-    }
-    return v;
-  };
-  s.algorithms = algorithms(root["algorithms"]);
-  if (root.has("cold")) {
-    const YamlNode c = root["cold"];
-    c.check_keys({"position", "angle_deg"});
-    s.cold_position = c.get<double>("position", s.cold_position);
-    s.cold_angle = deg_to_rad(c.get<double>("angle_deg", rad_to_deg(s.cold_angle)));
-  }
-  if (root.has("warm")) {
-    const YamlNode w = root["warm"];
-    w.check_keys({"algorithms", "budget", "position", "angle_deg", "reference_budget", "reference_starts",
-                  "reference_algorithm"});
-    s.reference_algorithm = w.get<std::string>("reference_algorithm", s.reference_algorithm);
-    if (!planning::is_known_algorithm(s.reference_algorithm))
-      w["reference_algorithm"].fail("unknown algorithm '" + s.reference_algorithm + "'");
-    if (w.has("algorithms")) s.warm_algorithms = algorithms(w["algorithms"]);
-    s.warm_budget = w.get<int>("budget", s.warm_budget);
-    s.warm_position = w.get<double>("position", s.warm_position);
-    s.warm_angle = deg_to_rad(w.get<double>("angle_deg", rad_to_deg(s.warm_angle)));
-    s.reference_budget = w.get<int>("reference_budget", s.reference_budget);
-    s.reference_starts = w.get<int>("reference_starts", s.reference_starts);
-    if (s.warm_budget < 1) w["budget"].fail("expected at least 1");
-    if (s.reference_starts < 1 || s.reference_budget < s.reference_starts)
-      w["reference_budget"].fail("expected reference_budget >= reference_starts >= 1");
-  }
-  const YamlNode ps = root["problems"];
-  if (!ps.is_sequence() || ps.size() == 0) ps.fail("expected a non-empty list of problems");
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    const YamlNode n = ps[i];
-    n.check_keys({"name", "object", "cgal_mesh", "scale_to", "approach_dir", "roll", "paper"});
-    Problem p;
-    p.name = n["name"].as<std::string>();
-    p.object = n.get<std::string>("object", "");
-    p.cgal_mesh = n.get<std::string>("cgal_mesh", "");
-    if (p.object.empty() == p.cgal_mesh.empty()) n.fail("give exactly one of 'object' and 'cgal_mesh'");
-    p.scale_to = n.get<double>("scale_to", 0.0);
-    if (!(p.scale_to >= 0)) n["scale_to"].fail("expected a length >= 0");
-    if (n.has("approach_dir")) {
-      const auto d = n["approach_dir"].as_numbers(3);
-      p.approach = Vec3(d[0], d[1], d[2]);
-      if (p.approach.norm() == 0) n["approach_dir"].fail("expected a non-zero direction");
-    }
-    p.roll = n.get<double>("roll", 0.0);
-    p.paper = n.get<bool>("paper", false);
-    s.problems.push_back(p);
-  }
-  return s;
-}
-
-/// A pose error about the object's centre: T_err = Trans(c + t) R Trans(-c).
-Pose pose_error(Rng& rng, double position, double angle, const Vec3& c) {
-  const Vec3 t(rng.uniform(-position, position), rng.uniform(-position, position), rng.uniform(-position, position));
-  Vec3 axis(rng.normal(), rng.normal(), rng.normal());
-  if (axis.norm() < 1e-12) axis = Vec3::UnitZ();
-  const double a = rng.uniform(-angle, angle);
-  return Eigen::Translation3d(c + t) * Eigen::AngleAxisd(a, axis.normalized()) * Eigen::Translation3d(-c);
-}
-
-struct LoadedProblem {
-  Problem problem;
-  std::optional<Scene> scene;
-  std::unique_ptr<planning::Objective> objective;
-  sim::GraspSpec reference;
-  std::optional<planning::PlannedGrasp> stable;
-  std::string skipped;
-};
-
-struct Run {
-  int problem = 0;
-  std::string mode, algorithm;
-  int repeat = 0;
-  planning::StartResult start;  // one start per run
-  double start_epsilon = 0;     // epsilon of the first evaluation
-  double best_epsilon = 0;
-  double evaluations_per_second = 0;
-};
-
-double median(std::vector<double> v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+namespace xp = tg::experiments;
 
 struct BenchArgs {
   std::string spec, out, hand = kDefaultHand, catalog = kDefaultCatalog;
@@ -180,218 +25,23 @@ struct BenchArgs {
 };
 
 void run_bench(const BenchArgs& a) {
-  Spec spec = load_spec(a.spec);
+  xp::PlannerBenchmarkSpec spec = xp::load_planner_benchmark_spec(a.spec);
   if (a.repeats) {
     if (*a.repeats < 1) throw Error("--repeats: expected at least 1");
     spec.repeats = *a.repeats;
   }
   if (a.jobs < 0) throw Error("--jobs: expected >= 0");
-  const int jobs = a.jobs > 0 ? a.jobs : omp_get_max_threads();
   fs::create_directories(a.out);
   if (!fs::is_directory(a.out)) throw Error("--out: cannot create directory '" + a.out + "'");
-
-  // Load the problems; real meshes come from libcgal-demo's archive, extracted into OUT.
-  // Filled in place: each objective refers to its problem's hand and mesh.
-  std::vector<LoadedProblem> problems(spec.problems.size());
-  for (std::size_t i = 0; i < spec.problems.size(); ++i) {
-    const Problem& p = spec.problems[i];
-    LoadedProblem& lp = problems[i];
-    lp.problem = p;
-    std::string object = p.object;
-    if (!p.cgal_mesh.empty()) {
-      const fs::path dir = fs::path(a.out) / "meshes";
-      const fs::path file = dir / "data" / "meshes" / p.cgal_mesh;
-      if (!fs::exists(file) && fs::exists(kCgalData)) {
-        fs::create_directories(dir);
-        const std::string cmd = std::string("tar -xzf ") + kCgalData + " -C '" + dir.string() + "' 'data/meshes/" +
-                                p.cgal_mesh + "' 2>/dev/null";
-        if (std::system(cmd.c_str()) != 0) fs::remove(file);
-      }
-      if (!fs::exists(file)) {
-        lp.skipped = "mesh " + p.cgal_mesh + " not available (" + kCgalData + " missing or without it)";
-        std::fprintf(stderr, "skipping problem %s: %s\n", p.name.c_str(), lp.skipped.c_str());
-        continue;
-      }
-      object = file.string();
-    }
-    lp.scene.emplace(load_scene(a.hand, object, a.catalog, p.scale_to));
-    const auto& obj = lp.scene->object;
-    planning::ObjectiveOptions oo;
-    oo.mu = obj.info.friction;
-    lp.objective = std::make_unique<planning::Objective>(lp.scene->hand, obj.mesh, obj.mass.center_of_mass, oo);
-    const hand::HandState open = lp.scene->hand.state_from_dofs(lp.scene->hand.default_dofs());
-    lp.reference.dofs = open.dofs;
-    lp.reference.T_object_palm =
-        sim::palm_pose_from_direction(lp.scene->hand, open, obj.mesh, obj.mass.center_of_mass, p.approach, p.roll);
-  }
-
-  // Stable grasps for the warm runs: planned once per problem from the reference.
-  if (!spec.warm_algorithms.empty()) {
-    for (auto& lp : problems) {
-      if (!lp.skipped.empty()) continue;
-      planning::PlannerOptions po;
-      po.algorithm = spec.reference_algorithm;
-      po.max_evaluations = spec.reference_budget;
-      po.starts = spec.reference_starts;
-      po.seed = spec.seed;
-      po.num_best = 1;
-      po.threads = jobs;
-      const auto& obj = lp.scene->object;
-      const planning::SearchSpace space = planning::make_search_space(
-          lp.scene->hand, lp.reference.T_object_palm, lp.reference.dofs, obj.mass.center_of_mass);
-      const auto r = planning::plan(*lp.objective, std::span(&space, 1), po);
-      if (!r.best.empty()) lp.stable = r.best[0];
-      std::fprintf(stderr, "%s: stable grasp epsilon %.4f (%ld evaluations)\n", lp.problem.name.c_str(),
-                   r.best.empty() ? 0.0 : r.best[0].evaluation.epsilon, r.evaluations);
-    }
-  }
-
-  std::vector<Run> runs;
-  for (int p = 0; p < static_cast<int>(problems.size()); ++p) {
-    if (!problems[p].skipped.empty()) continue;
-    for (const auto& alg : spec.algorithms)
-      for (int r = 0; r < spec.repeats; ++r) runs.push_back({p, "cold", alg, r, {}, 0, 0, 0});
-    if (problems[p].stable)
-      for (const auto& alg : spec.warm_algorithms)
-        for (int r = 0; r < spec.repeats; ++r) runs.push_back({p, "warm", alg, r, {}, 0, 0, 0});
-  }
-
-  Progress progress("bench planners", runs.size(), ProgressOptions{!a.quiet, 5.0});
-  std::vector<std::exception_ptr> errors(runs.size());
-#pragma omp parallel for schedule(dynamic, 1) num_threads(jobs)
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    try {
-      Run& run = runs[i];
-      const LoadedProblem& lp = problems[run.problem];
-      const auto& hand = lp.scene->hand;
-      const Vec3& com = lp.scene->object.mass.center_of_mass;
-      // The same pose error for every algorithm of a (problem, mode, repeat).
-      Rng rng = Rng::for_item(spec.seed, static_cast<std::uint64_t>(run.problem) * 100003u +
-                                             (run.mode == "warm" ? 50000u : 0u) + run.repeat);
-      planning::SearchSpace space;
-      if (run.mode == "cold") {
-        sim::GraspSpec start = lp.reference;
-        start.T_object_palm = pose_error(rng, spec.cold_position, spec.cold_angle, com) * lp.reference.T_object_palm;
-        space = planning::make_search_space(hand, start.T_object_palm, start.dofs, com);
-        for (int e = 0; e < hand.eigengrasps.num_eigengrasps(); ++e)
-          space.start[e] = rng.uniform(space.lower[e], space.upper[e]);
-      } else {
-        sim::GraspSpec seed = lp.stable->grasp;
-        seed.T_object_palm = pose_error(rng, spec.warm_position, spec.warm_angle, com) * seed.T_object_palm;
-        space = planning::warm_start_spaces(hand, std::span(&seed, 1), com)[0];
-      }
-      planning::PlannerOptions po;
-      po.algorithm = run.algorithm;
-      po.max_evaluations = run.mode == "cold" ? spec.budget : spec.warm_budget;
-      po.target_epsilon = spec.target;
-      po.stop_at_target = spec.stop_at_target;
-      po.seed = spec.seed + run.repeat;
-      po.num_best = 1;
-      po.threads = 1;
-      const auto r = planning::plan(*lp.objective, std::span(&space, 1), po);
-      run.start = r.starts[0];
-      run.start_epsilon = r.starts[0].trace.empty() ? 0.0 : r.starts[0].trace.front().best_epsilon;
-      run.best_epsilon = r.starts[0].best_epsilon;
-      run.evaluations_per_second = r.evaluations_per_second;
-    } catch (...) {
-      errors[i] = std::current_exception();
-    }
-    progress.advance();
-  }
-  progress.finish();
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
-
-  // Outputs: per run, per trace point, per (problem, mode, algorithm).
-  std::ofstream runs_csv(fs::path(a.out) / "runs.csv"), trace_csv(fs::path(a.out) / "traces.csv");
-  runs_csv << "problem,mode,algorithm,repeat,evaluations,seconds,start_epsilon,best_epsilon,"
-              "first_target_evaluation,first_target_seconds,success,evaluations_per_second,stop\n";
-  trace_csv << "problem,mode,algorithm,repeat,evaluation,seconds,best_epsilon,best_energy\n";
-  for (const Run& r : runs) {
-    const auto& name = problems[r.problem].problem.name;
-    const auto& s = r.start;
-    runs_csv << name << ',' << r.mode << ',' << r.algorithm << ',' << r.repeat << ',' << s.evaluations << ','
-             << s.seconds << ',' << r.start_epsilon << ',' << r.best_epsilon << ',' << s.first_target_evaluation << ','
-             << s.first_target_seconds << ',' << (s.first_target_evaluation > 0 ? 1 : 0) << ','
-             << r.evaluations_per_second << ',' << s.stop << '\n';
-    for (const auto& t : s.trace)
-      trace_csv << name << ',' << r.mode << ',' << r.algorithm << ',' << r.repeat << ',' << t.evaluation << ','
-                << t.seconds << ',' << t.best_epsilon << ',' << t.best_energy << '\n';
-  }
-
-  json summary = json::array();
-  std::ofstream sum_csv(fs::path(a.out) / "summary.csv");
-  sum_csv << "problem,mode,algorithm,runs,success_rate,start_success_rate,median_evaluations_to_target,"
-             "median_seconds_to_target,median_best_epsilon,max_best_epsilon,evaluations_per_second\n";
-  double total_evals = 0, total_seconds = 0;
-  for (int p = 0; p < static_cast<int>(problems.size()); ++p) {
-    for (const std::string mode : {"cold", "warm"}) {
-      for (const auto& alg : mode == "cold" ? spec.algorithms : spec.warm_algorithms) {
-        std::vector<double> evals, secs, best;
-        int n = 0, ok = 0, start_ok = 0;
-        double ev = 0, sec = 0;
-        for (const Run& r : runs) {
-          if (r.problem != p || r.mode != mode || r.algorithm != alg) continue;
-          ++n;
-          const bool success = r.start.first_target_evaluation > 0;
-          ok += success;
-          start_ok += r.start_epsilon >= spec.target;
-          // Failures count as infinitely slow, so the median is over all runs.
-          evals.push_back(success ? r.start.first_target_evaluation : std::numeric_limits<double>::infinity());
-          secs.push_back(success ? r.start.first_target_seconds : std::numeric_limits<double>::infinity());
-          best.push_back(r.best_epsilon);
-          ev += r.start.evaluations;
-          sec += r.start.seconds;
-        }
-        if (n == 0) continue;
-        total_evals += ev;
-        total_seconds += sec;
-        const double rate = static_cast<double>(ok) / n;
-        json j = {{"problem", problems[p].problem.name},
-                  {"paper_object", problems[p].problem.paper},
-                  {"mode", mode},
-                  {"algorithm", alg},
-                  {"runs", n},
-                  {"success_rate", rate},
-                  {"start_success_rate", static_cast<double>(start_ok) / n},
-                  {"median_evaluations_to_target", number_or_null(median(evals))},
-                  {"median_seconds_to_target", number_or_null(median(secs))},
-                  {"median_best_epsilon", median(best)},
-                  {"max_best_epsilon", *std::max_element(best.begin(), best.end())},
-                  {"evaluations_per_second", sec > 0 ? ev / sec : 0.0}};
-        summary.push_back(j);
-        sum_csv << problems[p].problem.name << ',' << mode << ',' << alg << ',' << n << ',' << rate << ','
-                << j["start_success_rate"].get<double>() << ',' << median(evals) << ',' << median(secs) << ','
-                << median(best) << ',' << j["max_best_epsilon"].get<double>() << ','
-                << j["evaluations_per_second"].get<double>() << '\n';
-      }
-    }
-  }
-  json problems_json = json::array();
-  for (const auto& lp : problems) {
-    json j = {{"name", lp.problem.name}, {"paper_object", lp.problem.paper}};
-    if (!lp.skipped.empty()) j["skipped"] = lp.skipped;
-    if (lp.stable) {
-      j["stable_epsilon"] = lp.stable->evaluation.epsilon;
-      j["stable_grasp"] = lp.stable->yaml;
-    }
-    if (lp.scene) j["triangles"] = lp.scene->object.mesh.num_faces();
-    problems_json.push_back(j);
-  }
-  const json out = {{"spec", a.spec},
-                    {"seed", spec.seed},
-                    {"repeats", spec.repeats},
-                    {"budget", spec.budget},
-                    {"warm_budget", spec.warm_budget},
-                    {"target_epsilon", spec.target},
-                    {"stop_at_target", spec.stop_at_target},
-                    {"jobs", jobs},
-                    {"problems", problems_json},
-                    {"single_thread_evaluations_per_second", total_seconds > 0 ? total_evals / total_seconds : 0.0},
-                    {"summary", summary}};
-  std::ofstream(fs::path(a.out) / "summary.json") << out.dump(2) << '\n';
+  const hand::HandModel hand = hand::HandModel::load(a.hand);
+  xp::ExperimentOptions eo;
+  eo.threads = a.jobs;
+  eo.progress = !a.quiet;
+  const xp::PlannerBenchmarkResult r =
+      xp::run_planner_benchmark(spec, hand, a.catalog, (fs::path(a.out) / "meshes").string(), eo);
+  xp::write_planner_benchmark_files(a.out, a.spec, spec, r);
   std::fprintf(stderr, "wrote %s/{runs,traces,summary}.csv and summary.json (%zu runs)\n", a.out.c_str(),
-               runs.size());
+               r.runs.size());
 }
 
 }  // namespace

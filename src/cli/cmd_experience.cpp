@@ -1,4 +1,4 @@
-// experience build / info / query, experiment adjust (issue 6).
+// experience build / info / query (Algorithms 1-3), experiment adjust (Sec. 5.2.3).
 #include <omp.h>
 
 #include <algorithm>
@@ -12,11 +12,12 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
-#include "cli/experience_db.hpp"
 #include "cli/grasp_options.hpp"
 #include "tactigrasp/core/error.hpp"
+#include "tactigrasp/core/json.hpp"
 #include "tactigrasp/experience/database.hpp"
-#include "tactigrasp/experience/experiment.hpp"
+#include "tactigrasp/experiments/adjust.hpp"
+#include "tactigrasp/experiments/experience_builder.hpp"
 #include "tactigrasp/geometry/surface_fit.hpp"
 #include "tactigrasp/sim/tactile.hpp"
 
@@ -26,17 +27,10 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 namespace ex = tg::experience;
-
-json pose_json(const Pose& T) {
-  const Eigen::Quaterniond q(T.rotation());
-  const Vec3 t = T.translation();
-  return {{"position", {t.x(), t.y(), t.z()}}, {"orientation_xyzw", {q.x(), q.y(), q.z(), q.w()}}};
-}
-
-json vec_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+namespace xp = tg::experiments;
 
 
-json summary_json(const ex::BuildSummary& s, const std::string& out) {
+json summary_json(const xp::BuildSummary& s, const std::string& out) {
   return {{"file", out},
           {"objects", s.objects},
           {"stable_grasps", s.stable_grasps},
@@ -60,10 +54,10 @@ void run_build(const BuildArgs& a) {
   if (a.jobs < 0) throw Error("--jobs: expected >= 0");
   const ex::ExperienceSpec spec = ex::load_experience_spec(a.spec);
   const hand::HandModel hand = hand::HandModel::load(hand_of(spec));
-  ex::BuildOptions bo;
+  xp::BuildOptions bo;
   bo.threads = a.jobs;
   bo.progress = !a.quiet;
-  const ex::BuildSummary s = ex::build_experience(spec, hand, catalog_of(spec), a.out, bo);
+  const xp::BuildSummary s = xp::build_experience(spec, hand, catalog_of(spec), a.out, bo);
   std::cout << summary_json(s, a.out).dump(2) << "\n";
 }
 
@@ -98,7 +92,7 @@ void run_info(const std::string& file) {
                   {"epsilon", g.epsilon},
                   {"volume", g.volume},
                   {"tactile_contacts", g.contacts.size()},
-                  {"selected", vec_json(g.selected)},
+                  {"selected", vector_json(g.selected)},
                   {"palm", pose_json(g.T_object_palm)},
                   {"perturbed_grasps", rows.size()},
                   {"perturbed_with_contacts", with_contacts},
@@ -126,12 +120,12 @@ void run_query(const QueryArgs& a) {
   if (a.scope != "all" && a.scope != "object") throw Error("--scope: expected all or object");
   const ex::ExperienceData data = ex::load_experience(a.db);
   const GraspRun run = execute_grasp(a.grasp, true);
-  const auto& hand = run.scene.hand;
+  const auto& hand = run.scene.hand();
   if (!data.stable.empty() && data.stable[0].dofs.size() != static_cast<Eigen::Index>(hand.dofs.size()))
     throw Error(a.db + ": built for another hand (DOF count differs from " + hand.name + ")");
   const sim::TactileSensor sensor(hand);
-  const geometry::SurfaceIndex surface(run.scene.object.mesh);
-  const sim::TactileReading reading = sim::read_tactile(sensor, surface, run.T_world_object, run.result);
+  const geometry::SurfaceIndex surface(run.scene.object().mesh);
+  const sim::TactileReading reading = sim::read_tactile(sensor, surface, run.scene.object_pose(), run.result);
   const auto sel = ex::selected_dofs(hand);
   const ex::GraspSignature gx = ex::signature(reading.contacts, ex::selected_values(sel, run.result.state.dofs));
   int object_id = -1;
@@ -167,7 +161,7 @@ void run_query(const QueryArgs& a) {
   j["grasp"] = {{"status", sim::status_name(run.result.status)},
                 {"tactile_contacts", reading.contacts.size()},
                 {"pads_in_contact", reading.pads_in_contact},
-                {"palm", pose_json(run.T_world_object.inverse() * run.result.T_world_palm)}};
+                {"palm", pose_json(run.scene.object_pose().inverse() * run.result.T_world_palm)}};
   j["neighbours"] = nb;
   j["decision"] = ex::to_string(r.decision);
   j["nearest_local"] = r.nearest_local;
@@ -176,14 +170,14 @@ void run_query(const QueryArgs& a) {
     const auto& g = data.stable[ids[r.chosen]];
     json m = json::array();
     for (const auto& x : r.matches) m.push_back({{"entry", x.entry}, {"distance", x.distance}});
-    const Pose goal = run.T_world_object.inverse() * run.result.T_world_palm * r.adjustment.motion;
+    const Pose goal = run.scene.object_pose().inverse() * run.result.T_world_palm * r.adjustment.motion;
     j["adjustment"] = {{"stable_id", g.id},
                        {"object", name_of(g.object_id)},
                        {"local_matches", m},
                        {"used", r.used},
                        {"identity", r.adjustment.is_identity()},
                        {"motion", pose_json(r.adjustment.motion)},
-                       {"selected_change", vec_json(r.adjustment.selected)},
+                       {"selected_change", vector_json(r.adjustment.selected)},
                        {"goal_palm", pose_json(goal)}};
   }
   if (a.json_out) {
@@ -195,7 +189,7 @@ void run_query(const QueryArgs& a) {
   if (r.chosen >= 0) {
     const Vec3 p = r.adjustment.motion.translation();
     std::printf("adjustment: move (%.4f, %.4f, %.4f) m, turn %.4f rad, selected DOFs change %s (%d entries used)\n",
-                p.x(), p.y(), p.z(), rotation_angle(r.adjustment.motion), vec_json(r.adjustment.selected).dump().c_str(),
+                p.x(), p.y(), p.z(), rotation_angle(r.adjustment.motion), vector_json(r.adjustment.selected).dump().c_str(),
                 r.used);
   }
 }
@@ -212,73 +206,28 @@ struct AdjustArgs {
   bool no_plot = false;
 };
 
-json series_json(const ex::StepSummary& s) {
-  json dec = json::array(), st = json::array();
-  for (const auto& d : s.decisions) dec.push_back(d);
-  for (const auto& d : s.statuses) st.push_back(d);
-  json md = json::array();
-  for (double d : s.mean_distance) md.push_back(std::isfinite(d) ? json(d) : json(nullptr));
-  return {{"fraction_stable", s.fraction_stable}, {"mean_distance", md}, {"no_contact", s.no_contact},
-          {"decisions", dec}, {"statuses", st}};
-}
-
 void run_adjust(const AdjustArgs& a) {
   if (a.jobs < 0) throw Error("--jobs: expected >= 0");
   if (a.trials < 0) throw Error("--trials: expected >= 1");
-  const ex::SimulationSpec spec = ex::load_simulation_spec(a.spec);
+  const xp::AdjustExperimentSpec spec = xp::load_adjust_experiment_spec(a.spec);
   if (spec.experience_spec.empty() && a.db.empty())
     throw Error(a.spec + ": no experience_spec and no --db: nothing says which database to use");
   const ex::ExperienceSpec espec = spec.experience_spec.empty() ? ex::ExperienceSpec{} : ex::load_experience_spec(spec.experience_spec);
   fs::create_directories(a.out);
   const hand::HandModel hand = hand::HandModel::load(hand_of(espec));
   const std::string db =
-      ensure_experience_db({"experiment adjust", a.db, a.out, spec.experience_spec, a.jobs, a.quiet}, espec, hand);
+      xp::ensure_experience_db({"experiment adjust", a.db, a.out, spec.experience_spec, catalog_of(espec), a.jobs, a.quiet},
+                               espec, hand);
   const ex::ExperienceData data = ex::load_experience(db);
-  ex::ExperimentOptions eo;
+  xp::ExperimentOptions eo;
   eo.threads = a.jobs;
   eo.progress = !a.quiet;
   eo.trials_override = a.trials;
   eo.seed_override = a.seed;
-  const ex::ExperimentResult r = ex::run_adjust_experiment(spec, data, hand, catalog_of(espec), eo);
+  const xp::AdjustExperimentResult r = xp::run_adjust_experiment(spec, data, hand, catalog_of(espec), eo);
   const int steps = static_cast<int>(r.overall.fraction_stable.size()) - 1;
 
-  json j;
-  j["spec"] = a.spec;
-  j["database"] = db;
-  j["trials_per_object"] = r.trials.size() / std::max<std::size_t>(1, r.objects.size());
-  j["steps"] = steps;
-  j["stable_epsilon"] = spec.stable_epsilon;
-  j["quality"] = "point contacts, mu " + std::to_string(data.spec.mu) + ", " + quality::to_string(data.spec.gws) +
-                 " GWS, " + std::to_string(data.spec.cone_edges) + " cone edges";
-  j["seconds"] = r.seconds;
-  json per = json::object();
-  for (std::size_t o = 0; o < r.objects.size(); ++o) per[r.objects[o]] = series_json(r.per_object[o]);
-  j["objects"] = per;
-  j["overall"] = series_json(r.overall);
-  std::ofstream(fs::path(a.out) / "adjust.json") << j.dump(2) << "\n";
-  {
-    std::ofstream csv(fs::path(a.out) / "adjust_summary.csv");
-    csv << "object,step,fraction_stable,mean_distance,no_contact\n";
-    auto rows = [&](const std::string& name, const ex::StepSummary& s) {
-      for (int k = 0; k <= steps; ++k)
-        csv << name << "," << k << "," << s.fraction_stable[k] << "," << s.mean_distance[k] << "," << s.no_contact[k]
-            << "\n";
-    };
-    for (std::size_t o = 0; o < r.objects.size(); ++o) rows(r.objects[o], r.per_object[o]);
-    rows("overall", r.overall);
-  }
-  {
-    std::ofstream csv(fs::path(a.out) / "adjust_trials.csv");
-    csv << "object,trial,x,y,z,roll,pitch,theta,spread,step,status,decision,epsilon,distance,contacts\n";
-    for (const auto& t : r.trials)
-      for (std::size_t k = 0; k < t.steps.size(); ++k) {
-        const auto& e = t.error.error;
-        const auto& s = t.steps[k];
-        csv << r.objects[t.object] << "," << t.trial << "," << e.x << "," << e.y << "," << e.z << "," << e.roll << ","
-            << e.pitch << "," << e.theta << "," << t.error.spread << "," << k << "," << s.status << ","
-            << ex::to_string(s.decision) << "," << s.epsilon << "," << s.distance << "," << s.contacts << "\n";
-      }
-  }
+  json j = xp::write_adjust_experiment_files(a.out, a.spec, db, data.spec, r);
   if (!a.no_plot) {
     const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
     const std::string cmd = python + " '" + std::string(TG_SOURCE_DIR) + "/bench/plot_adjust.py' '" +

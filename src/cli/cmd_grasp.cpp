@@ -9,10 +9,11 @@
 #include "cli/grasp_options.hpp"
 #include "tactigrasp/collision/world.hpp"
 #include "tactigrasp/core/error.hpp"
+#include "tactigrasp/core/json.hpp"
 #include "tactigrasp/geometry/objects.hpp"
 #include "tactigrasp/geometry/primitives.hpp"
 #include "tactigrasp/hand/hand_model.hpp"
-#include "tactigrasp/quality/grasp_contacts.hpp"
+#include "tactigrasp/sim/grasp_quality.hpp"
 #include "tactigrasp/quality/quality.hpp"
 #include "tactigrasp/sim/autograsp.hpp"
 #include "tactigrasp/sim/placement.hpp"
@@ -31,26 +32,26 @@ json matrix(const Eigen::Matrix4d& M) {
   return rows;
 }
 
-json pose_json(const Pose& T) {
-  const Eigen::Quaterniond q(T.linear());
-  return {{"position", vec(T.translation())},
-          {"orientation_xyzw", json::array({q.x(), q.y(), q.z(), q.w()})},
-          {"matrix", matrix(T.matrix())}};
+json pose_matrix_json(const Pose& T) {
+  json j = pose_json(T);
+  j["matrix"] = matrix(T.matrix());
+  return j;
 }
 
-json result_json(const Scene& s, const sim::AutograspResult& r, const Pose& T_start) {
-  const auto& h = s.hand;
+json result_json(const sim::Scene& s, const sim::AutograspResult& r, const Pose& T_start) {
+  const auto& h = s.hand();
+  const auto& object = s.object();
   json j;
   j["status"] = sim::status_name(r.status);
   j["message"] = r.message;
   j["hand"] = h.name;
-  j["object"] = {{"name", s.object.info.name}, {"file", s.object.info.file},
-                 {"triangles", s.object.mesh.num_faces()},
-                 {"center_of_mass", vec(s.object.mass.center_of_mass)}};
+  j["object"] = {{"name", object.info.name}, {"file", object.info.file},
+                 {"triangles", object.mesh.num_faces()},
+                 {"center_of_mass", vec(object.mass.center_of_mass)}};
   j["frame"] = "object (the mesh after --scale-to; object_transform maps file coordinates to it)";
-  j["object_transform"] = matrix(s.object.T_object_file);
-  j["start_palm_pose"] = pose_json(T_start);
-  j["palm_pose"] = pose_json(r.T_world_palm);
+  j["object_transform"] = matrix(object.T_object_file);
+  j["start_palm_pose"] = pose_matrix_json(T_start);
+  j["palm_pose"] = pose_matrix_json(r.T_world_palm);
   j["approach_travel"] = r.approach_travel;
   json dofs = json::object(), joints = json::object();
   for (int d = 0; d < h.num_dofs(); ++d) dofs[h.dofs[d].name] = r.state.dofs[d];
@@ -188,13 +189,13 @@ struct GraspCommandArgs {
 
 void run_grasp(const GraspCommandArgs& args) {
   const GraspRun e = execute_grasp(args.grasp);
-  const Scene& s = e.scene;
-  const auto& h = s.hand;
+  const sim::Scene& s = e.scene;
+  const auto& h = s.hand();
   const auto& r = e.result;
   sim::TactileOptions topt;
   topt.soft.force_model = sim::normal_force_model_from_string(args.force_model);
   const sim::TactileSensor sensor(h, topt);
-  const geometry::SurfaceIndex index(s.object.mesh, topt.soft.fit.radius);
+  const geometry::SurfaceIndex index(s.mesh(), topt.soft.fit.radius);
   const sim::TactileReading tactile = sim::read_tactile(sensor, index, Pose::Identity(), r);
   if (args.json) {
     json j = result_json(s, r, e.T_start);
@@ -202,8 +203,8 @@ void run_grasp(const GraspCommandArgs& args) {
     std::cout << j.dump(2) << "\n";
     return;
   }
-  std::printf("%s on %s (%zu triangles): %s - %s\n", h.name.c_str(), s.object.info.name.c_str(),
-              s.object.mesh.num_faces(), sim::status_name(r.status), r.message.c_str());
+  std::printf("%s on %s (%zu triangles): %s - %s\n", h.name.c_str(), s.object().info.name.c_str(),
+              s.mesh().num_faces(), sim::status_name(r.status), r.message.c_str());
   std::printf("  links in contact: %s\n  contacts: %zu, approach %.1f mm, %d steps, %.2f ms\n",
               link_names(h, r.links_in_contact).c_str(), r.contacts.size(), 1e3 * r.approach_travel, r.steps,
               1e3 * r.seconds);
@@ -219,31 +220,31 @@ struct DemoArgs {
 };
 
 void run_demo(const DemoArgs& a) {
-  const Scene s = load_scene(a.hand, a.object, a.catalog, 0.0);
-  const auto& h = s.hand;
-  const Vec3 com = s.object.mass.center_of_mass;
+  const hand::HandModel h = hand::HandModel::load(a.hand);
+  sim::Scene s = sim::Scene::free_space(h, load_object(a.object, a.catalog, 0.0));
+  const auto& object = s.object();
+  const Vec3 com = object.mass.center_of_mass;
   const std::vector<std::pair<std::string, Vec3>> directions = {
       {"side +x", Vec3::UnitX()},         {"side +y", Vec3::UnitY()},  {"side -x", -Vec3::UnitX()},
       {"diagonal +x+y", Vec3(1, 1, 0)},   {"top +z", Vec3::UnitZ()},   {"oblique +x+z", Vec3(1, 0, 1)}};
-  collision::World world(h, s.object.mesh);
   const hand::HandState open = h.state_from_dofs(h.default_dofs());
   // Quality as the paper labels grasps: point contacts, the object's friction, L1 GWS.
   quality::Contact prototype;
-  prototype.mu = s.object.info.friction;
-  const quality::WrenchOptions wrench_options = quality::object_wrench_options(s.object.mesh, s.object.mass.center_of_mass);
+  prototype.mu = object.info.friction;
+  const quality::WrenchOptions wrench_options = sim::object_wrench_options(object.mesh, com);
   json all = json::array();
   if (!a.json) {
     std::printf("tactigrasp demo: %s grasps %s (%zu triangles) from %zu directions\n", h.name.c_str(),
-                s.object.info.name.c_str(), s.object.mesh.num_faces(), directions.size());
+                object.info.name.c_str(), object.mesh.num_faces(), directions.size());
     std::printf("quality: L1 GWS, point contacts, mu %.2f; stable (Eq. 9) iff epsilon > 0.07 and volume > 0.1\n\n",
                 prototype.mu);
     std::printf("%-14s %-8s %8s %8s %8s %7s  %s\n", "direction", "status", "contacts", "epsilon", "volume",
                 "time ms", "links in contact");
   }
   for (const auto& [label, d] : directions) {
-    const Pose T = sim::palm_pose_from_direction(h, open, s.object.mesh, com, d, 0.0);
-    const auto r = sim::autograsp(h, world, T, open);
-    const auto q = quality::evaluate(quality::contacts_from_grasp(r.contacts, Pose::Identity(), prototype), wrench_options);
+    const Pose T = sim::palm_pose_from_direction(h, open, object.mesh, com, d, 0.0);
+    const auto r = sim::autograsp(h, s.world(), T, open);
+    const auto q = quality::evaluate(sim::quality_contacts(r.contacts, Pose::Identity(), prototype), wrench_options);
     if (a.json) {
       json j = result_json(s, r, T);
       j["direction"] = label;

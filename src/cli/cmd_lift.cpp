@@ -1,4 +1,5 @@
-// tactigrasp lift: execute a grasp (sim::autograsp) and run the ODE lift-and-shake test.
+// tactigrasp lift, lift-batch, lift-pinch: execute a grasp and run the ODE lift-and-shake
+// test; many from a spec (experiments/lift_batch.hpp); the analytic pinch validation.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -20,6 +21,7 @@
 #include "tactigrasp/physics/lift_json.hpp"
 #include "tactigrasp/physics/lift_test.hpp"
 #include "tactigrasp/physics/lift_yaml.hpp"
+#include "tactigrasp/experiments/lift_batch.hpp"
 #include "tactigrasp/physics/pinch.hpp"
 #include "tactigrasp/sim/autograsp.hpp"
 #include "tactigrasp/sim/placement.hpp"
@@ -28,6 +30,7 @@ namespace tg::cli {
 namespace {
 
 using nlohmann::json;
+namespace xp = tg::experiments;
 
 struct LiftArgs {
   GraspArgs grasp;
@@ -46,36 +49,14 @@ struct LiftArgs {
   bool as_json = false;
 };
 
-json vec_json(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
-
-// A grasp that could not be executed (approach missed, in collision) has nothing to lift.
-bool executed(const GraspRun& e) {
-  const auto s = e.result.status;
-  return s == sim::AutograspStatus::ok || s == sim::AutograspStatus::no_contact || s == sim::AutograspStatus::failsafe;
-}
-
-physics::LiftObject lift_object(const GraspRun& e) {
-  return {e.scene.object.mesh, e.scene.object.mass, e.T_world_object};
-}
-
-json grasp_json(const GraspRun& e) {
-  const auto& ag = e.result;
-  json j = {{"object", {{"name", e.scene.object.info.name}, {"file", e.scene.object.info.file}, {"mass_kg", e.scene.object.mass.mass},
-                        {"triangles", e.scene.object.mesh.num_faces()}, {"friction", e.scene.object.info.friction}}},
-            {"autograsp", {{"status", sim::status_name(ag.status)}, {"message", ag.message},
-                           {"links_in_contact", ag.links_in_contact}, {"contacts", ag.contacts.size()},
-                           {"palm_position", vec_json(ag.T_world_palm.translation())}, {"seconds", ag.seconds}}}};
-  j["autograsp"]["dofs"] = std::vector<double>(ag.state.dofs.data(), ag.state.dofs.data() + ag.state.dofs.size());
-  return j;
-}
 
 void run_lift(const LiftArgs& a) {
   const GraspRun e = execute_grasp(a.grasp, /*on_table=*/true);  // the table is part of the protocol
-  const hand::HandModel& hand = e.scene.hand;
+  const hand::HandModel& hand = e.scene.hand();
   const auto& ag = e.result;
 
   physics::LiftOptions lo;
-  lo.mu = a.mu >= 0 ? a.mu : e.scene.object.info.friction;
+  lo.mu = a.mu >= 0 ? a.mu : e.scene.object().info.friction;
   lo.squeeze_torque = a.squeeze_torque;
   lo.squeeze_force = a.squeeze_force;
   lo.lift_height = a.lift_height;
@@ -89,12 +70,15 @@ void run_lift(const LiftArgs& a) {
   lo.record_interval = a.record.empty() ? 0.0 : a.record_interval;
   lo.validate();
 
-  json out = grasp_json(e);
+  const auto& obj = e.scene.object();
+  xp::LiftBatchItem item{obj.info.name, obj.info.file, obj.mass.mass, obj.info.friction, obj.mesh.num_faces(),
+                         ag, lo, xp::liftable(ag), {}};
+  json out = xp::lift_grasp_json(item);
   out["hand"] = hand.name;
   out["options"] = physics::to_json(lo);
   physics::LiftResult r;
-  if (executed(e)) {
-    const physics::LiftObject lift = lift_object(e);
+  if (item.executed) {
+    const physics::LiftObject lift{obj.mesh, obj.mass, e.scene.object_pose()};
     r = a.in_process ? physics::run_lift_test(hand, lift, ag.T_world_palm, ag.state, lo)
                      : physics::run_lift_test_isolated(hand, lift, ag.T_world_palm, ag.state, lo);
     out["lift"] = physics::to_json(r);
@@ -111,9 +95,9 @@ void run_lift(const LiftArgs& a) {
     std::cout << out.dump(2) << "\n";
     return;
   }
-  std::printf("%s on %s: autograsp %s, %zu links in contact\n", hand.name.c_str(), e.scene.object.info.name.c_str(),
+  std::printf("%s on %s: autograsp %s, %zu links in contact\n", hand.name.c_str(), e.scene.object().info.name.c_str(),
               sim::status_name(ag.status), ag.links_in_contact.size());
-  if (!executed(e)) return;
+  if (!item.executed) return;
   std::printf("lift: %s, score %.1f (%s)\n  peak slip %.2f mm, %.2f deg; rise %.1f mm\n"
               "  normal force %.2f N after squeeze, %.2f N at the end\n  %.2f s simulated in %.3f s wall\n",
               physics::status_name(r.status), r.score, r.message.c_str(), r.peak_slip_distance * 1e3,
@@ -121,126 +105,21 @@ void run_lift(const LiftArgs& a) {
               r.simulated_time, r.wall_time);
 }
 
-struct BatchRun {
-  GraspArgs grasp;
-  physics::LiftOptions options;
-  bool mu_given = false;
-};
-
-// lift-batch: every run's grasp is executed here (serially), then the lift tests run in
-// forked children, `jobs` at a time; run i's ODE seed is seed + i unless it gives one, so
-// the results do not depend on the number of jobs.
 void run_batch(const std::string& spec_path, int jobs, const std::string& csv_path) {
-  const YamlNode spec = load_yaml_file(spec_path);
-  const std::filesystem::path dir = std::filesystem::path(spec_path).parent_path();
-  auto resolve = [&](const std::string& p) {
-    return std::filesystem::path(p).is_absolute() || dir.empty() ? p : (dir / p).string();
-  };
-  spec.check_keys({"hand", "catalog", "seed", "options", "runs"});
-  const std::string hand_dir = resolve(spec["hand"].as<std::string>("a folder"));
-  const std::string catalog = spec.has("catalog") ? resolve(spec["catalog"].as<std::string>()) : kDefaultCatalog;
-  physics::LiftOptions base;
-  bool base_mu = false;
-  if (spec.has("options")) {
-    const YamlNode opts = spec["options"];
-    physics::read_lift_options(opts, base);
-    base_mu = opts.has("mu");
-  }
-  const std::uint64_t seed = spec.get<std::uint64_t>("seed", 1);
-  const YamlNode runs = spec["runs"];
-  std::vector<BatchRun> batch(runs.size());
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const YamlNode r = runs[i];
-    BatchRun& b = batch[i];
-    r.check_keys({"object", "grasp", "approach_dir", "roll", "spread", "scale_to", "no_approach", "seed", "mu",
-                  "squeeze_torque", "squeeze_force", "lift_height", "shake_deg"});
-    // The keys of the grasp options (`tactigrasp grasp --help`), without the dashes.
-    b.grasp.hand = hand_dir;
-    b.grasp.catalog = catalog;
-    b.grasp.object = r["object"].as<std::string>("a catalog name or mesh file");
-    if (r.has("grasp")) b.grasp.grasp_file = resolve(r["grasp"].as<std::string>());
-    if (r.has("approach_dir")) {
-      const auto d = r["approach_dir"].as_numbers(3);
-      b.grasp.approach_dir = std::to_string(d[0]) + "," + std::to_string(d[1]) + "," + std::to_string(d[2]);
-    }
-    if (r.has("roll")) b.grasp.roll = r["roll"].as_finite();
-    if (r.has("spread")) b.grasp.spread = r["spread"].as_finite();
-    if (r.has("scale_to")) b.grasp.scale_to = r["scale_to"].as_finite();
-    b.grasp.no_approach = r.get<bool>("no_approach", false);
-    b.options = base;
-    b.options.seed = r.has("seed") ? r["seed"].as<std::uint64_t>("an integer") : seed + i;
-    b.mu_given = base_mu;
-    for (const char* k : {"mu", "squeeze_torque", "squeeze_force", "lift_height", "shake_deg"}) {
-      if (!r.has(k)) continue;
-      physics::set_lift_option(b.options, k, r[k]);
-      if (std::string(k) == "mu") b.mu_given = true;
-    }
-    try {
-      b.options.validate();
-    } catch (const Error& e) {
-      r.fail(e.what());
-    }
-  }
-
-  std::vector<GraspRun> grasps(batch.size());
-  {
-    Progress progress("autograsp", batch.size());
-    for (std::size_t i = 0; i < batch.size(); ++i) {
-      try {
-        grasps[i] = execute_grasp(batch[i].grasp, /*on_table=*/true);
-      } catch (const Error& e) {
-        throw Error(spec_path + ": runs[" + std::to_string(i) + "]: " + e.what());
-      }
-      if (!batch[i].mu_given) batch[i].options.mu = grasps[i].scene.object.info.friction;
-      progress.advance();
-    }
-  }
-  std::vector<physics::LiftResult> results(batch.size());
-  {
-    Progress progress("lift", batch.size());
-#pragma omp parallel for schedule(dynamic) num_threads(jobs)
-    for (std::size_t i = 0; i < batch.size(); ++i) {
-      if (executed(grasps[i]))
-        results[i] = physics::run_lift_test_isolated(grasps[i].scene.hand, lift_object(grasps[i]), grasps[i].result.T_world_palm,
-                                                     grasps[i].result.state, batch[i].options);
-      progress.advance();
-    }
-  }
-
-  json out = {{"hand", grasps.empty() ? std::string() : grasps.front().scene.hand.name}, {"spec", spec_path}, {"jobs", jobs}, {"runs", json::array()}};
-  double score_sum = 0;
-  int lifted = 0;
-  for (std::size_t i = 0; i < batch.size(); ++i) {
-    json j = grasp_json(grasps[i]);
-    j["index"] = i;
-    j["options"] = physics::to_json(batch[i].options);
-    j["lift"] = executed(grasps[i]) ? physics::to_json(results[i]) : json(nullptr);
-    if (executed(grasps[i])) {
-      score_sum += results[i].score;
-      ++lifted;
-    }
-    out["runs"].push_back(j);
-  }
-  out["lifted"] = lifted;
-  out["mean_score"] = lifted ? score_sum / lifted : 0.0;
+  const xp::LiftBatchSpec spec = xp::load_lift_batch_spec(spec_path, kDefaultCatalog);
+  const hand::HandModel hand = hand::HandModel::load(spec.hand);
+  xp::ExperimentOptions eo;
+  eo.threads = jobs;
+  const xp::LiftBatchResult r = xp::run_lift_batch(spec, hand, spec_path, eo);
+  json out = xp::lift_batch_json(r, hand.name, spec_path, jobs);
   if (!csv_path.empty()) {
-    std::ofstream csv(csv_path);
-    if (!csv) throw Error(csv_path + ": cannot open for writing");
-    csv << "index,object,autograsp,status,score,peak_slip_mm,peak_slip_deg,rise_m,normal_force_end,seed,wall_time\n";
-    for (std::size_t i = 0; i < batch.size(); ++i) {
-      const auto& r = results[i];
-      csv << i << ',' << grasps[i].scene.object.info.name << ',' << sim::status_name(grasps[i].result.status) << ','
-          << (executed(grasps[i]) ? physics::status_name(r.status) : "not_lifted") << ',' << r.score << ','
-          << r.peak_slip_distance * 1e3 << ',' << r.peak_slip_angle * 180.0 / M_PI << ',' << r.rise << ','
-          << r.normal_force_end << ',' << batch[i].options.seed << ',' << r.wall_time << '\n';
-    }
-    if (!csv) throw Error(csv_path + ": write failed");
+    xp::write_lift_batch_csv(csv_path, r);
     out["csv"] = csv_path;
   }
   std::cout << out.dump(2) << "\n";
 }
 
-// The 24-case analytic pinch table of issue 7 and, optionally, the critical force per case.
+// The 24-case analytic pinch table (physics/pinch.hpp) and, optionally, the critical force per case.
 void run_pinch(const std::string& hand_dir, bool critical, double tolerance) {
   const hand::HandModel hand = hand::HandModel::load(hand_dir);
   const physics::LiftOptions lo;

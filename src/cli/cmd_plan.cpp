@@ -1,5 +1,5 @@
 // `tactigrasp plan`: the eigengrasp planner on one object; `tactigrasp bench planners`:
-// the convergence benchmark (issue 4).
+// the convergence benchmark.
 #include <omp.h>
 
 #include <algorithm>
@@ -71,7 +71,7 @@ struct PlanArgs {
   planning::PlannerOptions planner;
   std::string out;
   bool json = false;
-  std::string patches;  ///< plan on explored patches (issue 8) instead of the object
+  std::string patches;  ///< plan on explored patches (Sec. 4.5) instead of the object
   double mu = 1.0;      ///< friction with --patches (the object is unknown)
 };
 
@@ -83,7 +83,7 @@ planning::SearchBounds bounds_from(const PlanArgs& a, planning::SearchBounds b) 
   return b;
 }
 
-// `plan --patches`: the adjustment planner on a patch file (issue 8). The adjustment
+// `plan --patches`: the adjustment planner on a patch file (Sec. 4.5). The adjustment
 // planner's defaults apply unless the planner options are given.
 void run_plan_patches(const PlanArgs& a, const CLI::App& cmd) {
   for (const char* o : {"--object", "--grasp", "--from-grasp", "--approach-dir", "--global", "--scale-to", "--spread"})
@@ -149,11 +149,9 @@ void run_plan(PlanArgs a) {
   }
   if (a.global && (!a.grasp.grasp_file.empty() || !a.grasp.approach_dir.empty()))
     throw Error("--global samples approach directions itself; drop --grasp/--from-grasp/--approach-dir");
-  if (!(a.grasp.scale_to >= 0) || !std::isfinite(a.grasp.scale_to))
-    throw Error("--scale-to: expected a length >= 0 in metres");
-  const Scene scene = load_scene(a.grasp.hand, a.grasp.object, a.grasp.catalog, a.grasp.scale_to);
-  const auto& hand = scene.hand;
-  const auto& obj = scene.object;
+  const hand::HandModel hand = hand::HandModel::load(a.grasp.hand);
+  const sim::Scene scene = grasp_scene(a.grasp, hand, /*on_table=*/false);
+  const auto& obj = scene.object();
   const sim::GraspSpec ref = start_grasp(a.grasp, scene);
 
   planning::ObjectiveOptions oo;

@@ -15,7 +15,7 @@
 #include "cli/commands.hpp"
 #include "cli/grasp_options.hpp"
 #include "tactigrasp/core/error.hpp"
-#include "tactigrasp/quality/grasp_contacts.hpp"
+#include "tactigrasp/sim/grasp_quality.hpp"
 #include "tactigrasp/quality/quality.hpp"
 #include "tactigrasp/quality/wrench_io.hpp"
 
@@ -84,7 +84,7 @@ void run_grasp_quality(const GraspQualityArgs& a) {
     throw Error("--mu: expected a finite coefficient >= 0, got " + std::to_string(*a.mu));
   if (a.cone_edges < 3) throw Error("--cone-edges: expected at least 3 edges, got " + std::to_string(a.cone_edges));
   const GraspRun e = execute_grasp(a.grasp);
-  const auto& obj = e.scene.object;
+  const auto& obj = e.scene.object();
 
   quality::Contact prototype;
   prototype.mu = a.mu.value_or(obj.info.friction);
@@ -93,13 +93,13 @@ void run_grasp_quality(const GraspQualityArgs& a) {
   std::vector<sim::SoftContact> soft;
   if (prototype.model == quality::ContactModel::soft) {
     const geometry::SurfaceIndex index(obj.mesh);
-    soft = sim::soft_contacts(e.scene.hand, e.result.joints, e.result.T_world_palm, e.result.contacts, index,
+    soft = sim::soft_contacts(e.scene.hand(), e.result.joints, e.result.T_world_palm, e.result.contacts, index,
                               Pose::Identity());
   }
   const auto contacts = prototype.model == quality::ContactModel::soft
-                            ? quality::contacts_from_soft(soft, Pose::Identity(), prototype.mu)
-                            : quality::contacts_from_grasp(e.result.contacts, Pose::Identity(), prototype);
-  quality::WrenchOptions wo = quality::object_wrench_options(obj.mesh, obj.mass.center_of_mass);
+                            ? sim::quality_contacts(soft, Pose::Identity(), prototype.mu)
+                            : sim::quality_contacts(e.result.contacts, Pose::Identity(), prototype);
+  quality::WrenchOptions wo = sim::object_wrench_options(obj.mesh, obj.mass.center_of_mass);
   wo.cone_edges = a.cone_edges;
   wo.validate();
 
@@ -117,7 +117,7 @@ void run_grasp_quality(const GraspQualityArgs& a) {
   nlohmann::json j = quality_json(q);
   if (contacts.empty()) j["status"] = "no_contacts";
   j["object"] = obj.info.name;
-  j["hand"] = e.scene.hand.name;
+  j["hand"] = e.scene.hand().name;
   j["grasp_status"] = sim::status_name(e.result.status);
   j["contact_model"] = quality::to_string(prototype.model);
   j["mu"] = prototype.mu;
@@ -142,7 +142,7 @@ void run_grasp_quality(const GraspQualityArgs& a) {
     std::cout << j.dump(2) << '\n';
     return;
   }
-  std::printf("%s on %s: grasp %s, %zu contacts, epsilon %.6g, volume %.6g, %s\n", e.scene.hand.name.c_str(),
+  std::printf("%s on %s: grasp %s, %zu contacts, epsilon %.6g, volume %.6g, %s\n", e.scene.hand().name.c_str(),
               obj.info.name.c_str(), sim::status_name(e.result.status), contacts.size(), q.epsilon, q.volume,
               j["status"].get<std::string>().c_str());
 }

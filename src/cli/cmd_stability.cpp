@@ -17,7 +17,7 @@
 #include "tactigrasp/learning/dataset.hpp"
 #include "tactigrasp/learning/stability.hpp"
 #include "tactigrasp/learning/store.hpp"
-#include "tactigrasp/quality/grasp_contacts.hpp"
+#include "tactigrasp/sim/grasp_quality.hpp"
 #include "tactigrasp/quality/quality.hpp"
 #include "tactigrasp/sim/tactile.hpp"
 
@@ -239,8 +239,8 @@ struct PredictArgs {
 void run_predict(const PredictArgs& a) {
   const learning::StabilityModel m = learning::StabilityModel::load(a.model);
   const GraspRun e = execute_grasp(a.grasp);
-  const auto& h = e.scene.hand;
-  const auto& obj = e.scene.object;
+  const auto& h = e.scene.hand();
+  const auto& obj = e.scene.object();
   const sim::TactileOptions topt;
   const sim::TactileSensor sensor(h, topt);
   const geometry::SurfaceIndex index(obj.mesh, topt.soft.fit.radius);

@@ -5,16 +5,17 @@
 #include <filesystem>
 #include <sstream>
 
-#include "tactigrasp/collision/world.hpp"
 #include "tactigrasp/core/error.hpp"
-#include "tactigrasp/sim/placement.hpp"
-#include "tactigrasp/sim/pose_error.hpp"
+#include "tactigrasp/sim/grasp_request.hpp"
 
 namespace tg::cli {
 
 const std::string kDefaultHand = std::string(TG_SOURCE_DIR) + "/models/hands/barrett_bh8_280";
 const std::string kDefaultCatalog = std::string(TG_SOURCE_DIR) + "/models/objects/objects.yaml";
 const std::string kDefaultStabilityModel = std::string(TG_SOURCE_DIR) + "/models/stability";
+
+std::string hand_of(const experience::ExperienceSpec& s) { return s.hand.empty() ? kDefaultHand : s.hand; }
+std::string catalog_of(const experience::ExperienceSpec& s) { return s.catalog.empty() ? kDefaultCatalog : s.catalog; }
 
 namespace {
 
@@ -39,17 +40,24 @@ Vec3 parse_vec3(const std::string& text, const std::string& option) {
 
 }  // namespace
 
-Scene load_scene(const std::string& hand_dir, const std::string& object, const std::string& catalog,
-                 double scale_to) {
-  Scene s{hand::HandModel::load(hand_dir), {}};
+std::shared_ptr<const geometry::ResolvedObject> load_object(const std::string& object, const std::string& catalog,
+                                                            double scale_to) {
+  sim::GraspRequest r;
+  r.object = object;
+  r.catalog = catalog;
+  r.scale_to = scale_to;
+  r.validate();
   geometry::ResolveOptions ro;
   ro.catalog_path = std::filesystem::exists(catalog) ? catalog : "";
   ro.scale_to = scale_to;
   ro.recentre = scale_to > 0;
-  ro.validate();
-  s.object = geometry::resolve_object(object, ro);
-  for (const auto& w : s.object.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  return s;
+  auto o = sim::load_object(object, ro);
+  print_warnings(*o);
+  return o;
+}
+
+void print_warnings(const geometry::ResolvedObject& object) {
+  for (const auto& w : object.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
 }
 
 void add_grasp_options(CLI::App& cmd, GraspArgs& a) {
@@ -68,46 +76,41 @@ void add_grasp_options(CLI::App& cmd, GraspArgs& a) {
   cmd.add_flag("--no-approach", a.no_approach, "Close from the given palm pose without approaching");
 }
 
-sim::GraspSpec start_grasp(const GraspArgs& a, const Scene& scene) {
-  if (!a.grasp_file.empty() && !a.approach_dir.empty())
-    throw Error("--grasp and --approach-dir both give the palm pose; use one");
-  const auto& h = scene.hand;
-  const auto& obj = scene.object;
-  sim::GraspSpec g;
-  g.dofs = h.default_dofs();
-  if (!a.grasp_file.empty()) g = sim::load_grasp_file(a.grasp_file, h);
-  if (a.spread) {
-    const int d = h.dof_index("spread");
-    if (!(*a.spread >= h.dofs[d].lower && *a.spread <= h.dofs[d].upper))
-      throw Error("--spread: " + std::to_string(*a.spread) + " is outside [" + std::to_string(h.dofs[d].lower) + ", " +
-                  std::to_string(h.dofs[d].upper) + "]");
-    g.dofs[d] = *a.spread;
-  }
-  const hand::HandState start = h.state_from_dofs(g.dofs);
-  if (a.grasp_file.empty()) {
-    const Vec3 dir = a.approach_dir.empty() ? Vec3::UnitX() : parse_vec3(a.approach_dir, "--approach-dir");
-    g.T_object_palm = sim::palm_pose_from_direction(h, start, obj.mesh, obj.mass.center_of_mass, dir, a.roll);
-  }
-  return g;
+sim::GraspRequest to_request(const GraspArgs& a, bool on_table) {
+  sim::GraspRequest r;
+  r.object = a.object;
+  r.catalog = a.catalog;
+  r.scale_to = a.scale_to;
+  r.on_table = on_table;
+  r.grasp = a.grasp_file;
+  if (!a.approach_dir.empty()) r.approach_dir = parse_vec3(a.approach_dir, "--approach-dir");
+  r.roll = a.roll;
+  r.spread = a.spread;
+  r.approach = !a.no_approach;
+  return r;
+}
+
+sim::GraspSpec start_grasp(const GraspArgs& a, const sim::Scene& scene) {
+  return sim::request_start(to_request(a, scene.table().has_value()), scene);
+}
+
+sim::Scene grasp_scene(const GraspArgs& a, const hand::HandModel& hand, bool on_table) {
+  sim::Scene scene = sim::request_scene(hand, to_request(a, on_table));
+  print_warnings(scene.object());
+  return scene;
 }
 
 GraspRun execute_grasp(const GraspArgs& a, bool on_table) {
-  if (!(a.scale_to >= 0) || !std::isfinite(a.scale_to)) throw Error("--scale-to: expected a length >= 0 in metres");
-  GraspRun e{load_scene(a.hand, a.object, a.catalog, a.scale_to), Pose::Identity(), Pose::Identity(), {}};
-  const auto& h = e.scene.hand;
-  const sim::GraspSpec g = start_grasp(a, e.scene);
-  e.T_start = g.T_object_palm;
-
-  collision::World world(h, e.scene.object.mesh);
-  if (on_table) {
-    e.T_world_object = sim::table_top_pose(e.scene.object.mesh);
-    world.set_object_pose(e.T_world_object);
-    world.set_table(Vec3::UnitZ(), 0.0);
-  }
+  const sim::GraspRequest request = to_request(a, on_table);
+  request.validate();
+  auto hand = std::make_unique<const hand::HandModel>(hand::HandModel::load(a.hand));
+  sim::Scene scene = sim::request_scene(*hand, request);
+  print_warnings(scene.object());
+  const sim::GraspSpec g = sim::request_start(request, scene);
   sim::AutograspOptions opt;
-  opt.approach = !a.no_approach;
-  e.result = sim::autograsp(h, world, e.T_world_object * g.T_object_palm, h.state_from_dofs(g.dofs), opt);
-  return e;
+  opt.approach = request.approach;
+  sim::AutograspResult result = sim::execute_grasp(scene, g, opt);
+  return {std::move(hand), std::move(scene), g.T_object_palm, std::move(result)};
 }
 
 }  // namespace tg::cli

@@ -2,16 +2,20 @@
 // Shared by `grasp`, `demo`, `quality` and `experiment`: the grasp options (what to grasp
 // and how), loading the hand and object, and running sim::autograsp.
 #include <CLI/CLI.hpp>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "tactigrasp/core/pose.hpp"
+#include "tactigrasp/experience/database.hpp"
 #include "tactigrasp/geometry/objects.hpp"
 #include "tactigrasp/hand/hand_model.hpp"
 #include "tactigrasp/sim/autograsp.hpp"
+#include "tactigrasp/sim/grasp_request.hpp"
 #include "tactigrasp/sim/placement.hpp"
+#include "tactigrasp/sim/scene.hpp"
 
 namespace tg::cli {
 
@@ -19,17 +23,18 @@ extern const std::string kDefaultHand;     ///< models/hands/barrett_bh8_280
 extern const std::string kDefaultCatalog;  ///< models/objects/objects.yaml
 extern const std::string kDefaultStabilityModel;  ///< models/stability (the shipped classifier)
 
-struct Scene {
-  hand::HandModel hand;
-  geometry::ResolvedObject object;
-};
+/// An experience spec's hand and catalog, or the defaults when it names none.
+std::string hand_of(const experience::ExperienceSpec& spec);
+std::string catalog_of(const experience::ExperienceSpec& spec);
 
-/// Loads the hand and resolves the object (catalog name or mesh; scale_to > 0 scales and
-/// recentres it); warnings go to stderr.
-Scene load_scene(const std::string& hand_dir, const std::string& object, const std::string& catalog,
-                 double scale_to);
+/// Resolves the object (catalog name or mesh; scale_to > 0 scales and recentres it);
+/// warnings go to stderr (print_warnings).
+std::shared_ptr<const geometry::ResolvedObject> load_object(const std::string& object, const std::string& catalog,
+                                                            double scale_to);
 
-/// The options of `tactigrasp grasp` that say what to grasp and how.
+void print_warnings(const geometry::ResolvedObject& object);
+
+/// The options of `tactigrasp grasp` that say what to grasp and how (sim::GraspRequest).
 struct GraspArgs {
   std::string hand = kDefaultHand;
   std::string object;
@@ -46,15 +51,21 @@ struct GraspArgs {
 /// --roll, --spread, --grasp, --no-approach) on `cmd`, bound to `args`.
 void add_grasp_options(CLI::App& cmd, GraspArgs& args);
 
+/// The library request the options make (--approach-dir parsed: errors name the flag).
+sim::GraspRequest to_request(const GraspArgs& args, bool on_table);
+
 /// The palm start pose (object frame) and DOFs the options give, before any motion: the
 /// grasp file, or the palm placed from --approach-dir/--roll; --spread overrides.
-sim::GraspSpec start_grasp(const GraspArgs& args, const Scene& scene);
+sim::GraspSpec start_grasp(const GraspArgs& args, const sim::Scene& scene);
 
-/// An executed grasp. Without a table the world is the object frame; on a table the
-/// object stands with its lowest point on the table top z = 0 at T_world_object.
+/// The scene the options name: the world is the object frame, or with `on_table` the
+/// object stands with its lowest point on the table top z = 0. The scene points to `hand`.
+sim::Scene grasp_scene(const GraspArgs& args, const hand::HandModel& hand, bool on_table);
+
+/// An executed grasp, with the hand its scene points to.
 struct GraspRun {
-  Scene scene;
-  Pose T_world_object = Pose::Identity();
+  std::unique_ptr<const hand::HandModel> hand;
+  sim::Scene scene;
   Pose T_start = Pose::Identity();  ///< palm pose before the approach (object frame)
   sim::AutograspResult result;      ///< world frame
 };

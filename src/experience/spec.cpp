@@ -8,7 +8,6 @@
 #include "tactigrasp/core/yaml.hpp"
 #include "tactigrasp/experience/database.hpp"
 #include "experience/spec_json.hpp"
-#include "tactigrasp/planning/planner.hpp"
 
 namespace tg::experience {
 
@@ -90,8 +89,7 @@ void ExperienceSpec::validate() const {
   if (!approach_dir.allFinite() || approach_dir.norm() == 0)
     throw Error("experience::ExperienceSpec.planner.approach_dir: expected a finite non-zero direction");
   if (!std::isfinite(roll)) throw Error("experience::ExperienceSpec.planner.roll_deg: expected a finite angle");
-  if (!planning::is_known_algorithm(algorithm))
-    throw Error("experience::ExperienceSpec.planner.algorithm: unknown algorithm '" + algorithm + "'");
+  if (algorithm.empty()) throw Error("experience::ExperienceSpec.planner.algorithm: expected a planner name");
   if (evaluations < 1) throw Error("experience::ExperienceSpec.planner.evaluations: expected >= 1");
   if (starts < 1) throw Error("experience::ExperienceSpec.planner.starts: expected >= 1");
   if (candidates < stable_grasps_per_object)

@@ -6,17 +6,12 @@
 
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/experience/database.hpp"
-#include "tactigrasp/learning/sqlite_store.hpp"
+#include "tactigrasp/core/json.hpp"
+#include "tactigrasp/core/sqlite.hpp"
+#include "tactigrasp/sim/tactile_json.hpp"
 
 namespace tg::experience {
 using json = nlohmann::json;
-using learning::contacts_json;
-using learning::json_contacts;
-using learning::json_pose;
-using learning::json_vector;
-using learning::pose_json;
-using learning::SqliteStatement;
-using learning::vector_json;
 
 namespace {
 
@@ -48,7 +43,7 @@ CREATE TABLE IF NOT EXISTS experience(stable_id INTEGER, idx INTEGER, perturbati
 }  // namespace
 
 ExperienceStore::ExperienceStore(const std::string& path, bool create) : path_(path) {
-  db_ = learning::sqlite_open(path, create, "experience database");
+  db_ = sqlite_open(path, create, "experience database");
   try {
     if (create) {
       exec(kSchema);
@@ -68,18 +63,18 @@ ExperienceStore::ExperienceStore(const std::string& path, bool create) : path_(p
 
 ExperienceStore::~ExperienceStore() { sqlite3_close(db_); }
 
-void ExperienceStore::exec(const std::string& sql) const { learning::sqlite_exec(db_, sql, path_); }
+void ExperienceStore::exec(const std::string& sql) const { sqlite_exec(db_, sql, path_); }
 
-std::map<std::string, std::string> ExperienceStore::metadata() const { return learning::sqlite_metadata(db_, path_); }
+std::map<std::string, std::string> ExperienceStore::metadata() const { return sqlite_metadata(db_, path_); }
 
 void ExperienceStore::set_metadata(const std::string& key, const std::string& value) {
-  learning::sqlite_set_metadata(db_, path_, key, value);
+  sqlite_set_metadata(db_, path_, key, value);
 }
 
 void ExperienceStore::insert_object(const ObjectRecord& o) {
   SqliteStatement s(db_, "INSERT OR REPLACE INTO objects(id, name, source, world_object, com) VALUES (?, ?, ?, ?, ?)", path_);
   const Vec3& c = o.center_of_mass;
-  s.bind(1, o.id).bind(2, o.name).bind(3, o.source).bind(4, pose_json(o.T_world_object)).bind(5, json{c.x(), c.y(), c.z()});
+  s.bind(1, o.id).bind(2, o.name).bind(3, o.source).bind(4, pose_array_json(o.T_world_object)).bind(5, json{c.x(), c.y(), c.z()});
   s.step();
 }
 
@@ -91,7 +86,7 @@ std::vector<ObjectRecord> ExperienceStore::objects() const {
     o.id = s.integer(0);
     o.name = s.text(1);
     o.source = s.text(2);
-    o.T_world_object = json_pose(s.parsed(3));
+    o.T_world_object = json_pose_array(s.parsed(3));
     const auto c = json_vector(s.parsed(4));
     o.center_of_mass = Vec3(c[0], c[1], c[2]);
     out.push_back(o);
@@ -108,10 +103,10 @@ std::vector<int> ExperienceStore::insert_stable(const std::vector<StableGrasp>& 
            "frame, contacts, status, epsilon, volume) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
            path_);
     for (const auto& g : grasps) {
-      s.bind(1, g.object_id).bind(2, g.grasp_index).bind(3, pose_json(g.T_object_start));
-      s.bind(4, vector_json(g.start_dofs)).bind(5, pose_json(g.T_object_palm)).bind(6, vector_json(g.dofs));
+      s.bind(1, g.object_id).bind(2, g.grasp_index).bind(3, pose_array_json(g.T_object_start));
+      s.bind(4, vector_json(g.start_dofs)).bind(5, pose_array_json(g.T_object_palm)).bind(6, vector_json(g.dofs));
       s.bind(7, vector_json(g.joints)).bind(8, vector_json(g.selected)).bind(9, json(g.frame));
-      s.bind(10, contacts_json(g.contacts)).bind(11, g.status).bind(12, g.epsilon).bind(13, g.volume);
+      s.bind(10, sim::tactile_contacts_json(g.contacts)).bind(11, g.status).bind(12, g.epsilon).bind(13, g.volume);
       s.step();
       s.reset();
       ids.push_back(static_cast<int>(sqlite3_last_insert_rowid(db_)));
@@ -135,14 +130,14 @@ std::vector<StableGrasp> ExperienceStore::stable_grasps() const {
     g.id = s.integer(0);
     g.object_id = s.integer(1);
     g.grasp_index = s.integer(2);
-    g.T_object_start = json_pose(s.parsed(3));
+    g.T_object_start = json_pose_array(s.parsed(3));
     g.start_dofs = json_vector(s.parsed(4));
-    g.T_object_palm = json_pose(s.parsed(5));
+    g.T_object_palm = json_pose_array(s.parsed(5));
     g.dofs = json_vector(s.parsed(6));
     g.joints = json_vector(s.parsed(7));
     g.selected = json_vector(s.parsed(8));
     g.frame = s.parsed(9).get<std::vector<double>>();
-    g.contacts = json_contacts(s.parsed(10));
+    g.contacts = sim::json_tactile_contacts(s.parsed(10));
     g.status = s.text(11);
     g.epsilon = s.real(12);
     g.volume = s.real(13);
@@ -160,9 +155,9 @@ void ExperienceStore::insert_experience(const std::vector<ExperienceRecord>& rec
            path_);
     for (const auto& r : records) {
       s.bind(1, r.stable_id).bind(2, r.index).bind(3, perturbation_json(r.perturbation)).bind(4, r.status);
-      s.bind(5, pose_json(r.T_object_palm)).bind(6, pose_json(r.adj.motion)).bind(7, vector_json(r.adj.selected));
+      s.bind(5, pose_array_json(r.T_object_palm)).bind(6, pose_array_json(r.adj.motion)).bind(7, vector_json(r.adj.selected));
       s.bind(8, vector_json(r.dofs)).bind(9, vector_json(r.joints)).bind(10, vector_json(r.selected));
-      s.bind(11, json(r.frame)).bind(12, contacts_json(r.contacts));
+      s.bind(11, json(r.frame)).bind(12, sim::tactile_contacts_json(r.contacts));
       s.step();
       s.reset();
     }
@@ -202,11 +197,11 @@ std::vector<ExperienceRecord> ExperienceStore::experience(int stable_id, bool fu
     r.index = s.integer(0);
     r.perturbation = json_perturbation(s.parsed(1));
     r.status = s.text(2);
-    r.T_object_palm = json_pose(s.parsed(3));
-    r.adj.motion = json_pose(s.parsed(4));
+    r.T_object_palm = json_pose_array(s.parsed(3));
+    r.adj.motion = json_pose_array(s.parsed(4));
     r.adj.selected = json_vector(s.parsed(5));
     r.selected = json_vector(s.parsed(6));
-    r.contacts = json_contacts(s.parsed(7));
+    r.contacts = sim::json_tactile_contacts(s.parsed(7));
     if (full) {
       r.dofs = json_vector(s.parsed(8));
       r.joints = json_vector(s.parsed(9));

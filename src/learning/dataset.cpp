@@ -19,7 +19,7 @@
 #include "tactigrasp/geometry/families.hpp"
 #include "tactigrasp/geometry/surface_fit.hpp"
 #include "tactigrasp/learning/store.hpp"
-#include "tactigrasp/quality/grasp_contacts.hpp"
+#include "tactigrasp/sim/grasp_quality.hpp"
 #include "tactigrasp/quality/quality.hpp"
 #include "tactigrasp/sim/autograsp.hpp"
 #include "tactigrasp/sim/placement.hpp"
@@ -247,7 +247,7 @@ GenerateSummary generate_dataset(const DatasetSpec& spec, const hand::HandModel&
       const LoadedObject obj = load_object(o, spec.seed, index);
       collision::World world(hand, obj.mesh);
       const geometry::SurfaceIndex surface(obj.mesh, spec.tactile.soft.fit.radius);
-      quality::WrenchOptions wo = quality::object_wrench_options(obj.mesh, obj.com);
+      quality::WrenchOptions wo = sim::object_wrench_options(obj.mesh, obj.com);
       wo.type = spec.quality.gws;
       ObjectRow row;
       row.id = o.id;
@@ -285,7 +285,7 @@ GenerateSummary generate_dataset(const DatasetSpec& spec, const hand::HandModel&
           grasp_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - ga).count();
           continue;
         }
-        const auto qc = quality::contacts_from_soft(reading.soft_contacts, world.object_pose(), spec.quality.mu);
+        const auto qc = sim::quality_contacts(reading.soft_contacts, world.object_pose(), spec.quality.mu);
         const quality::QualityResult q = quality::evaluate(qc, wo);
         grasp_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - ga).count();
         GraspRecord r;

@@ -6,7 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "tactigrasp/core/error.hpp"
-#include "tactigrasp/learning/sqlite_store.hpp"
+#include "tactigrasp/core/json.hpp"
+#include "tactigrasp/core/sqlite.hpp"
+#include "tactigrasp/sim/tactile_json.hpp"
 
 namespace tg::learning {
 using json = nlohmann::json;
@@ -86,9 +88,9 @@ void GraspStore::insert_object(const ObjectRow& o, const std::vector<GraspRecord
             path_);
     for (const GraspRecord& g : grasps) {
       sg.reset();
-      sg.bind(1, o.id).bind(2, g.grasp_index).bind(3, g.attempt).bind(4, pose_json(g.T_object_palm).dump());
+      sg.bind(1, o.id).bind(2, g.grasp_index).bind(3, g.attempt).bind(4, pose_array_json(g.T_object_palm).dump());
       sg.bind(5, vector_json(g.dofs).dump()).bind(6, vector_json(g.joints).dump()).bind(7, json(g.frame).dump());
-      sg.bind(8, contacts_json(g.contacts).dump()).bind(9, g.pads).bind(10, g.epsilon).bind(11, g.volume);
+      sg.bind(8, sim::tactile_contacts_json(g.contacts).dump()).bind(9, g.pads).bind(10, g.epsilon).bind(11, g.volume);
       sg.bind(12, g.label).step();
     }
     exec("COMMIT");
@@ -113,11 +115,11 @@ std::vector<GraspRecord> GraspStore::grasps() const {
     g.grasp_index = s.integer(3);
     g.attempt = s.integer(4);
     try {
-      g.T_object_palm = json_pose(json::parse(s.text(5)), "palm");
+      g.T_object_palm = json_pose_array(json::parse(s.text(5)), "palm");
       g.dofs = json_vector(json::parse(s.text(6)));
       g.joints = json_vector(json::parse(s.text(7)));
       g.frame = json::parse(s.text(8)).get<std::vector<double>>();
-      g.contacts = json_contacts(json::parse(s.text(9)));
+      g.contacts = sim::json_tactile_contacts(json::parse(s.text(9)));
     } catch (const std::exception& e) {
       throw Error(path_ + ": grasp (" + std::to_string(g.object_id) + ", " + std::to_string(g.grasp_index) +
                   "): malformed column: " + e.what());

@@ -8,7 +8,6 @@
 #include <fstream>
 #include <sstream>
 
-#include "tactigrasp/experience/table_scene.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/units.hpp"
 
@@ -71,42 +70,31 @@ std::vector<double> TrialResult::stage_seconds() const {
   return s;
 }
 
-ObjectScene::ObjectScene(const hand::HandModel& h, const std::string& name, const std::string& catalog,
-                         const experience::ExperienceSpec& spec)
-    : hand(&h), table(std::make_unique<experience::TableScene>(name, catalog, spec)) {}
-ObjectScene::~ObjectScene() = default;
-ObjectScene::ObjectScene(ObjectScene&&) noexcept = default;
-
-collision::World ObjectScene::make_world() const { return table->make_world(*hand); }
-
 namespace {
 
 // One trial's loop; `trace` grows as states are visited.
 class Loop {
  public:
-  Loop(const ObjectScene& scene, collision::World& world, const PipelineOptions& options, std::uint64_t seed)
-      : sc_(scene), hand_(*scene.hand), world_(world), opt_(options), seed_(seed),
+  Loop(sim::Scene& scene, const TrialContext& context, const PipelineOptions& options, std::uint64_t seed)
+      : scene_(scene), ctx_(context), hand_(scene.hand()), opt_(options), seed_(seed),
         sel_(experience::selected_dofs(hand_)), sensor_(hand_) {
     exec_ = opt_.execution;
     // The Barrett's flat default hand overlaps the table from a side approach: open to the
     // planned pre-shape, as the database's perturbed grasps did.
-    if (exec_.open_dofs.size() == 0) exec_.open_dofs = scene.planned->start_dofs;
+    if (exec_.open_dofs.size() == 0) exec_.open_dofs = context.planned->start_dofs;
     explore_ = opt_.explore;
     explore_.move.open_dofs = exec_.open_dofs;
     plan_ = opt_.plan;
-    plan_.objective.mu = scene.table->object.info.friction;
   }
 
   TrialResult run(const sim::PoseError& error) {
     const auto t_start = Clock::now();
     res_.mode = opt_.mode;
-    T_world_object_ = sim::apply_pose_error(sc_.table->T_world_object, error, sc_.table->world_com());
-    world_.set_object_pose(T_world_object_);
+    scene_.set_object_pose(sim::apply_pose_error(scene_.nominal_object_pose(), error, scene_.nominal_com()));
     // execute: the planned grasp, planned for the nominal pose, on the displaced object.
     auto t0 = Clock::now();
-    const experience::StableGrasp& g = *sc_.planned;
-    grasp_ = sim::autograsp(hand_, world_, sc_.table->T_world_object * g.T_object_start,
-                            hand_.state_from_dofs(g.start_dofs));
+    const experience::StableGrasp& g = *ctx_.planned;
+    grasp_ = sim::execute_grasp(scene_, {g.T_object_start, g.start_dofs});
     push(State::execute, t0).note = sim::status_name(grasp_.status);
     while (true) {
       sense();
@@ -131,8 +119,8 @@ class Loop {
 
   void sense() {
     const auto t0 = Clock::now();
-    reading_ = sim::read_tactile(sensor_, *sc_.table->surface, T_world_object_, grasp_);
-    const quality::QualityResult q = sc_.table->quality(grasp_, T_world_object_, false);
+    reading_ = sim::read_tactile(sensor_, scene_.surface(), scene_.object_pose(), grasp_);
+    const quality::QualityResult q = (*ctx_.quality)(grasp_.contacts, scene_.object_pose(), false);
     res_.epsilon = q.epsilon;
     res_.volume = q.volume;
     TraceStep& t = push(State::sense, t0);
@@ -156,7 +144,7 @@ class Loop {
       value = -1;
       note = "too_few_pads";
     } else {
-      const learning::StabilityPrediction p = sc_.model->predict(reading_.contacts, grasp_.joints);
+      const learning::StabilityPrediction p = ctx_.model->predict(reading_.contacts, grasp_.joints);
       value = p.decision_value;
       stable = p.stable;
       note = "svm";
@@ -177,7 +165,7 @@ class Loop {
       const auto t0 = Clock::now();
       const experience::GraspSignature gx =
           experience::signature(reading_.contacts, experience::selected_values(sel_, grasp_.state.dofs));
-      a = experience::compute_adjustment(*sc_.experience, gx, opt_.adjust);
+      a = experience::compute_adjustment(*ctx_.experience, gx, opt_.adjust);
       TraceStep& t = push(State::query, t0);
       t.distance = a.stable.empty() ? std::numeric_limits<double>::quiet_NaN() : a.stable.front().distance;
       t.decision = experience::to_string(a.decision);
@@ -212,7 +200,7 @@ class Loop {
     if (adj.is_identity()) return "identity adjustment";
     const auto t0 = Clock::now();
     sim::AutograspResult next =
-        experience::apply_adjustment(hand_, world_, sel_, grasp_.T_world_palm, grasp_.state.dofs, adj, exec_);
+        experience::apply_adjustment(hand_, scene_.world(), sel_, grasp_.T_world_palm, grasp_.state.dofs, adj, exec_);
     TraceStep& t = push(State::adjust, t0);
     t.note = why + sim::status_name(next.status);
     if (next.status == sim::AutograspStatus::in_collision_at_start) return "adjustment start in collision";
@@ -225,25 +213,22 @@ class Loop {
   // Sec. 4.4-4.5: explore from the current grasp, fit patches, plan on them, apply.
   // Exploration that finds no patch or no plan falls back on `fallback`, the experience's
   // own adjustment, which Algorithm 1 proposes beyond t2 too (on the box, whose pose errors
-  // put the tactile contacts beyond t2, it recovers most grasps: issue 6's experiment),
+  // put the tactile contacts beyond t2, it recovers most grasps in the adjustment experiment),
   // rather than giving up; the identity (no experience, as in exploration_only) gives up.
   std::string explore_and_apply(const experience::Adjustment& fallback) {
     auto failed = [&](const std::string& why) {
       return fallback.is_identity() ? "exploration: " + why : apply_experience(fallback, "after failed exploration: ");
     };
     const auto t0 = Clock::now();
-    const planning::ExploreScene es{&sc_.table->object.mesh, T_world_object_, true, Vec3::UnitZ(), 0.0};
-    const planning::ExplorationResult e = planning::explore(hand_, es, grasp_.T_world_palm, grasp_.state.dofs, explore_);
-    const planning::PatchSet set =
-        planning::make_patch_set(hand_, es, e, grasp_.state.dofs, planning::fit_patches(hand_, e, opt_.fit), opt_.fit);
+    const planning::ExplorePlanResult r =
+        planning::explore_and_plan(scene_, grasp_.T_world_palm, grasp_.state.dofs, explore_, opt_.fit, plan_);
     ++res_.explorations;
-    const bool any = std::any_of(set.patches.begin(), set.patches.end(),
-                                 [](const planning::Patch& q) { return q.status == planning::PatchStatus::ok; });
-    if (!any) {
+    if (!r.fitted) {
       push(State::explore, t0).note = "no patch fitted";
       return failed("no patch fitted");
     }
-    const planning::AdjustmentPlan plan = planning::plan_on_patches(hand_, set, plan_);
+    const planning::AdjustmentPlan& plan = r.plan;
+    const planning::PatchSet& set = r.set;
     // The planned grasp's epsilon on the patches stands in the estimate column.
     TraceStep& t = push(State::explore, t0);
     t.estimate = plan.worst_replay_epsilon;
@@ -252,7 +237,7 @@ class Loop {
     if (plan.kept_current) return "kept_current";
     const auto t1 = Clock::now();
     sim::AutograspResult next =
-        sim::execute_adjustment(hand_, world_, set.T_world_frame * plan.T_frame_goal, plan.goal_dofs, exec_);
+        sim::execute_adjustment(hand_, scene_.world(), set.T_world_frame * plan.T_frame_goal, plan.goal_dofs, exec_);
     TraceStep& m = push(State::adjust, t1);
     m.note = std::string("planned:") + sim::status_name(next.status);
     if (next.status == sim::AutograspStatus::in_collision_at_start) return "planned start in collision";
@@ -274,8 +259,8 @@ class Loop {
       const auto t0 = Clock::now();
       physics::LiftOptions lo = opt_.lift;
       lo.seed = seed_;
-      const auto& obj = sc_.table->object;
-      const physics::LiftObject lobj{obj.mesh, obj.mass, T_world_object_};
+      const auto& obj = scene_.object();
+      const physics::LiftObject lobj{obj.mesh, obj.mass, scene_.object_pose()};
       const physics::LiftResult r = opt_.isolate_lift
                                         ? physics::run_lift_test_isolated(hand_, lobj, grasp_.T_world_palm, grasp_.state, lo)
                                         : physics::run_lift_test(hand_, lobj, grasp_.T_world_palm, grasp_.state, lo);
@@ -292,9 +277,9 @@ class Loop {
     return std::move(res_);
   }
 
-  const ObjectScene& sc_;
+  sim::Scene& scene_;
+  const TrialContext& ctx_;
   const hand::HandModel& hand_;
-  collision::World& world_;
   const PipelineOptions& opt_;
   std::uint64_t seed_;
   std::vector<int> sel_;
@@ -302,7 +287,6 @@ class Loop {
   sim::AdjustmentOptions exec_;
   planning::ExploreOptions explore_;
   planning::AdjustmentPlanOptions plan_;
-  Pose T_world_object_ = Pose::Identity();
   sim::AutograspResult grasp_;
   sim::TactileReading reading_;
   TrialResult res_;
@@ -312,17 +296,18 @@ class Loop {
 
 }  // namespace
 
-TrialResult run_trial(const ObjectScene& scene, collision::World& world, const sim::PoseError& error,
+TrialResult run_trial(sim::Scene& scene, const TrialContext& context, const sim::PoseError& error,
                       const PipelineOptions& options, std::uint64_t seed) {
   options.validate();
-  if (!scene.hand || !scene.table || !scene.planned) throw Error("pipeline::run_trial: the scene has no planned grasp");
+  if (!context.planned) throw Error("pipeline::run_trial: the context has no planned grasp");
+  if (!context.quality) throw Error("pipeline::run_trial: the context has no grasp quality");
   const bool needs_model = options.mode != Mode::conventional && options.mode != Mode::ground_truth;
-  if (needs_model && !scene.model) throw Error(std::string("pipeline mode ") + to_string(options.mode) +
+  if (needs_model && !context.model) throw Error(std::string("pipeline mode ") + to_string(options.mode) +
                                                ": needs a stability model");
   const bool needs_experience = options.mode != Mode::conventional && options.mode != Mode::exploration_only;
-  if (needs_experience && !scene.experience)
+  if (needs_experience && !context.experience)
     throw Error(std::string("pipeline mode ") + to_string(options.mode) + ": needs an experience database");
-  return Loop(scene, world, options, seed).run(error);
+  return Loop(scene, context, options, seed).run(error);
 }
 
 // ---- traces CSV -----------------------------------------------------------------------

@@ -37,15 +37,15 @@ std::vector<Vec3> ExploreOptions::waypoints() const {
   return w;
 }
 
-ExplorationResult explore(const hand::HandModel& hand, const ExploreScene& scene, const Pose& T_world_start,
-                          const Eigen::VectorXd& dofs, const ExploreOptions& options) {
+ExplorationResult explore(const sim::Scene& scene, const Pose& T_world_start, const Eigen::VectorXd& dofs,
+                          const ExploreOptions& options) {
   options.validate();
-  if (scene.object == nullptr || scene.object->empty()) throw Error("explore: the scene has no object mesh");
+  const hand::HandModel& hand = scene.hand();
   if (dofs.size() != hand.num_dofs())
     throw Error("explore: expected " + std::to_string(hand.num_dofs()) + " DOF values, got " + std::to_string(dofs.size()));
   const auto t0 = std::chrono::steady_clock::now();
   const sim::TactileSensor sensor(hand, options.tactile);  // built once, shared (read-only)
-  const geometry::SurfaceIndex index(*scene.object, options.tactile.soft.fit.radius);
+  const geometry::SurfaceIndex index(scene.mesh(), options.tactile.soft.fit.radius);
   const std::vector<Vec3> offsets = options.waypoints();
   const int n = static_cast<int>(offsets.size());
 
@@ -57,9 +57,8 @@ ExplorationResult explore(const hand::HandModel& hand, const ExploreScene& scene
   const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
 #pragma omp parallel num_threads(threads)
   {
-    collision::World world(hand, *scene.object);  // one per thread
-    world.set_object_pose(scene.T_world_object);
-    if (scene.has_table) world.set_table(scene.table_normal, scene.table_offset);
+    sim::Scene own = scene;  // one world per thread
+    collision::World& world = own.world();
 #pragma omp for schedule(dynamic)
     for (int w = 0; w < n; ++w) {
       const Pose T_world_waypoint = T_world_start * Eigen::Translation3d(offsets[w]);
@@ -68,7 +67,7 @@ ExplorationResult explore(const hand::HandModel& hand, const ExploreScene& scene
       r.waypoints[w].offset = offsets[w];
       r.waypoints[w].status = g.status;
       if (g.status == sim::AutograspStatus::in_collision_at_start || g.contacts.empty()) continue;
-      const sim::TactileReading reading = sim::read_tactile(sensor, index, scene.T_world_object, g);
+      const sim::TactileReading reading = sim::read_tactile(sensor, index, scene.object_pose(), g);
       const Pose T_frame_palm = T_frame_world * g.T_world_palm;
       for (const auto& c : reading.contacts) {
         ExplorationPoint p;
@@ -118,8 +117,9 @@ std::vector<Patch> fit_patches(const hand::HandModel& hand, const ExplorationRes
   return patches;
 }
 
-PatchSet make_patch_set(const hand::HandModel& hand, const ExploreScene& scene, const ExplorationResult& exploration,
-                        const Eigen::VectorXd& dofs, std::vector<Patch> patches, const PatchFitOptions& options) {
+PatchSet make_patch_set(const sim::Scene& scene, const ExplorationResult& exploration, const Eigen::VectorXd& dofs,
+                        std::vector<Patch> patches, const PatchFitOptions& options) {
+  const hand::HandModel& hand = scene.hand();
   PatchSet s;
   s.hand = hand.name;
   s.T_frame_palm = Pose::Identity();
@@ -128,9 +128,9 @@ PatchSet make_patch_set(const hand::HandModel& hand, const ExploreScene& scene, 
   s.T_world_frame = exploration.T_world_frame;
   s.fit = options;
   s.patches = std::move(patches);
-  s.has_table = scene.has_table;
-  if (scene.has_table)
-    s.table_normal = half_space_in_frame(s.T_world_frame, scene.table_normal, scene.table_offset, s.table_offset);
+  s.has_table = scene.table().has_value();
+  if (scene.table())
+    s.table_normal = half_space_in_frame(s.T_world_frame, scene.table()->normal, scene.table()->offset, s.table_offset);
   return s;
 }
 

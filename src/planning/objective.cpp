@@ -5,7 +5,7 @@
 
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/rng.hpp"
-#include "tactigrasp/quality/grasp_contacts.hpp"
+#include "tactigrasp/sim/grasp_quality.hpp"
 
 namespace tg::planning {
 
@@ -57,7 +57,7 @@ Objective::Objective(const hand::HandModel& hand, const geometry::TriMesh& objec
     : hand_(hand), object_(object), com_(center_of_mass), options_(std::move(options)) {
   options_.validate();
   if (object.empty()) throw Error("planning objective: the object mesh is empty");
-  wrench_options_ = quality::object_wrench_options(object, center_of_mass);
+  wrench_options_ = sim::object_wrench_options(object, center_of_mass);
   wrench_options_.cone_edges = options_.cone_edges;
   if (options_.torque_scale > 0) wrench_options_.torque_scale = options_.torque_scale;
   wrench_options_.validate();
@@ -123,7 +123,7 @@ Evaluation Objective::evaluate(const sim::GraspSpec& grasp, collision::World& wo
   quality::Contact prototype;
   prototype.mu = options_.mu;
   prototype.model = quality::ContactModel::point;
-  const auto contacts = quality::contacts_from_grasp(r.contacts, Pose::Identity(), prototype);
+  const auto contacts = sim::quality_contacts(r.contacts, Pose::Identity(), prototype);
   e.contacts = static_cast<int>(contacts.size());
   quality::QualityResult q;
   if (!contacts.empty()) {

@@ -1,12 +1,13 @@
 #include "tactigrasp/planning/patch_planning.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 
 #include "tactigrasp/collision/shape_distance.hpp"
 #include "tactigrasp/core/error.hpp"
-#include "tactigrasp/quality/grasp_contacts.hpp"
+#include "tactigrasp/sim/grasp_quality.hpp"
 #include "tactigrasp/sim/autograsp.hpp"
 
 namespace tg::planning {
@@ -139,12 +140,12 @@ ExecutedGrasp evaluate_on_object(sim::AutograspResult grasp, const geometry::Tri
   quality::Contact prototype;
   prototype.mu = mu;
   prototype.model = quality::ContactModel::point;
-  const auto contacts = quality::contacts_from_grasp(e.grasp.contacts, T_world_object, prototype);
+  const auto contacts = sim::quality_contacts(e.grasp.contacts, T_world_object, prototype);
   e.contacts = static_cast<int>(contacts.size());
   if (!contacts.empty()) {
     quality::QualityOptions qo;
     qo.epsilon_only = true;
-    e.quality = quality::evaluate(contacts, quality::object_wrench_options(mesh, center_of_mass), qo);
+    e.quality = quality::evaluate(contacts, sim::object_wrench_options(mesh, center_of_mass), qo);
   }
   return e;
 }
@@ -166,6 +167,47 @@ SurfaceError surface_error(std::span<const Vec3> points, const geometry::TriMesh
   e.rms = std::sqrt(sum2 / e.points);
   e.mean = sum / e.points;
   return e;
+}
+
+ExplorePlanResult explore_and_plan(const sim::Scene& scene, const Pose& T_world_palm, const Eigen::VectorXd& dofs,
+                                   const ExploreOptions& explore_options, const PatchFitOptions& fit_options,
+                                   AdjustmentPlanOptions plan_options) {
+  using Clock = std::chrono::steady_clock;
+  auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
+  const hand::HandModel& hand = scene.hand();
+  ExplorePlanResult r;
+  auto t0 = Clock::now();
+  r.exploration = explore(scene, T_world_palm, dofs, explore_options);
+  r.explore_seconds = since(t0);
+  t0 = Clock::now();
+  r.set = make_patch_set(scene, r.exploration, dofs, fit_patches(hand, r.exploration, fit_options), fit_options);
+  r.fit_seconds = since(t0);
+  r.fitted = std::any_of(r.set.patches.begin(), r.set.patches.end(),
+                         [](const Patch& q) { return q.status == PatchStatus::ok; });
+  if (!r.fitted) {
+    r.plan.message = "no patch fitted: " + r.exploration.message;
+    return r;
+  }
+  t0 = Clock::now();
+  plan_options.objective.mu = scene.friction();
+  r.plan = plan_on_patches(hand, r.set, plan_options);
+  r.plan_seconds = since(t0);
+  return r;
+}
+
+PatchSetError patch_set_error(const PatchSet& set, const sim::Scene& scene) {
+  const Pose T_object_frame = scene.object_pose().inverse() * set.T_world_frame;
+  std::vector<Vec3> vertices, above;
+  for (const auto& v : patches_mesh(set.patches, set.fit).vertices) vertices.push_back(T_object_frame * v);
+  for (const auto& p : set.patches) {
+    if (p.status != PatchStatus::ok) continue;
+    const Pose T_patch_ref = p.T_ref_patch.inverse();
+    for (const auto& q : p.points) {
+      const Vec3 l = T_patch_ref * q;
+      above.push_back(T_object_frame * (p.T_ref_patch * Vec3(l.x(), l.y(), quadric_height(p.coefficients, l.x(), l.y()))));
+    }
+  }
+  return {surface_error(vertices, scene.mesh()), surface_error(above, scene.mesh())};
 }
 
 }  // namespace tg::planning

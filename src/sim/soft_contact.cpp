@@ -9,6 +9,7 @@
 #include "tactigrasp/collision/shape_distance.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/units.hpp"
+#include "tactigrasp/quality/wrench_set.hpp"
 
 namespace tg::sim {
 
@@ -248,7 +249,7 @@ std::vector<SoftContact> soft_contacts(const hand::HandModel& hand, const Eigen:
     const Eigen::Vector2d major = eig.eigenvectors().col(0);  // least curved: the long axis
     s.major_axis = (major.x() * t1 + major.y() * t2).normalized();
     std::tie(s.a, s.b) = mattress_ellipse(s.R1, s.R2, s.normal_force, options);
-    s.torsion = 3.0 * kPi / 16.0 * std::sqrt(s.a * s.b);  // Eq. 12
+    s.torsion = quality::torsion_from_ellipse(s.a, s.b);  // Eq. 12
     out.push_back(s);
   }
   return out;

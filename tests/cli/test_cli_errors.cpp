@@ -342,9 +342,10 @@ TEST_F(Cli, LiftBadInputFailsBeforeSimulating) {
 // Values outside their range must be rejected like everywhere else, not silently replaced
 // by a default or simulated.
 TEST_F(Cli, OutOfRangeOptionValuesAreRejected) {
-  expect_input_error(run({"grasp", "--object", "cylinder", "--spread", "nan"}), {"--spread"});
+  // The library names the request's field (sim::GraspRequest::spread, flag --spread).
+  expect_input_error(run({"grasp", "--object", "cylinder", "--spread", "nan"}), {"spread"});
   const std::string lift = "lift", hand = "--hand", object = "--object";
-  expect_input_error(run({lift, hand, kBarrett, object, "cylinder", "--spread", "7"}), {"--spread"});
+  expect_input_error(run({lift, hand, kBarrett, object, "cylinder", "--spread", "7"}), {"spread", "outside"});
   expect_input_error(run({lift, hand, kBarrett, object, "cylinder", "--mu", "-1"}), {"mu"});
   expect_input_error(run({lift, hand, kBarrett, object, "cylinder", "--mu", "nan"}), {"mu"});
 }

@@ -45,7 +45,7 @@ INSTANTIATE_TEST_SUITE_P(Subset, Pinch,
                                            Case{"cylinder", 0.05, 10}));
 
 TEST(Pinch, CriticalForceIsNearCoulomb) {
-  // Issue 7: within 25 % of m g / (2 mu); the lift's acceleration alone predicts x1.09,
+  // The target: within 25 % of m g / (2 mu); the lift's acceleration alone predicts x1.09,
   // and holding below the static limit would mean friction beyond Coulomb.
   const double mu = 0.5, analytic = kPinchMass * 9.81 / (2 * mu);
   const double n = critical_pinch_force(gripper(), "cube", mu, 0.5 * analytic, 2.0 * analytic, 0.05 * analytic);

@@ -1,5 +1,5 @@
 // The closed loop of Fig. 2: one constructed case per branch on a small real database of
-// the box, trace CSV round trip, problem errors, and a short end-to-end run.
+// the box, and the trace CSV round trip.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +11,7 @@
 #include "test_models.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/units.hpp"
-#include "tactigrasp/pipeline/experiment.hpp"
+#include "tactigrasp/pipeline/pipeline.hpp"
 
 namespace tg::pipeline {
 namespace {
@@ -19,30 +19,24 @@ namespace {
 namespace fs = std::filesystem;
 namespace ex = tg::experience;
 
-const std::string kCatalog = std::string(TG_SOURCE_DIR) + "/models/objects/objects.yaml";
-
 std::string temp_file(const std::string& name) { return test::temp_file("pipeline", name); }
 
-// The box, 3 x positions (0, +-10 mm) and 3 thetas (0, +-5 deg), spread unchanged: 9 grasps.
-const ex::ExperienceData& data() {
-  static const ex::ExperienceData d = [] {
-    ex::ExperienceSpec s = test::small_box_spec();
-    s.space.spread = {0, 0, 0};
-    ex::BuildOptions bo;
-    bo.progress = false;
-    const std::string p = temp_file("box.sqlite");
-    ex::build_experience(s, test::barrett(), kCatalog, p, bo);
-    return ex::load_experience(p);
-  }();
-  return d;
-}
+const ex::ExperienceData& data() { return test::small_box_data("pipeline"); }
 
 struct Fixture {
   ex::ExperienceIndex index;
-  ObjectScene scene;
-  Fixture() : index(ex::make_index(data(), data().objects.at(0).id)), scene(test::barrett(), "box", kCatalog, data().spec) {
-    scene.experience = &index;
-    scene.planned = &data().stable.at(0);
+  sim::Scene scene;
+  sim::GraspQuality quality;
+  TrialContext context;
+  Fixture()
+      : index(ex::make_index(data(), data().objects.at(0).id)),
+        scene(sim::Scene::on_table(test::barrett(), sim::load_object("box", catalog_options()))),
+        quality(ex::spec_quality(data().spec, scene.object())),
+        context{&quality, &index, &data().stable.at(0), nullptr} {}
+  static geometry::ResolveOptions catalog_options() {
+    geometry::ResolveOptions ro;
+    ro.catalog_path = test::catalog();
+    return ro;
   }
 };
 
@@ -64,8 +58,8 @@ const TraceStep* first(const TrialResult& r, State s) {
 }
 
 TrialResult run(const PipelineOptions& o, const sim::PoseError& e = {}) {
-  auto w = fixture().scene.make_world();
-  return run_trial(fixture().scene, w, e, o, 1);
+  sim::Scene scene = fixture().scene;
+  return run_trial(scene, fixture().context, e, o, 1);
 }
 
 PipelineOptions no_ode(Mode mode) {
@@ -248,91 +242,6 @@ TEST(PipelineTrace, CsvRoundTrip) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find(p + ":"), std::string::npos) << e.what();
   }
-}
-
-TEST(PipelineRun, ProblemFileAndErrors) {
-  const RunSpec s = load_run_spec(std::string(TG_SOURCE_DIR) + "/problems/paper/pipeline.yaml");
-  EXPECT_EQ(s.trials, 10);
-  EXPECT_EQ(s.options.mode, Mode::full);
-  EXPECT_EQ(s.baseline, Mode::conventional);
-  EXPECT_EQ(s.options.max_adjustments, 10);
-  EXPECT_TRUE(fs::exists(s.experience_spec));
-  // The shipped lift block: worm-drive ratchet and lock, exact solver, 3 contacts per link.
-  EXPECT_TRUE(s.options.lift.non_backdrivable && s.options.lift.worm_lock && s.options.lift.exact_solver);
-  EXPECT_EQ(s.options.lift.link_contacts, 3);
-  EXPECT_EQ(s.options.stall_adjustments, 3);
-  // Errors name the file and the offending key.
-  const std::string p = temp_file("bad.yaml");
-  for (const auto& [text, key] : {std::pair{"lift: {worm_lock: true, squeez_torque: 2}\n", "squeez_torque"},
-                                  std::pair{"trials: 3\nmode: sideways\n", "mode"}}) {
-    std::ofstream(p) << text;
-    try {
-      load_run_spec(p);
-      ADD_FAILURE() << text;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
-    }
-  }
-}
-
-TEST(PipelineRun, ShortEndToEndIsDeterministicWhateverTheThreadsAndResumes) {
-  RunSpec s;
-  s.trials = 2;
-  s.options.mode = Mode::ground_truth;
-  RunOptions ro;
-  ro.progress = false;
-  ro.threads = 1;
-  ro.checkpoint = temp_file("checkpoint.jsonl");
-  const RunResult a = run_experiment(s, data(), test::barrett(), kCatalog, nullptr, ro);
-  // Keep the settings line and the first finished run, plus half a line as an interrupted
-  // run leaves it; the second run computes the other three runs at 2 threads.
-  std::vector<std::string> lines;
-  {
-    std::ifstream in(ro.checkpoint);
-    for (std::string l; std::getline(in, l);) lines.push_back(l);
-  }
-  ASSERT_EQ(lines.size(), 5u);
-  {
-    std::ofstream out(ro.checkpoint, std::ios::trunc);
-    out << lines[0] << "\n" << lines[1] << "\n" << lines[2].substr(0, lines[2].size() / 2);
-  }
-  ro.threads = 2;
-  const RunResult b = run_experiment(s, data(), test::barrett(), kCatalog, nullptr, ro);
-  {
-    std::ifstream in(ro.checkpoint);
-    int n = 0;
-    for (std::string l; std::getline(in, l);) n += !l.empty();
-    EXPECT_EQ(n, 2 + 3);  // the half line was cut off and its run redone
-  }
-  const RunResult c = run_experiment(s, data(), test::barrett(), kCatalog, nullptr, ro);  // all reused
-  EXPECT_EQ(c.overall.score_with_adjustment, a.overall.score_with_adjustment);
-  EXPECT_EQ(c.overall.score_without_adjustment, a.overall.score_without_adjustment);
-  RunOptions other = ro;
-  other.seed_override = 7;
-  EXPECT_THROW(run_experiment(s, data(), test::barrett(), kCatalog, nullptr, other), Error);
-  ASSERT_EQ(a.trials.size(), 2u);
-  ASSERT_EQ(a.objects, std::vector<std::string>{"box"});
-  for (std::size_t i = 0; i < a.trials.size(); ++i) {
-    EXPECT_EQ(a.trials[i].with.score, b.trials[i].with.score);
-    EXPECT_EQ(a.trials[i].without.score, b.trials[i].without.score);
-    EXPECT_EQ(a.trials[i].with.adjustments, b.trials[i].with.adjustments);
-    EXPECT_EQ(a.trials[i].with.epsilon, b.trials[i].with.epsilon);
-    EXPECT_EQ(a.trials[i].error.x, b.trials[i].error.x);
-    EXPECT_EQ(a.trials[i].with.trace.size(), b.trials[i].with.trace.size());
-    // Both runs of a trial see the same pose error; the baseline's trace ends in the lift.
-    EXPECT_EQ(a.trials[i].without.trace.back().state, State::lift);
-    for (const TrialResult* t : {&a.trials[i].with, &a.trials[i].without})
-      if (t->lifted) {
-        EXPECT_TRUE(t->score == 0 || t->score == 0.5 || t->score == 1);
-      }
-  }
-  // The summary agrees with the trials it summarises.
-  double with = 0;
-  for (const auto& t : a.trials) with += t.with.score;
-  EXPECT_DOUBLE_EQ(a.overall.score_with_adjustment, with / 2);
-  EXPECT_EQ(a.overall.grasps, 2);
-  EXPECT_TRUE(std::isnan(a.overall.ci_with));  // fewer than 30 trials
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// Exploration and planning on patches (issue 8 items 1, 3, 6): explored points on a
+// Exploration and planning on patches (Sec. 4.4-4.5): explored points on a
 // cylinder lie on it within a cell's size, in the start palm frame, grouped per sensor
 // link; a grasp planned on a sphere's patches is stable on the sphere; bad options fail
 // with the field named.
@@ -21,22 +21,21 @@ namespace {
 
 // The object standing in the world at a generic pose, the grasp from the side (+x of the
 // object), executed with autograsp: the start of the exploration.
-struct Scene {
+struct Grasped {
   geometry::TriMesh mesh;
-  Pose T_world_object = make_pose_rpy(Vec3(0.3, -0.1, 0.2), 0.0, 0.0, 0.6);
+  sim::Scene scene;
   sim::AutograspResult grasp;
 };
 
-Scene grasped(geometry::TriMesh mesh) {
-  Scene s;
-  s.mesh = std::move(mesh);
+Grasped grasped(geometry::TriMesh mesh) {
   const auto& h = barrett();
+  const Pose T_world_object = make_pose_rpy(Vec3(0.3, -0.1, 0.2), 0.0, 0.0, 0.6);
+  sim::Scene scene(h, std::make_shared<const geometry::ResolvedObject>(geometry::object_from_mesh(mesh)), std::nullopt,
+                   T_world_object);
   const hand::HandState open = h.state_from_dofs(h.default_dofs());
-  const Pose T_object_palm = sim::palm_pose_from_direction(h, open, s.mesh, Vec3::Zero(), Vec3::UnitX(), 0.0);
-  collision::World world(h, s.mesh);
-  world.set_object_pose(s.T_world_object);
-  s.grasp = sim::autograsp(h, world, s.T_world_object * T_object_palm, open);
-  return s;
+  const Pose T_object_palm = sim::palm_pose_from_direction(h, open, mesh, Vec3::Zero(), Vec3::UnitX(), 0.0);
+  const sim::AutograspResult grasp = sim::autograsp(h, scene.world(), T_world_object * T_object_palm, open);
+  return {std::move(mesh), std::move(scene), grasp};
 }
 
 planning::ExploreOptions coarse_grid() {
@@ -50,17 +49,16 @@ planning::ExploreOptions coarse_grid() {
 
 TEST(Explore, PointsOnACylinderLieOnItWithinACellSize) {
   const double r = 0.035, height = 0.2;
-  const Scene s = grasped(geometry::make_cylinder(r, height, 96));
+  const Grasped s = grasped(geometry::make_cylinder(r, height, 96));
   ASSERT_EQ(s.grasp.status, sim::AutograspStatus::ok);
   const auto& h = barrett();
-  planning::ExploreScene scene{&s.mesh, s.T_world_object};
-  const planning::ExplorationResult e = planning::explore(h, scene, s.grasp.T_world_palm, s.grasp.state.dofs, coarse_grid());
+  const planning::ExplorationResult e = planning::explore(s.scene, s.grasp.T_world_palm, s.grasp.state.dofs, coarse_grid());
   ASSERT_EQ(e.status, planning::ExplorationStatus::ok) << e.message;
   EXPECT_EQ(e.waypoints.size(), 25u);
   EXPECT_TRUE(e.T_world_frame.isApprox(s.grasp.T_world_palm));
   ASSERT_EQ(e.groups.size(), 4u);  // palm + 3 fingertips
   int total = 0, groups_with_points = 0;
-  const Pose T_object_frame = s.T_world_object.inverse() * e.T_world_frame;
+  const Pose T_object_frame = s.scene.object_pose().inverse() * e.T_world_frame;
   for (const auto& g : e.groups) {
     groups_with_points += !g.points.empty();
     for (const auto& p : g.points) {
@@ -80,7 +78,7 @@ TEST(Explore, PointsOnACylinderLieOnItWithinACellSize) {
   // The same points whatever the thread count.
   planning::ExploreOptions one = coarse_grid();
   one.threads = 1;
-  const planning::ExplorationResult e1 = planning::explore(h, scene, s.grasp.T_world_palm, s.grasp.state.dofs, one);
+  const planning::ExplorationResult e1 = planning::explore(s.scene, s.grasp.T_world_palm, s.grasp.state.dofs, one);
   ASSERT_EQ(e1.groups.size(), e.groups.size());
   for (std::size_t g = 0; g < e.groups.size(); ++g) {
     ASSERT_EQ(e1.groups[g].points.size(), e.groups[g].points.size());
@@ -91,17 +89,17 @@ TEST(Explore, PointsOnACylinderLieOnItWithinACellSize) {
 
 TEST(Explore, GraspPlannedOnASpheresPatchesIsStableOnTheSphere) {
   const auto& h = barrett();
-  const Scene s = grasped(geometry::make_sphere(0.045, 4));
+  const Grasped s = grasped(geometry::make_sphere(0.045, 4));
   ASSERT_EQ(s.grasp.status, sim::AutograspStatus::ok);
-  planning::ExploreScene scene{&s.mesh, s.T_world_object};
+
   const Eigen::VectorXd dofs = s.grasp.state.dofs;
-  const planning::ExplorationResult e = planning::explore(h, scene, s.grasp.T_world_palm, dofs, coarse_grid());
+  const planning::ExplorationResult e = planning::explore(s.scene, s.grasp.T_world_palm, dofs, coarse_grid());
   ASSERT_EQ(e.status, planning::ExplorationStatus::ok);
   const std::vector<planning::Patch> patches = planning::fit_patches(h, e);
-  const planning::PatchSet set = planning::make_patch_set(h, scene, e, dofs, patches, {});
+  const planning::PatchSet set = planning::make_patch_set(s.scene, e, dofs, patches, {});
   // The patches lie on the sphere (object frame) within 2 mm.
   const planning::PatchObject po = planning::patch_object(set);
-  const Pose T_object_frame = s.T_world_object.inverse() * set.T_world_frame;
+  const Pose T_object_frame = s.scene.object_pose().inverse() * set.T_world_frame;
   double sum = 0;
   for (const auto& v : po.mesh.vertices) sum += std::pow((T_object_frame * v).norm() - 0.045, 2);
   EXPECT_LT(std::sqrt(sum / po.mesh.num_vertices()), 2e-3);
@@ -113,10 +111,10 @@ TEST(Explore, GraspPlannedOnASpheresPatchesIsStableOnTheSphere) {
   EXPECT_GT(plan.epsilon, 0.1);
   EXPECT_TRUE(plan.T_frame_goal.isApprox(set.T_frame_palm * plan.T_palm_goal));
   collision::World world(h, s.mesh);
-  world.set_object_pose(s.T_world_object);
+  world.set_object_pose(s.scene.object_pose());
   const planning::ExecutedGrasp g = planning::evaluate_on_object(
       sim::execute_adjustment(h, world, set.T_world_frame * plan.T_frame_goal, plan.goal_dofs), s.mesh, Vec3::Zero(),
-      s.T_world_object, 1.0);
+      s.scene.object_pose(), 1.0);
   EXPECT_EQ(g.quality.status, quality::QualityStatus::ok);
   EXPECT_GT(g.quality.epsilon, 0.1);
 }
@@ -124,15 +122,16 @@ TEST(Explore, GraspPlannedOnASpheresPatchesIsStableOnTheSphere) {
 TEST(Explore, BadInputGetsClearErrors) {
   const auto& h = barrett();
   const geometry::TriMesh mesh = geometry::make_sphere(0.04, 2);
-  auto message = [&](const planning::ExploreOptions& o, const planning::ExploreScene& scene, const Eigen::VectorXd& d) {
+  auto message = [&](const planning::ExploreOptions& o, const sim::Scene& scene, const Eigen::VectorXd& d) {
     try {
-      planning::explore(h, scene, Pose::Identity(), d, o);
+      planning::explore(scene, Pose::Identity(), d, o);
     } catch (const Error& e) {
       return std::string(e.what());
     }
     return std::string();
   };
-  const planning::ExploreScene scene{&mesh};
+  const sim::Scene scene =
+      sim::Scene::free_space(h, std::make_shared<const geometry::ResolvedObject>(geometry::object_from_mesh(mesh)));
   planning::ExploreOptions o;
   o.step = 0;
   EXPECT_NE(message(o, scene, h.default_dofs()).find("step"), std::string::npos);
@@ -142,7 +141,6 @@ TEST(Explore, BadInputGetsClearErrors) {
   o = {};
   o.move.standoff = -1;
   EXPECT_NE(message(o, scene, h.default_dofs()).find("standoff"), std::string::npos);
-  EXPECT_NE(message({}, planning::ExploreScene{}, h.default_dofs()).find("object"), std::string::npos);
   EXPECT_NE(message({}, scene, Eigen::VectorXd::Zero(2)).find("DOF"), std::string::npos);
   EXPECT_EQ(planning::ExploreOptions{}.waypoints().size(), 121u);
 

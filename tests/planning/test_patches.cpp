@@ -1,4 +1,4 @@
-// Patch fitting (issue 8 items 2 and 6): Eq. 8 fits recover known quadrics (sphere,
+// Patch fitting (Sec. 4.4, Eq. 8): the fits recover known quadrics (sphere,
 // cylinder, saddle) from noisy samples and, under a robust loss, with 20 % outliers; the
 // closed-form fit agrees with Ceres on clean data; PCA frames are right-handed and
 // outward; patch files round-trip and bad ones fail with the field named.

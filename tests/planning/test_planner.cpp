@@ -1,4 +1,4 @@
-// Planner tests (issue 4 item 8): poor starts reach epsilon > 0.1, a planned grasp replays
+// Planner tests: poor starts reach epsilon > 0.1, a planned grasp replays
 // to the same quality through its grasp file, seeds determine results whatever the thread
 // count, bounds hold, and the SA schedule follows GraspIt!'s formula.
 #include <gtest/gtest.h>
@@ -12,7 +12,7 @@
 #include "tactigrasp/core/units.hpp"
 #include "tactigrasp/geometry/objects.hpp"
 #include "tactigrasp/planning/planner.hpp"
-#include "tactigrasp/quality/grasp_contacts.hpp"
+#include "tactigrasp/sim/grasp_quality.hpp"
 #include "test_models.hpp"
 
 using namespace tg;
@@ -175,8 +175,8 @@ TEST(Planner, PlannedGraspReplaysToTheSameQualityFromItsFile) {
     const auto ag = sim::autograsp(h, world, g.T_object_palm, h.state_from_dofs(g.dofs));
     quality::Contact proto;
     proto.mu = p.obj.info.friction;
-    const auto contacts = quality::contacts_from_grasp(ag.contacts, Pose::Identity(), proto);
-    const auto ws = quality::build_wrench_set(contacts, quality::object_wrench_options(p.obj.mesh, p.obj.mass.center_of_mass));
+    const auto contacts = sim::quality_contacts(ag.contacts, Pose::Identity(), proto);
+    const auto ws = quality::build_wrench_set(contacts, sim::object_wrench_options(p.obj.mesh, p.obj.mass.center_of_mass));
     const auto q = quality::evaluate(ws.wrenches);
     EXPECT_EQ(q.epsilon, r.best[i].evaluation.epsilon) << i;
     EXPECT_EQ(q.volume, r.best[i].evaluation.volume) << i;

@@ -13,7 +13,7 @@
 #include "tactigrasp/geometry/primitives.hpp"
 #include "tactigrasp/geometry/surface_fit.hpp"
 #include "tactigrasp/hand/hand_model.hpp"
-#include "tactigrasp/quality/grasp_contacts.hpp"
+#include "tactigrasp/sim/grasp_quality.hpp"
 #include "tactigrasp/sim/autograsp.hpp"
 #include "tactigrasp/sim/soft_contact.hpp"
 #include "test_models.hpp"
@@ -249,7 +249,7 @@ TEST(SoftContact, QualityContactsCarryTheirEllipses) {
   s.torsion = 3 * kPi / 16 * std::sqrt(s.a * s.b);
   s.major_axis = Vec3::UnitY();
   const Pose T_world_object = make_pose(Vec3(1, 2, 3), Vec3::UnitZ(), kPi / 2);
-  const auto q = quality::contacts_from_soft(std::vector<sim::SoftContact>{s}, T_world_object, 0.7);
+  const auto q = sim::quality_contacts(std::vector<sim::SoftContact>{s}, T_world_object, 0.7);
   ASSERT_EQ(q.size(), 1u);
   EXPECT_EQ(q[0].model, quality::ContactModel::soft);
   EXPECT_EQ(q[0].mu, 0.7);

@@ -1,18 +1,7 @@
 #pragma once
-// The tactile-experience database (paper Sec. 4.1, 5.2.2) and its builder (Algorithm 2).
-//
-// Scene: each object stands on the table z = 0 (sim::table_top_pose). Its stable grasps
-// come from the planner (planning::plan, table feasible, from a side approach): the
-// `candidates` best distinct plans are re-executed on the table and read by the pads, and
-// the best by epsilon among those whose tactile frame touches at least `min_pads` pads are
-// kept. A grasp the pads barely see is useless as experience: the classifier rejects it
-// (the pipeline's min_pads rule) and Eq. 6 matches it to any grasp that touches the same
-// pad, held or not (the planner's best box grasp touched only one fingertip pad). For every perturbation of the
-// uncertainty space the OBJECT is moved by the pose error (sim::apply_pose_error about its
-// centre of mass), the stable grasp's start pose and pre-shape (selected DOFs changed) are
-// executed with the same guarded approach, and the pads are read. Each perturbed grasp
-// stores the Adj that brings the hand, from its current pose, back to the stable grasp
-// relative to the object:  Adj = T_world_palm^-1 * T_world_object' * T_object_palm(stable).
+// The tactile-experience database (paper Sec. 4.1, 5.2.2): the spec it was built from,
+// its SQLite store, and loading it for queries (Eq. 6 distance, Algorithms 1 and 3 in
+// adjustment.hpp). Building it (Algorithm 2) is experiments/experience_builder.hpp.
 //
 // Spec YAML (problems/paper/experience.yaml; every field optional, defaults shown):
 //   seed: 1
@@ -64,8 +53,6 @@
 //           adj_selected TEXT,   -- JSON: change of the selected DOFs (stable - perturbed)
 //           dofs TEXT, joints TEXT, selected TEXT, frame TEXT, contacts TEXT,
 //           PRIMARY KEY (stable_id, idx))
-// Resuming: a rerun with the same spec computes only the (stable_id, idx) rows missing;
-// each batch is one transaction.
 #include <cstdint>
 #include <map>
 #include <string>
@@ -74,7 +61,9 @@
 #include "tactigrasp/core/rng.hpp"
 #include "tactigrasp/core/units.hpp"
 #include "tactigrasp/experience/adjustment.hpp"
+#include "tactigrasp/geometry/objects.hpp"
 #include "tactigrasp/quality/wrench_set.hpp"
+#include "tactigrasp/sim/grasp_quality.hpp"
 #include "tactigrasp/sim/pose_error.hpp"
 #include "tactigrasp/sim/tactile.hpp"
 
@@ -194,23 +183,9 @@ class ExperienceStore {
   std::string path_;
 };
 
-struct BuildOptions {
-  int threads = 0;       ///< OpenMP threads; 0: default
-  bool progress = true;  ///< tg::Progress on stderr
-};
-
-struct BuildSummary {
-  int objects = 0, stable_grasps = 0;
-  std::size_t perturbed = 0;          ///< rows in the file after this run
-  std::size_t perturbed_built = 0;    ///< by this run
-  std::map<std::string, std::size_t> statuses;  ///< of the grasps built by this run
-  double seconds = 0, plan_seconds = 0, experience_seconds = 0;
-};
-
-/// Builds or resumes the database (Algorithm 2). Throws tg::Error if the file holds a
-/// database of another spec, or the planner finds no force-closure grasp for an object.
-BuildSummary build_experience(const ExperienceSpec& spec, const hand::HandModel& hand, const std::string& catalog,
-                              const std::string& out, const BuildOptions& options = {});
+/// The grasp quality of the database's settings on an object: point contacts, the spec's
+/// mu, GWS type and cone edges (labels, experiment figures and the loop's ground truth).
+sim::GraspQuality spec_quality(const ExperienceSpec& spec, const geometry::ResolvedObject& object);
 
 /// Everything a query needs, read from a file.
 struct ExperienceData {

@@ -1,5 +1,5 @@
 #pragma once
-// The analytic two-finger pinch (issue 7 validation): a parallel-jaw gripper held palm-down
+// The analytic two-finger pinch (the lift test's validation): a parallel-jaw gripper held palm-down
 // over an upright object on the table, jaws squeezing its sides with a force N each. By
 // Coulomb the object holds iff 2 mu N >= m g (the lift's acceleration raises the need by a
 // few per cent: critical N measured x1.08-1.22 of m g / (2 mu) with QuickStep).

@@ -42,13 +42,13 @@
 #include <string>
 #include <vector>
 
-#include "tactigrasp/collision/world.hpp"
 #include "tactigrasp/experience/database.hpp"
-#include "tactigrasp/experience/table_scene.hpp"
 #include "tactigrasp/learning/stability.hpp"
 #include "tactigrasp/physics/lift_test.hpp"
 #include "tactigrasp/planning/explore.hpp"
 #include "tactigrasp/planning/patch_planning.hpp"
+#include "tactigrasp/sim/grasp_quality.hpp"
+#include "tactigrasp/sim/scene.hpp"
 
 namespace tg::pipeline {
 
@@ -115,28 +115,20 @@ struct TrialResult {
   std::vector<double> stage_seconds() const;
 };
 
-/// What one object's trials share (read-only; one per object, shared by threads).
-struct ObjectScene {
-  const hand::HandModel* hand = nullptr;
-  std::unique_ptr<experience::TableScene> table;  ///< the object at its nominal pose on z = 0
+/// What one object's trials share besides the scene (read-only, shared by threads).
+struct TrialContext {
+  const sim::GraspQuality* quality = nullptr;               ///< the true quality (the database's settings)
   const experience::ExperienceIndex* experience = nullptr;  ///< the object's stable grasps
   const experience::StableGrasp* planned = nullptr;         ///< the planned grasp (object frame)
   const learning::StabilityModel* model = nullptr;          ///< null: only ground_truth/conventional
-
-  /// Resolves `name` in `catalog`; the true quality's settings come from the database's spec.
-  ObjectScene(const hand::HandModel& hand, const std::string& name, const std::string& catalog,
-              const experience::ExperienceSpec& spec);
-  ~ObjectScene();
-  ObjectScene(ObjectScene&&) noexcept;
-  /// A World with the object at its nominal pose and the table.
-  collision::World make_world() const;
 };
 
-/// One trial: the object moved by `error` (about its centre of mass), the planned grasp
-/// executed, the loop of Fig. 2. `world` must come from scene.make_world() (its object pose
-/// is changed). `seed` seeds ODE. Throws tg::Error for invalid options or a scene without
-/// what the mode needs (classifier, experience, planned grasp).
-TrialResult run_trial(const ObjectScene& scene, collision::World& world, const sim::PoseError& error,
+/// One trial: the true object moved by `error` from the scene's nominal pose (about its
+/// centre of mass), the planned grasp executed, the loop of Fig. 2. `scene` is this
+/// thread's copy (its object pose is changed). `seed` seeds ODE. Throws tg::Error for
+/// invalid options or a context without what the mode needs (classifier, experience,
+/// planned grasp, quality).
+TrialResult run_trial(sim::Scene& scene, const TrialContext& context, const sim::PoseError& error,
                       const PipelineOptions& options, std::uint64_t seed);
 
 /// Labelled traces: CSV with a header, one row per trace step

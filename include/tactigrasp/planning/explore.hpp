@@ -23,6 +23,7 @@
 #include "tactigrasp/hand/hand_model.hpp"
 #include "tactigrasp/planning/patches.hpp"
 #include "tactigrasp/sim/adjustment.hpp"
+#include "tactigrasp/sim/scene.hpp"
 #include "tactigrasp/sim/tactile.hpp"
 
 namespace tg::planning {
@@ -37,16 +38,6 @@ struct ExploreOptions {
   void validate() const;                 ///< throws tg::Error naming the field
   /// Waypoint offsets (x, 0, z) in the start palm frame, x fastest.
   std::vector<Vec3> waypoints() const;
-};
-
-/// The simulated world explored: the true object (its mesh in its own frame, placed at
-/// T_world_object) and an optional table half-space {x : n.x <= offset} (world frame).
-struct ExploreScene {
-  const geometry::TriMesh* object = nullptr;
-  Pose T_world_object = Pose::Identity();
-  bool has_table = false;
-  Vec3 table_normal = Vec3::UnitZ();
-  double table_offset = 0.0;
 };
 
 struct ExplorationPoint {
@@ -82,11 +73,12 @@ struct ExplorationResult {
   double seconds = 0.0;
 };
 
-/// Explores from palm pose T_world_start with the DOFs `dofs` (their non-closing DOFs,
-/// e.g. spread, are kept). Throws tg::Error for invalid options, a missing object or a
-/// DOF vector of the wrong size.
-ExplorationResult explore(const hand::HandModel& hand, const ExploreScene& scene, const Pose& T_world_start,
-                          const Eigen::VectorXd& dofs, const ExploreOptions& options = {});
+/// Explores the scene's true object (at its current pose, with its table) from palm pose
+/// T_world_start with the DOFs `dofs` (their non-closing DOFs, e.g. spread, are kept).
+/// Each thread works on its own copy of the scene. Throws tg::Error for invalid options or
+/// a DOF vector of the wrong size.
+ExplorationResult explore(const sim::Scene& scene, const Pose& T_world_start, const Eigen::VectorXd& dofs,
+                          const ExploreOptions& options = {});
 
 /// One patch per point group (fit_patch), the pad normals giving the outward side.
 std::vector<Patch> fit_patches(const hand::HandModel& hand, const ExplorationResult& exploration,
@@ -96,9 +88,9 @@ std::vector<Patch> fit_patches(const hand::HandModel& hand, const ExplorationRes
 /// returns the frame normal (unit) and sets `frame_offset`.
 Vec3 half_space_in_frame(const Pose& T_world_frame, const Vec3& normal, double offset, double& frame_offset);
 
-/// The patch set of an exploration: the patches, the start grasp (palm at the frame's
-/// origin, `dofs`) and the table in the frame.
-PatchSet make_patch_set(const hand::HandModel& hand, const ExploreScene& scene, const ExplorationResult& exploration,
-                        const Eigen::VectorXd& dofs, std::vector<Patch> patches, const PatchFitOptions& options);
+/// The patch set of an exploration of `scene`: the patches, the start grasp (palm at the
+/// frame's origin, `dofs`) and the scene's table in the frame.
+PatchSet make_patch_set(const sim::Scene& scene, const ExplorationResult& exploration, const Eigen::VectorXd& dofs,
+                        std::vector<Patch> patches, const PatchFitOptions& options);
 
 }  // namespace tg::planning

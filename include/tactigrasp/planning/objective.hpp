@@ -48,7 +48,7 @@ struct ObjectiveOptions {
   /// point; their spacing bounds its error (2,000 on a 10 cm object: about 4 mm).
   int surface_samples = 2000;
   /// Torque scale rho of the wrench space (metres); 0: the largest centre-to-vertex distance
-  /// of the object mesh (quality::object_wrench_options). Set it when the mesh is only part
+  /// of the object mesh (sim::object_wrench_options). Set it when the mesh is only part
   /// of the object (planning on reconstructed patches).
   double torque_scale = 0.0;
   /// Optional table: the half-space {x : table_normal . x <= table_offset} in the object

@@ -24,12 +24,14 @@
 #include "tactigrasp/collision/world.hpp"
 #include "tactigrasp/geometry/trimesh.hpp"
 #include "tactigrasp/hand/hand_model.hpp"
+#include "tactigrasp/planning/explore.hpp"
 #include "tactigrasp/planning/objective.hpp"
 #include "tactigrasp/planning/patches.hpp"
 #include "tactigrasp/planning/planner.hpp"
 #include "tactigrasp/planning/search_space.hpp"
 #include "tactigrasp/quality/quality.hpp"
 #include "tactigrasp/sim/adjustment.hpp"
+#include "tactigrasp/sim/scene.hpp"
 
 namespace tg::planning {
 
@@ -114,5 +116,27 @@ struct SurfaceError {
   int points = 0;
 };
 SurfaceError surface_error(std::span<const Vec3> points, const geometry::TriMesh& mesh);
+
+/// Sec. 4.4-4.5 from the current grasp: explore the scene's true object, fit one patch per
+/// sensor link, plan an adjustment on the patches (with the object's friction: the robot
+/// knows the material, not the pose). Timed; executing the plan is the caller's
+/// (sim::execute_adjustment of set.T_world_frame * plan.T_frame_goal, plan.goal_dofs).
+struct ExplorePlanResult {
+  ExplorationResult exploration;
+  PatchSet set;
+  bool fitted = false;  ///< some patch fitted; otherwise nothing was planned (plan.message says why)
+  AdjustmentPlan plan;
+  double explore_seconds = 0, fit_seconds = 0, plan_seconds = 0;
+};
+ExplorePlanResult explore_and_plan(const sim::Scene& scene, const Pose& T_world_palm, const Eigen::VectorXd& dofs,
+                                   const ExploreOptions& explore_options, const PatchFitOptions& fit_options,
+                                   AdjustmentPlanOptions plan_options);
+
+/// How far a patch set lies from the true surface of the scene's object (at its current
+/// pose): the patch meshes' vertices, and the fitted surfaces above the explored points.
+struct PatchSetError {
+  SurfaceError mesh, points;
+};
+PatchSetError patch_set_error(const PatchSet& set, const sim::Scene& scene);
 
 }  // namespace tg::planning

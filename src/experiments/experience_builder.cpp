@@ -1,51 +1,31 @@
-// Building and loading the experience database (Algorithm 2; database.hpp).
+// Building the experience database (Algorithm 2; schema in experience/database.hpp).
 #include <omp.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <nlohmann/json.hpp>
+#include <memory>
+#include <optional>
 #include <set>
 
-#include "tactigrasp/experience/table_scene.hpp"
-#include "experience/spec_json.hpp"
+#include "tactigrasp/experiments/experience_builder.hpp"
+
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/progress.hpp"
 #include "tactigrasp/planning/planner.hpp"
-#include "tactigrasp/quality/grasp_contacts.hpp"
+#include "tactigrasp/sim/grasp_quality.hpp"
 #include "tactigrasp/sim/placement.hpp"
+#include "tactigrasp/sim/pose_error.hpp"
+#include "tactigrasp/sim/scene.hpp"
+#include "tactigrasp/sim/tactile.hpp"
 
-namespace tg::experience {
+namespace tg::experiments {
 
-TableScene::TableScene(const std::string& name, const std::string& catalog, const ExperienceSpec& spec) {
-  geometry::ResolveOptions ro;
-  ro.catalog_path = catalog;
-  object = geometry::resolve_object(name, ro);
-  T_world_object = sim::table_top_pose(object.mesh);
-  surface = std::make_unique<geometry::SurfaceIndex>(object.mesh);
-  wrench = quality::object_wrench_options(object.mesh, object.mass.center_of_mass);
-  wrench.type = spec.gws;
-  wrench.cone_edges = spec.cone_edges;
-  mu = spec.mu;
-}
-
-collision::World TableScene::make_world(const hand::HandModel& hand) const {
-  collision::World w(hand, object.mesh);
-  w.set_object_pose(T_world_object);
-  w.set_table(Vec3::UnitZ(), 0.0);
-  return w;
-}
-
-quality::QualityResult TableScene::quality(const sim::AutograspResult& grasp, const Pose& T_world_obj,
-                                           bool epsilon_only) const {
-  quality::Contact proto;
-  proto.mu = mu;
-  const auto contacts = quality::contacts_from_grasp(grasp.contacts, T_world_obj, proto);
-  quality::QualityOptions qo;
-  qo.epsilon_only = epsilon_only;
-  return quality::evaluate(contacts, wrench, qo);
-}
+using namespace experience;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -64,10 +44,11 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 // Plans the object's candidate stable grasps (table feasible, side approach), re-executes
 // each on the table, reads the pads, and keeps the best seen by at least min_pads pads.
-std::vector<StableGrasp> plan_stable_grasps(const ExperienceSpec& spec, const hand::HandModel& hand,
-                                            const TableScene& scene, int object_id, const sim::TactileSensor& sensor,
-                                            int threads) {
-  const auto& obj = scene.object;
+std::vector<StableGrasp> plan_stable_grasps(const ExperienceSpec& spec, const sim::Scene& scene, int object_id,
+                                            const sim::TactileSensor& sensor, int threads) {
+  const hand::HandModel& hand = scene.hand();
+  const auto& obj = scene.object();
+  const sim::GraspQuality quality = spec_quality(spec, obj);
   planning::ObjectiveOptions oo;
   oo.mu = spec.mu;
   oo.cone_edges = spec.cone_edges;
@@ -98,17 +79,17 @@ std::vector<StableGrasp> plan_stable_grasps(const ExperienceSpec& spec, const ha
   std::vector<Candidate> candidates;
   for (const auto& planned : plan.best) {
     const sim::GraspSpec& gs = planned.grasp;
-    collision::World world = scene.make_world(hand);
-    const sim::AutograspResult r =
-        sim::autograsp(hand, world, scene.T_world_object * gs.T_object_palm, hand.state_from_dofs(gs.dofs));
-    const sim::TactileReading reading = sim::read_tactile(sensor, *scene.surface, scene.T_world_object, r);
-    const quality::QualityResult q = scene.quality(r, scene.T_world_object, false);
+    sim::Scene trial = scene;  // a fresh world, as the database's grasps get
+    const Pose& T_world_object = scene.nominal_object_pose();
+    const sim::AutograspResult r = sim::execute_grasp(trial, gs);
+    const sim::TactileReading reading = sim::read_tactile(sensor, scene.surface(), T_world_object, r);
+    const quality::QualityResult q = quality(r.contacts, T_world_object, false);
     Candidate c;
     StableGrasp& s = c.grasp;
     s.object_id = object_id;
     s.T_object_start = gs.T_object_palm;
     s.start_dofs = gs.dofs;
-    s.T_object_palm = scene.T_world_object.inverse() * r.T_world_palm;
+    s.T_object_palm = T_world_object.inverse() * r.T_world_palm;
     s.dofs = r.state.dofs;
     s.joints = r.joints;
     s.selected = selected_values(sel, s.dofs);
@@ -146,16 +127,14 @@ std::vector<StableGrasp> plan_stable_grasps(const ExperienceSpec& spec, const ha
 
 // Algorithm 2 lines 6-7 for one perturbation: move the object, execute the stable grasp's
 // start pose and pre-shape (selected DOFs changed), read the pads, store Adj.
-ExperienceRecord perturbed_grasp(const hand::HandModel& hand, const std::vector<int>& sel, const TableScene& scene,
-                                 collision::World& world, const sim::TactileSensor& sensor, const StableGrasp& stable,
-                                 int index, const Perturbation& p) {
-  const Pose T_world_obj = sim::apply_pose_error(scene.T_world_object, p.error, scene.world_com());
-  world.set_object_pose(T_world_obj);
+ExperienceRecord perturbed_grasp(const std::vector<int>& sel, sim::Scene& scene, const sim::TactileSensor& sensor,
+                                 const StableGrasp& stable, int index, const Perturbation& p) {
+  const Pose T_world_obj = sim::apply_pose_error(scene.nominal_object_pose(), p.error, scene.nominal_com());
+  scene.set_object_pose(T_world_obj);
   Eigen::VectorXd dofs = stable.start_dofs;
   for (int d : sel) dofs[d] += p.spread;  // clamped to the limits by state_from_dofs
-  const sim::AutograspResult r =
-      sim::autograsp(hand, world, scene.T_world_object * stable.T_object_start, hand.state_from_dofs(dofs));
-  const sim::TactileReading reading = sim::read_tactile(sensor, *scene.surface, T_world_obj, r);
+  const sim::AutograspResult r = sim::execute_grasp(scene, {stable.T_object_start, dofs});
+  const sim::TactileReading reading = sim::read_tactile(sensor, scene.surface(), T_world_obj, r);
   ExperienceRecord e;
   e.stable_id = stable.id;
   e.index = index;
@@ -173,12 +152,21 @@ ExperienceRecord perturbed_grasp(const hand::HandModel& hand, const std::vector<
   return e;
 }
 
+bool complete(const ExperienceStore& store) {
+  const auto meta = store.metadata();
+  if (!meta.count("space_size")) return false;
+  const auto stable = store.stable_grasps();
+  return !stable.empty() && store.count_experience() == stable.size() * std::stoul(meta.at("space_size"));
+}
+
 }  // namespace
 
 BuildSummary build_experience(const ExperienceSpec& spec, const hand::HandModel& hand, const std::string& catalog,
                               const std::string& out, const BuildOptions& options) {
   spec.validate();
-  if (options.threads < 0) throw Error("experience::BuildOptions.threads: expected >= 0");
+  if (!planning::is_known_algorithm(spec.algorithm))
+    throw Error("experience spec: planner.algorithm: unknown algorithm '" + spec.algorithm + "'");
+  if (options.threads < 0) throw Error("experiments::BuildOptions.threads: expected >= 0");
   const auto t0 = std::chrono::steady_clock::now();
   const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
   ExperienceStore store(out, true);
@@ -201,20 +189,22 @@ BuildSummary build_experience(const ExperienceSpec& spec, const hand::HandModel&
   }
   const sim::TactileSensor sensor(hand);
   BuildSummary sum;
-  std::vector<std::unique_ptr<TableScene>> scenes;
+  std::vector<sim::Scene> scenes;
   std::set<std::pair<int, int>> have;
   for (const auto& g : store.stable_grasps()) have.insert({g.object_id, g.grasp_index});
   for (std::size_t o = 0; o < spec.objects.size(); ++o) {
-    scenes.push_back(std::make_unique<TableScene>(spec.objects[o], catalog, spec));
-    const TableScene& sc = *scenes.back();
-    store.insert_object({static_cast<int>(o), spec.objects[o], catalog, sc.T_world_object,
-                         sc.object.mass.center_of_mass});
+    geometry::ResolveOptions ro;
+    ro.catalog_path = catalog;
+    scenes.push_back(sim::Scene::on_table(hand, sim::load_object(spec.objects[o], ro)));
+    const sim::Scene& sc = scenes.back();
+    store.insert_object({static_cast<int>(o), spec.objects[o], catalog, sc.nominal_object_pose(),
+                         sc.object().mass.center_of_mass});
     if (have.count({static_cast<int>(o), 0})) continue;  // planned by an earlier run (one transaction)
     const auto tp = std::chrono::steady_clock::now();
-    store.insert_stable(plan_stable_grasps(spec, hand, sc, static_cast<int>(o), sensor, threads));
+    store.insert_stable(plan_stable_grasps(spec, sc, static_cast<int>(o), sensor, threads));
     sum.plan_seconds += seconds_since(tp);
     if (options.progress)
-      std::fprintf(stderr, "experience build: %s: stable grasps planned in %.1f s\n", sc.object.info.name.c_str(),
+      std::fprintf(stderr, "experience build: %s: stable grasps planned in %.1f s\n", sc.object().info.name.c_str(),
                    seconds_since(tp));
   }
   const std::vector<StableGrasp> stable = store.stable_grasps();
@@ -238,15 +228,14 @@ BuildSummary build_experience(const ExperienceSpec& spec, const hand::HandModel&
       batch.assign(b1 - b0, {});
 #pragma omp parallel num_threads(threads)
       {
-        // Each thread owns one World per object (built on first use).
-        std::vector<std::unique_ptr<collision::World>> worlds(scenes.size());
+        // Each thread owns a copy of each object's scene (made on first use).
+        std::vector<std::optional<sim::Scene>> own(scenes.size());
 #pragma omp for schedule(dynamic)
         for (std::size_t j = b0; j < b1; ++j) {
           const StableGrasp& g = stable[todo[j].first];
-          auto& w = worlds[g.object_id];
-          if (!w) w = std::make_unique<collision::World>(scenes[g.object_id]->make_world(hand));
-          batch[j - b0] = perturbed_grasp(hand, sel, *scenes[g.object_id], *w, sensor, g, todo[j].second,
-                                          spec.space.at(todo[j].second));
+          auto& sc = own[g.object_id];
+          if (!sc) sc.emplace(scenes[g.object_id]);
+          batch[j - b0] = perturbed_grasp(sel, *sc, sensor, g, todo[j].second, spec.space.at(todo[j].second));
           progress.advance();
         }
       }
@@ -263,46 +252,31 @@ BuildSummary build_experience(const ExperienceSpec& spec, const hand::HandModel&
   return sum;
 }
 
-GraspSignature signature(const StableGrasp& g) { return signature(g.contacts, g.selected); }
-
-ExperienceData load_experience(const std::string& path) {
-  ExperienceStore store(path, false);
-  ExperienceData d;
-  d.metadata = store.metadata();
-  if (!d.metadata.count("spec")) throw Error(path + ": no 'spec' in the metadata (an unfinished or foreign file)");
-  try {
-    d.spec = spec_from_json(json::parse(d.metadata.at("spec")));
-  } catch (const json::exception& e) {
-    throw Error(path + ": malformed metadata 'spec': " + e.what());
+std::string ensure_experience_db(const DatabaseRequest& r, const ExperienceSpec& spec,
+                                 const hand::HandModel& hand) {
+  const bool given = !r.db.empty();
+  const std::string db = given ? r.db : (fs::path(r.out) / "experience.sqlite").string();
+  const char* what = "does not exist";
+  bool other_spec = false;
+  if (fs::exists(db)) {
+    const ExperienceStore store(db);
+    const auto meta = store.metadata();
+    const auto stored = meta.find("spec");
+    other_spec = !r.experience_spec.empty() && stored != meta.end() && stored->second != spec.to_json();
+    if (complete(store) && (given || !other_spec)) return db;
+    what = other_spec ? "was built from another experience spec" : "is incomplete";
   }
-  d.objects = store.objects();
-  d.stable = store.stable_grasps();
-  for (const auto& g : d.stable) {
-    LocalExperience l;
-    for (auto& r : store.experience(g.id, false)) {
-      l.signatures.push_back(signature(r.contacts, r.selected));
-      l.adjustments.push_back(std::move(r.adj));
-    }
-    d.local.push_back(std::move(l));
-  }
-  return d;
+  if (r.experience_spec.empty())
+    throw Error(db + ": " + what + " and no experience_spec says how to build it");
+  std::fprintf(stderr, "%s: %s %s; building it from %s (about a minute on 2 cores)\n", r.command.c_str(), db.c_str(), what,
+               r.experience_spec.c_str());
+  if (!given && other_spec) fs::remove(db);  // OUT's own file: resume only a build of this spec
+  BuildOptions bo;
+  bo.threads = r.jobs;
+  bo.progress = !r.quiet;
+  const auto s = build_experience(spec, hand, r.catalog, db, bo);
+  std::fprintf(stderr, "%s: database built in %.1f s (%zu perturbed grasps)\n", r.command.c_str(), s.seconds, s.perturbed);
+  return db;
 }
 
-ExperienceIndex make_index(const ExperienceData& data, int object_id, std::vector<int>* stable_ids, int leaf_size) {
-  std::vector<GraspSignature> stable;
-  std::vector<LocalExperience> local;
-  std::vector<int> ids;
-  for (std::size_t s = 0; s < data.stable.size(); ++s) {
-    if (object_id >= 0 && data.stable[s].object_id != object_id) continue;
-    stable.push_back(signature(data.stable[s]));
-    local.push_back(data.local[s]);
-    ids.push_back(static_cast<int>(s));
-  }
-  if (stable.empty())
-    throw Error("experience: no stable grasp in the database" +
-                (object_id >= 0 ? " for object id " + std::to_string(object_id) : std::string()));
-  if (stable_ids) *stable_ids = ids;
-  return ExperienceIndex(std::move(stable), std::move(local), data.spec.distance, leaf_size);
-}
-
-}  // namespace tg::experience
+}  // namespace tg::experiments

@@ -1,41 +1,44 @@
-// The adjustment experiment (Sec. 5.2.3; experiment.hpp).
-#include "tactigrasp/experience/experiment.hpp"
+// The adjustment experiment (Sec. 5.2.3; adjust.hpp).
+#include "tactigrasp/experiments/adjust.hpp"
 
 #include <omp.h>
 
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <memory>
+#include <optional>
 
-#include "tactigrasp/experience/table_scene.hpp"
+#include "experiments/spec_yaml.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/progress.hpp"
 #include "tactigrasp/core/rng.hpp"
 #include "tactigrasp/core/yaml.hpp"
+#include "tactigrasp/sim/grasp_quality.hpp"
+#include "tactigrasp/sim/pose_error.hpp"
+#include "tactigrasp/sim/scene.hpp"
 
-namespace tg::experience {
+namespace tg::experiments {
 
-void SimulationSpec::validate() const {
-  if (trials < 1) throw Error("experience::SimulationSpec.trials: expected >= 1");
-  if (steps < 0) throw Error("experience::SimulationSpec.steps: expected >= 0");
+using namespace experience;
+
+void AdjustExperimentSpec::validate() const {
+  if (trials < 1) throw Error("experiments::AdjustExperimentSpec.trials: expected >= 1");
+  if (steps < 0) throw Error("experiments::AdjustExperimentSpec.steps: expected >= 0");
   if (!(stable_epsilon >= 0 && std::isfinite(stable_epsilon)))
-    throw Error("experience::SimulationSpec.stable_epsilon: expected a finite value >= 0");
+    throw Error("experiments::AdjustExperimentSpec.stable_epsilon: expected a finite value >= 0");
   adjust.validate();
   execution.validate();
 }
 
-SimulationSpec load_simulation_spec(const std::string& path) {
+AdjustExperimentSpec load_adjust_experiment_spec(const std::string& path) {
   const YamlNode root = load_yaml_file(path);
   if (!root.is_map()) root.fail("expected a map of settings");
   root.check_keys({"experience_spec", "seed", "trials", "steps", "scope", "stable_epsilon", "stop_when_close",
                    "stop_when_stable", "spread_errors", "adjust", "execution"});
-  SimulationSpec s;
-  if (root.has("experience_spec")) {
-    const std::filesystem::path p = root["experience_spec"].as<std::string>();
-    s.experience_spec =
-        p.is_absolute() ? p.string() : (std::filesystem::path(path).parent_path() / p).lexically_normal().string();
-  }
+  AdjustExperimentSpec s;
+  if (root.has("experience_spec")) s.experience_spec = spec_relative_path(root["experience_spec"], path);
   s.seed = root.get<std::uint64_t>("seed", s.seed);
   s.trials = root.get<int>("trials", s.trials);
   s.steps = root.get<int>("steps", s.steps);
@@ -48,20 +51,8 @@ SimulationSpec load_simulation_spec(const std::string& path) {
   s.stop_when_close = root.get<bool>("stop_when_close", s.stop_when_close);
   s.spread_errors = root.get<bool>("spread_errors", s.spread_errors);
   s.stop_when_stable = root.get<bool>("stop_when_stable", s.stop_when_stable);
-  if (root.has("adjust")) {
-    const YamlNode a = root["adjust"];
-    a.check_keys({"k", "local", "t1", "t2"});
-    s.adjust.k = a.get<int>("k", s.adjust.k);
-    s.adjust.local = a.get<int>("local", s.adjust.local);
-    if (a.has("t1")) s.adjust.t1 = a["t1"].as_finite();
-    if (a.has("t2")) s.adjust.t2 = a["t2"].as_finite();
-  }
-  if (root.has("execution")) {
-    const YamlNode e = root["execution"];
-    e.check_keys({"standoff", "max_backoff"});
-    if (e.has("standoff")) s.execution.standoff = e["standoff"].as_finite();
-    if (e.has("max_backoff")) s.execution.max_backoff = e["max_backoff"].as_finite();
-  }
+  if (root.has("adjust")) read_adjust_block(root["adjust"], s.adjust);
+  if (root.has("execution")) read_execution_block(root["execution"], s.execution);
   try {
     s.validate();
   } catch (const Error& e) {
@@ -70,15 +61,15 @@ SimulationSpec load_simulation_spec(const std::string& path) {
   return s;
 }
 
-StepSummary summarise(const std::vector<const Trial*>& trials, int steps, double stable_epsilon,
+AdjustSummary summarise_adjust(const std::vector<const AdjustTrial*>& trials, int steps, double stable_epsilon,
                       double empty_distance) {
-  StepSummary s;
+  AdjustSummary s;
   for (int k = 0; k <= steps; ++k) {
     int stable = 0, with = 0, without = 0;
     double dist = 0;
     std::map<std::string, int> dec, st;
-    for (const Trial* t : trials) {
-      const TrialStep& x = t->steps[k];
+    for (const AdjustTrial* t : trials) {
+      const AdjustStep& x = t->steps[k];
       stable += x.epsilon > stable_epsilon;
       if (x.distance < empty_distance) dist += x.distance, ++with;
       else ++without;
@@ -94,29 +85,33 @@ StepSummary summarise(const std::vector<const Trial*>& trials, int steps, double
   return s;
 }
 
-ExperimentResult run_adjust_experiment(const SimulationSpec& spec_in, const ExperienceData& data,
+AdjustExperimentResult run_adjust_experiment(const AdjustExperimentSpec& spec_in, const ExperienceData& data,
                                        const hand::HandModel& hand, const std::string& catalog,
                                        const ExperimentOptions& options) {
-  SimulationSpec spec = spec_in;
+  AdjustExperimentSpec spec = spec_in;
   if (options.trials_override > 0) spec.trials = options.trials_override;
   if (options.seed_override > 0) spec.seed = options.seed_override;
   spec.validate();
-  if (options.threads < 0) throw Error("experience::ExperimentOptions.threads: expected >= 0");
+  if (options.threads < 0) throw Error("experiments::ExperimentOptions.threads: expected >= 0");
   const auto t0 = std::chrono::steady_clock::now();
   const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
   const auto sel = selected_dofs(hand);
   if (!data.stable.empty() && static_cast<std::size_t>(data.stable[0].dofs.size()) != hand.dofs.size())
     throw Error("experience adjust: the database was built for another hand (DOF count differs)");
 
-  ExperimentResult res;
-  std::vector<std::unique_ptr<TableScene>> scenes;
+  AdjustExperimentResult res;
+  std::vector<sim::Scene> scenes;
+  std::vector<sim::GraspQuality> qualities;
   std::vector<ExperienceIndex> indices;
   std::vector<std::vector<int>> stable_of;  // positions in data.stable per object
   std::unique_ptr<ExperienceIndex> all;
   if (spec.all_objects) all = std::make_unique<ExperienceIndex>(make_index(data));
   for (const auto& o : data.objects) {
     res.objects.push_back(o.name);
-    scenes.push_back(std::make_unique<TableScene>(o.name, catalog, data.spec));
+    geometry::ResolveOptions ro;
+    ro.catalog_path = catalog;
+    scenes.push_back(sim::Scene::on_table(hand, sim::load_object(o.name, ro)));
+    qualities.push_back(spec_quality(data.spec, scenes.back().object()));
     std::vector<int> ids;
     indices.push_back(make_index(data, o.id, &ids));
     stable_of.push_back(ids);
@@ -129,15 +124,15 @@ ExperimentResult run_adjust_experiment(const SimulationSpec& spec_in, const Expe
   Progress progress("adjust", res.trials.size(), popt);
 #pragma omp parallel num_threads(threads)
   {
-    std::vector<std::unique_ptr<collision::World>> worlds(scenes.size());
+    std::vector<std::optional<sim::Scene>> own(scenes.size());  // this thread's copies
 #pragma omp for schedule(dynamic)
     for (std::size_t j = 0; j < res.trials.size(); ++j) {
       const int o = static_cast<int>(j / spec.trials), t = static_cast<int>(j % spec.trials);
-      const TableScene& sc = *scenes[o];
+      if (!own[o]) own[o].emplace(scenes[o]);
+      sim::Scene& sc = *own[o];
+      const sim::GraspQuality& quality = qualities[o];
       const ExperienceIndex& index = spec.all_objects ? *all : indices[o];
-      auto& w = worlds[o];
-      if (!w) w = std::make_unique<collision::World>(sc.make_world(hand));
-      Trial& tr = res.trials[j];
+      AdjustTrial& tr = res.trials[j];
       tr.object = o;
       tr.trial = t;
       Rng rng = Rng::for_item(spec.seed, (static_cast<std::uint64_t>(o) << 32) | static_cast<std::uint64_t>(t));
@@ -148,19 +143,18 @@ ExperimentResult run_adjust_experiment(const SimulationSpec& spec_in, const Expe
       // The hand opens to the planned pre-shape (the Barrett's flat default hits the table).
       sim::AdjustmentOptions execution = spec.execution;
       execution.open_dofs = g.start_dofs;
-      const Pose T_world_obj = sim::apply_pose_error(sc.T_world_object, tr.error.error, sc.world_com());
-      w->set_object_pose(T_world_obj);
+      const Pose T_world_obj = sim::apply_pose_error(sc.nominal_object_pose(), tr.error.error, sc.nominal_com());
+      sc.set_object_pose(T_world_obj);
       Eigen::VectorXd dofs = g.start_dofs;
       for (int d : sel) dofs[d] += tr.error.spread;
-      sim::AutograspResult r =
-          sim::autograsp(hand, *w, sc.T_world_object * g.T_object_start, hand.state_from_dofs(dofs));
+      sim::AutograspResult r = sim::execute_grasp(sc, {g.T_object_start, dofs});
       std::string status = "initial";
       for (int k = 0; k <= spec.steps; ++k) {
-        const sim::TactileReading reading = sim::read_tactile(sensor, *sc.surface, T_world_obj, r);
+        const sim::TactileReading reading = sim::read_tactile(sensor, sc.surface(), T_world_obj, r);
         const GraspSignature gx = signature(reading.contacts, selected_values(sel, r.state.dofs));
         const AdjustResult a = compute_adjustment(index, gx, spec.adjust);
-        TrialStep s;
-        s.epsilon = sc.quality(r, T_world_obj, true).epsilon;
+        AdjustStep s;
+        s.epsilon = quality(r.contacts, T_world_obj, true).epsilon;
         s.distance = a.stable.front().distance;
         s.decision = a.decision;
         s.status = status;
@@ -180,7 +174,7 @@ ExperimentResult run_adjust_experiment(const SimulationSpec& spec_in, const Expe
           continue;
         }
         sim::AutograspResult next =
-            apply_adjustment(hand, *w, sel, r.T_world_palm, r.state.dofs, a.adjustment, execution);
+            apply_adjustment(hand, sc.world(), sel, r.T_world_palm, r.state.dofs, a.adjustment, execution);
         if (next.status == sim::AutograspStatus::in_collision_at_start) {
           status = "kept_blocked";
           continue;
@@ -193,16 +187,77 @@ ExperimentResult run_adjust_experiment(const SimulationSpec& spec_in, const Expe
   }
   progress.finish();
   for (int o = 0; o < n_obj; ++o) {
-    std::vector<const Trial*> ts;
+    std::vector<const AdjustTrial*> ts;
     for (const auto& t : res.trials)
       if (t.object == o) ts.push_back(&t);
-    res.per_object.push_back(summarise(ts, spec.steps, spec.stable_epsilon, data.spec.distance.empty_distance));
+    res.per_object.push_back(summarise_adjust(ts, spec.steps, spec.stable_epsilon, data.spec.distance.empty_distance));
   }
-  std::vector<const Trial*> ts;
+  std::vector<const AdjustTrial*> ts;
   for (const auto& t : res.trials) ts.push_back(&t);
-  res.overall = summarise(ts, spec.steps, spec.stable_epsilon, data.spec.distance.empty_distance);
+  res.overall = summarise_adjust(ts, spec.steps, spec.stable_epsilon, data.spec.distance.empty_distance);
+  res.stable_epsilon = spec.stable_epsilon;
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }
 
-}  // namespace tg::experience
+namespace {
+
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+json series_json(const AdjustSummary& s) {
+  json dec = json::array(), st = json::array();
+  for (const auto& d : s.decisions) dec.push_back(d);
+  for (const auto& d : s.statuses) st.push_back(d);
+  json md = json::array();
+  for (double d : s.mean_distance) md.push_back(std::isfinite(d) ? json(d) : json(nullptr));
+  return {{"fraction_stable", s.fraction_stable}, {"mean_distance", md}, {"no_contact", s.no_contact},
+          {"decisions", dec}, {"statuses", st}};
+}
+
+}  // namespace
+
+json write_adjust_experiment_files(const std::string& out, const std::string& spec_path, const std::string& database,
+                                   const experience::ExperienceSpec& db_spec, const AdjustExperimentResult& r) {
+  const int steps = static_cast<int>(r.overall.fraction_stable.size()) - 1;
+  json j;
+  j["spec"] = spec_path;
+  j["database"] = database;
+  j["trials_per_object"] = r.trials.size() / std::max<std::size_t>(1, r.objects.size());
+  j["steps"] = steps;
+  j["stable_epsilon"] = r.stable_epsilon;
+  j["quality"] = "point contacts, mu " + std::to_string(db_spec.mu) + ", " + quality::to_string(db_spec.gws) +
+                 " GWS, " + std::to_string(db_spec.cone_edges) + " cone edges";
+  j["seconds"] = r.seconds;
+  json per = json::object();
+  for (std::size_t o = 0; o < r.objects.size(); ++o) per[r.objects[o]] = series_json(r.per_object[o]);
+  j["objects"] = per;
+  j["overall"] = series_json(r.overall);
+  std::ofstream(fs::path(out) / "adjust.json") << j.dump(2) << "\n";
+  {
+    std::ofstream csv(fs::path(out) / "adjust_summary.csv");
+    csv << "object,step,fraction_stable,mean_distance,no_contact\n";
+    auto rows = [&](const std::string& name, const AdjustSummary& s) {
+      for (int k = 0; k <= steps; ++k)
+        csv << name << "," << k << "," << s.fraction_stable[k] << "," << s.mean_distance[k] << "," << s.no_contact[k]
+            << "\n";
+    };
+    for (std::size_t o = 0; o < r.objects.size(); ++o) rows(r.objects[o], r.per_object[o]);
+    rows("overall", r.overall);
+  }
+  {
+    std::ofstream csv(fs::path(out) / "adjust_trials.csv");
+    csv << "object,trial,x,y,z,roll,pitch,theta,spread,step,status,decision,epsilon,distance,contacts\n";
+    for (const auto& t : r.trials)
+      for (std::size_t k = 0; k < t.steps.size(); ++k) {
+        const auto& e = t.error.error;
+        const auto& s = t.steps[k];
+        csv << r.objects[t.object] << "," << t.trial << "," << e.x << "," << e.y << "," << e.z << "," << e.roll << ","
+            << e.pitch << "," << e.theta << "," << t.error.spread << "," << k << "," << s.status << ","
+            << experience::to_string(s.decision) << "," << s.epsilon << "," << s.distance << "," << s.contacts << "\n";
+      }
+  }
+  return j;
+}
+
+}  // namespace tg::experiments

@@ -4,7 +4,7 @@
 
 #include "tactigrasp/core/units.hpp"
 #include "tactigrasp/geometry/primitives.hpp"
-#include "tactigrasp/quality/grasp_contacts.hpp"
+#include "tactigrasp/sim/grasp_quality.hpp"
 #include "tactigrasp/quality/quality.hpp"
 
 using namespace tg;
@@ -18,7 +18,7 @@ TEST(GraspContacts, MapsObjectContactsToTheObjectFrameAndDropsTheTable) {
   raw[1].object_normal = T_world_object.linear() * n_object;
   quality::Contact prototype;
   prototype.mu = 0.7;
-  const auto c = quality::contacts_from_grasp(raw, T_world_object, prototype);
+  const auto c = sim::quality_contacts(raw, T_world_object, prototype);
   ASSERT_EQ(c.size(), 1u);
   EXPECT_TRUE(c[0].position.isApprox(p_object, 1e-12));
   EXPECT_TRUE(c[0].normal.isApprox(n_object, 1e-12));
@@ -29,7 +29,7 @@ TEST(GraspContacts, ThreeEquatorialContactsOnASphereAreForceClosure) {
   // The sphere's own vertices as contact points, centre at the origin: rho = radius.
   const double r = 0.02;
   const geometry::TriMesh sphere = geometry::make_sphere(r, 3);
-  const quality::WrenchOptions w = quality::object_wrench_options(sphere, Vec3::Zero());
+  const quality::WrenchOptions w = sim::object_wrench_options(sphere, Vec3::Zero());
   EXPECT_NEAR(w.torque_scale, r, 1e-9);
   std::vector<sim::Contact> raw(3);
   for (int i = 0; i < 3; ++i) {
@@ -39,7 +39,7 @@ TEST(GraspContacts, ThreeEquatorialContactsOnASphereAreForceClosure) {
   }
   quality::Contact prototype;
   prototype.mu = 1.0;
-  const auto q = quality::evaluate(quality::contacts_from_grasp(raw, Pose::Identity(), prototype), w);
+  const auto q = quality::evaluate(sim::quality_contacts(raw, Pose::Identity(), prototype), w);
   EXPECT_EQ(q.status, quality::QualityStatus::ok);
   EXPECT_GT(q.epsilon, 0.5);  // GraspIt!'s sanity figure is about 0.56
   EXPECT_LT(q.epsilon, 0.6);

@@ -1,4 +1,5 @@
-// The experience database: a small real build on the box, Adj, round trip, resume, errors.
+// The experience database built by Algorithm 2 (a small real build on the box): Adj, round
+// trip, resume, thread independence; the adjustment experiment; spec errors.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
@@ -13,11 +14,14 @@
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/units.hpp"
 #include "tactigrasp/experience/database.hpp"
-#include "tactigrasp/experience/experiment.hpp"
+#include "tactigrasp/experiments/adjust.hpp"
+#include "tactigrasp/experiments/experience_builder.hpp"
 #include "tactigrasp/geometry/objects.hpp"
 
-namespace tg::experience {
+namespace tg::experiments {
 namespace {
+
+using namespace tg::experience;
 
 namespace fs = std::filesystem;
 
@@ -293,7 +297,7 @@ TEST(ExperienceBuild, KeepsTheBestCandidateTheTactilePadsSee) {
 
 TEST(AdjustExperiment, SameResultsWhateverTheThreadCount) {
   const ExperienceData d = load_experience(built());
-  SimulationSpec spec;
+  AdjustExperimentSpec spec;
   spec.trials = 4;
   spec.steps = 2;
   ExperimentOptions one, two;
@@ -345,14 +349,14 @@ TEST(ExperienceErrors, BadFilesNameTheFileAndField) {
   const std::string m4 = message([&] { load_experience_spec(spec).validate(); });
   EXPECT_NE(m4.find("candidates"), std::string::npos) << m4;
   std::ofstream(spec) << "trials: 0\n";
-  const std::string m3 = message([&] { load_simulation_spec(spec); });
+  const std::string m3 = message([&] { load_adjust_experiment_spec(spec); });
   EXPECT_NE(m3.find("trials"), std::string::npos) << m3;
   std::ofstream(spec) << "scope: everywhere\n";
-  EXPECT_NE(message([&] { load_simulation_spec(spec); }).find("scope"), std::string::npos);
+  EXPECT_NE(message([&] { load_adjust_experiment_spec(spec); }).find("scope"), std::string::npos);
   // The shipped specs load.
   EXPECT_EQ(load_experience_spec(std::string(TG_SOURCE_DIR) + "/problems/paper/experience.yaml").space.size(), 4563u);
-  EXPECT_EQ(load_simulation_spec(std::string(TG_SOURCE_DIR) + "/problems/paper/simulation.yaml").trials, 110);
+  EXPECT_EQ(load_adjust_experiment_spec(std::string(TG_SOURCE_DIR) + "/problems/paper/simulation.yaml").trials, 110);
 }
 
 }  // namespace
-}  // namespace tg::experience
+}  // namespace tg::experiments

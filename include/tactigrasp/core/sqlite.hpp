@@ -1,20 +1,14 @@
 #pragma once
-// SQLite and JSON plumbing shared by the files tactigrasp keeps in SQLite (the stability
-// datasets of learning/store.hpp, the experience database of experience/database.hpp): a
-// prepared statement whose errors name the file, and the JSON text forms of vectors, poses
-// and tactile contacts that both write into their columns.
+// SQLite plumbing for the files tactigrasp keeps in SQLite (stability datasets, experience
+// databases): a prepared statement whose errors name the file, opening, running SQL and
+// the `metadata(key, value)` table every such file has.
 #include <sqlite3.h>
 
-#include <Eigen/Core>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <vector>
 
-#include "tactigrasp/core/pose.hpp"
-#include "tactigrasp/sim/tactile.hpp"
-
-namespace tg::learning {
+namespace tg {
 
 /// A prepared statement that finalizes itself; every failure throws tg::Error naming
 /// `path` (which must outlive the statement).
@@ -52,13 +46,4 @@ void sqlite_exec(sqlite3* db, const std::string& sql, const std::string& path);
 std::map<std::string, std::string> sqlite_metadata(sqlite3* db, const std::string& path);
 void sqlite_set_metadata(sqlite3* db, const std::string& path, const std::string& key, const std::string& value);
 
-nlohmann::json vector_json(const Eigen::VectorXd& v);
-Eigen::VectorXd json_vector(const nlohmann::json& j);
-/// [x, y, z, qx, qy, qz, qw]; reading checks the count (`what` names the field in errors).
-nlohmann::json pose_json(const Pose& T);
-Pose json_pose(const nlohmann::json& j, const std::string& what = "pose");
-/// [[cell, pad, link, x, y, z, qx, qy, qz, qw, force], ...] (Eq. 1 contacts, palm frame).
-nlohmann::json contacts_json(const std::vector<sim::TactileContact>& contacts);
-std::vector<sim::TactileContact> json_contacts(const nlohmann::json& a);
-
-}  // namespace tg::learning
+}  // namespace tg

@@ -19,38 +19,41 @@
 //   execution: {standoff: 0.05, max_backoff: 0.25}
 //   lift: {squeeze_torque: 1.0, shake_deg: 60}
 #include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "tactigrasp/experiments/options.hpp"
 #include "tactigrasp/pipeline/pipeline.hpp"
 
-namespace tg::pipeline {
+namespace tg::experiments {
 
-struct RunSpec {
+struct ClosedLoopSpec {
   std::string experience_spec;  ///< absolute after loading (empty: none)
   std::string stability_model;  ///< absolute after loading (empty: none)
   std::uint64_t seed = 1;
   int trials = 10;
   std::vector<std::string> objects;
-  Mode baseline = Mode::conventional;
-  PipelineOptions options;      ///< options.mode: the pipeline's mode
+  pipeline::Mode baseline = pipeline::Mode::conventional;
+  pipeline::PipelineOptions options;      ///< options.mode: the pipeline's mode
   void validate() const;        ///< throws tg::Error naming the field
 };
 
 /// Reads a problem; errors name the file, field and line.
-RunSpec load_run_spec(const std::string& path);
+ClosedLoopSpec load_closed_loop_spec(const std::string& path);
 
-struct RunTrial {
-  int object = 0;  ///< index into RunResult::objects
+struct ClosedLoopTrial {
+  int object = 0;  ///< index into ClosedLoopResult::objects
   int trial = 0;
   sim::PoseError error;
   std::uint64_t lift_seed = 0;  ///< ODE's seed, the same for both runs
-  TrialResult with;     ///< the pipeline (spec.options.mode)
-  TrialResult without;  ///< the baseline
+  pipeline::TrialResult with;     ///< the pipeline (spec.options.mode)
+  pipeline::TrialResult without;  ///< the baseline
 };
 
 /// Table 4's columns and Fig. 18's comparison for a set of trials.
-struct Summary {
+struct ClosedLoopSummary {
   int grasps = 0;
   double mean_adjustments = 0;
   int lift_ups = 0;                   ///< pipeline trials that lifted
@@ -66,23 +69,12 @@ struct Summary {
   std::vector<int> adjustment_histogram;  ///< trials by adjustments (0 .. max_adjustments)
 };
 
-struct RunResult {
+struct ClosedLoopResult {
   std::vector<std::string> objects;
-  std::vector<RunTrial> trials;  ///< object-major
-  std::vector<Summary> per_object;
-  Summary overall;
+  std::vector<ClosedLoopTrial> trials;  ///< object-major
+  std::vector<ClosedLoopSummary> per_object;
+  ClosedLoopSummary overall;
   double seconds = 0;
-};
-
-struct RunOptions {
-  int threads = 0;                  ///< OpenMP threads; 0: the default
-  bool progress = true;             ///< tg::Progress on stderr
-  int trials_override = 0;          ///< > 0 replaces spec.trials
-  std::uint64_t seed_override = 0;  ///< > 0 replaces spec.seed
-  /// JSON lines: a first line with the settings, then one line per finished run (object,
-  /// trial, which run, the TrialResult). Present: its runs are reused and only the missing
-  /// ones computed (a checkpoint of other settings: tg::Error). Empty: none.
-  std::string checkpoint;
 };
 
 /// Runs the experiment on `data`'s objects (or spec.objects) with their first stable
@@ -91,10 +83,46 @@ struct RunOptions {
 /// Rng::for_item(seed, o * 2^32 + t), and both of its runs use them: results do not depend
 /// on the thread count or on which objects are run.
 /// `model` may be null when neither mode needs it.
-RunResult run_experiment(const RunSpec& spec, const experience::ExperienceData& data, const hand::HandModel& hand,
-                         const std::string& catalog, const learning::StabilityModel* model,
-                         const RunOptions& options = {});
+/// `checkpoint`: a JSON-lines file, a first line with the settings, then one line per
+/// finished run (object, trial, which run, the TrialResult). Present: its runs are reused
+/// and only the missing ones computed (a checkpoint of other settings: tg::Error). Empty:
+/// none.
+ClosedLoopResult run_closed_loop(const ClosedLoopSpec& spec, const experience::ExperienceData& data,
+                                 const hand::HandModel& hand, const std::string& catalog,
+                                 const learning::StabilityModel* model, const ExperimentOptions& options = {},
+                                 const std::string& checkpoint = "");
 
-Summary summarise(const std::vector<const RunTrial*>& trials, int max_adjustments);
+ClosedLoopSummary summarise_closed_loop(const std::vector<const ClosedLoopTrial*>& trials, int max_adjustments);
 
-}  // namespace tg::pipeline
+// ---- files and report --------------------------------------------------------------
+
+/// Table 4 of the paper (real robot, with adjustment) for one object.
+struct PaperRow {
+  double adjustments = 0, score = 0;
+};
+/// The paper's row for a catalog object, if Table 4 has one.
+std::optional<PaperRow> paper_table4(const std::string& object);
+
+/// What a run's files say about where its inputs came from.
+struct ClosedLoopProvenance {
+  std::string problem;   ///< the problem file
+  std::string database;  ///< the experience database
+  std::string model;     ///< the classifier folder; empty: none
+};
+
+/// Table 4's columns next to the paper's, one row per object and the overall row
+/// (Markdown; what `tactigrasp run` prints).
+std::string closed_loop_table(const ClosedLoopResult& result);
+
+/// Writes OUT/results.json (settings and summaries), OUT/trials.csv (one row per trial)
+/// and OUT/traces.csv (every state of both runs of every trial); returns results.json's
+/// content plus a "files" block naming them and OUT/REPORT.md. `spec` is the spec as run
+/// (overrides applied).
+nlohmann::json write_closed_loop_files(const std::string& out, const ClosedLoopSpec& spec,
+                                       const ClosedLoopResult& result, const ClosedLoopProvenance& provenance);
+
+/// Writes the Markdown report (tables, time per stage; the plots if `plots`).
+void write_closed_loop_report(const std::string& path, const ClosedLoopSpec& spec, const ClosedLoopResult& result,
+                              const ClosedLoopProvenance& provenance, bool plots);
+
+}  // namespace tg::experiments

@@ -20,14 +20,17 @@
 //   adjust: {k: 20, local: 5, t1: 0.010, t2: 0.030}
 //   execution: {standoff: 0.05, max_backoff: 0.25}
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "tactigrasp/experience/database.hpp"
+#include "tactigrasp/experiments/options.hpp"
+#include "tactigrasp/sim/adjustment.hpp"
 
-namespace tg::experience {
+namespace tg::experiments {
 
-struct SimulationSpec {
+struct AdjustExperimentSpec {
   std::string experience_spec;  ///< absolute after loading (empty: none given)
   std::uint64_t seed = 1;
   int trials = 110;
@@ -37,32 +40,32 @@ struct SimulationSpec {
   bool stop_when_close = true;
   bool stop_when_stable = false;
   bool spread_errors = false;
-  AdjustOptions adjust;
+  experience::AdjustOptions adjust;
   sim::AdjustmentOptions execution;
   void validate() const;  ///< throws tg::Error naming the field
 };
 
 /// Reads a simulation spec; errors name the file, field and line.
-SimulationSpec load_simulation_spec(const std::string& path);
+AdjustExperimentSpec load_adjust_experiment_spec(const std::string& path);
 
-struct TrialStep {
+struct AdjustStep {
   double epsilon = 0;       ///< point contacts, the database's quality settings
   double distance = 0;      ///< Eq. 6 to the nearest stable grasp (empty_distance: no contact)
-  Decision decision = Decision::adjust;  ///< of the query on this grasp
+  experience::Decision decision = experience::Decision::adjust;  ///< of the query on this grasp
   std::string status;       ///< what happened at this step: initial, adjusted, kept_close, kept_stable,
                             ///< kept_identity (no entry closer than its stable grasp, or no
                             ///< tactile contact), kept_blocked (the adjustment's start overlapped)
   int contacts = 0;         ///< tactile contacts
 };
 
-struct Trial {
-  int object = 0;           ///< index into ExperimentResult::objects
+struct AdjustTrial {
+  int object = 0;           ///< index into AdjustExperimentResult::objects
   int trial = 0;
-  Perturbation error;
-  std::vector<TrialStep> steps;  ///< steps + 1: index 0 = the initial grasp
+  experience::Perturbation error;
+  std::vector<AdjustStep> steps;  ///< steps + 1: index 0 = the initial grasp
 };
 
-struct StepSummary {
+struct AdjustSummary {
   std::vector<double> fraction_stable;  ///< per step
   std::vector<double> mean_distance;    ///< per step, over the grasps with contacts
   std::vector<int> no_contact;          ///< per step: grasps without tactile contact
@@ -70,29 +73,32 @@ struct StepSummary {
   std::vector<std::map<std::string, int>> statuses;   ///< per step
 };
 
-struct ExperimentResult {
+struct AdjustExperimentResult {
   std::vector<std::string> objects;
-  std::vector<Trial> trials;            ///< object-major
-  std::vector<StepSummary> per_object;
-  StepSummary overall;
+  std::vector<AdjustTrial> trials;            ///< object-major
+  std::vector<AdjustSummary> per_object;
+  AdjustSummary overall;
+  double stable_epsilon = 0;            ///< the spec's, as the fractions were counted
   double seconds = 0;
 };
 
-struct ExperimentOptions {
-  int threads = 0;          ///< OpenMP threads; 0: default
-  bool progress = true;
-  int trials_override = 0;  ///< > 0: replaces spec.trials (--trials)
-  std::uint64_t seed_override = 0;  ///< > 0: replaces spec.seed (--seed)
-};
 
-/// Runs the experiment on the database's objects. Trial t of object o draws its pose
+/// Runs the experiment on the database's objects. AdjustTrial t of object o draws its pose
 /// error from Rng::for_item(seed, o * 2^32 + t): results do not depend on the thread count.
-ExperimentResult run_adjust_experiment(const SimulationSpec& spec, const ExperienceData& data,
+AdjustExperimentResult run_adjust_experiment(const AdjustExperimentSpec& spec, const experience::ExperienceData& data,
                                        const hand::HandModel& hand, const std::string& catalog,
                                        const ExperimentOptions& options = {});
 
+/// Writes OUT/adjust.json (settings; per object and overall, per step: fraction stable,
+/// mean distance, grasps without contact, decisions and statuses), OUT/adjust_summary.csv
+/// and OUT/adjust_trials.csv (one row per trial and step); returns adjust.json's content.
+/// `db_spec` is the database's spec (its quality settings are recorded).
+nlohmann::json write_adjust_experiment_files(const std::string& out, const std::string& spec_path,
+                                             const std::string& database, const experience::ExperienceSpec& db_spec,
+                                             const AdjustExperimentResult& result);
+
 /// Per-step summary of trials (fractions over all of them).
-StepSummary summarise(const std::vector<const Trial*>& trials, int steps, double stable_epsilon,
+AdjustSummary summarise_adjust(const std::vector<const AdjustTrial*>& trials, int steps, double stable_epsilon,
                       double empty_distance);
 
-}  // namespace tg::experience
+}  // namespace tg::experiments

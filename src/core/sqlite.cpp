@@ -1,10 +1,10 @@
-#include "tactigrasp/learning/sqlite_store.hpp"
+#include "tactigrasp/core/sqlite.hpp"
 
 #include <filesystem>
 
 #include "tactigrasp/core/error.hpp"
 
-namespace tg::learning {
+namespace tg {
 
 using json = nlohmann::json;
 
@@ -82,53 +82,4 @@ void sqlite_set_metadata(sqlite3* db, const std::string& path, const std::string
   s.bind(1, key).bind(2, value).step();
 }
 
-json vector_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
-
-Eigen::VectorXd json_vector(const json& j) {
-  const auto v = j.get<std::vector<double>>();
-  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
-}
-
-json pose_json(const Pose& T) {
-  const Eigen::Quaterniond q(T.rotation());
-  const Vec3 t = T.translation();
-  return {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()};
-}
-
-Pose json_pose(const json& j, const std::string& what) {
-  const auto v = j.get<std::vector<double>>();
-  if (v.size() != 7) throw Error(what + ": expected 7 numbers [x, y, z, qx, qy, qz, qw]");
-  Pose T = Pose::Identity();
-  T.linear() = Eigen::Quaterniond(v[6], v[3], v[4], v[5]).normalized().toRotationMatrix();
-  T.translation() = Vec3(v[0], v[1], v[2]);
-  return T;
-}
-
-json contacts_json(const std::vector<sim::TactileContact>& cs) {
-  json a = json::array();
-  for (const auto& c : cs) {
-    const auto& q = c.orientation;
-    a.push_back({c.cell, c.pad, c.link, c.position.x(), c.position.y(), c.position.z(), q.x(), q.y(), q.z(), q.w(),
-                 c.force});
-  }
-  return a;
-}
-
-std::vector<sim::TactileContact> json_contacts(const json& a) {
-  std::vector<sim::TactileContact> cs;
-  for (const auto& e : a) {
-    const auto v = e.get<std::vector<double>>();
-    if (v.size() != 11) throw Error("contacts: expected 11 numbers per contact");
-    sim::TactileContact c;
-    c.cell = static_cast<int>(v[0]);
-    c.pad = static_cast<int>(v[1]);
-    c.link = static_cast<int>(v[2]);
-    c.position = Vec3(v[3], v[4], v[5]);
-    c.orientation = Eigen::Quaterniond(v[9], v[6], v[7], v[8]);
-    c.force = v[10];
-    cs.push_back(c);
-  }
-  return cs;
-}
-
-}  // namespace tg::learning
+}  // namespace tg

@@ -1,5 +1,5 @@
 // The pipeline experiment (Sec. 5.2.4; experiment.hpp).
-#include "tactigrasp/pipeline/experiment.hpp"
+#include "tactigrasp/experiments/closed_loop.hpp"
 
 #include <omp.h>
 
@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <optional>
 #include <tuple>
 #include <nlohmann/json.hpp>
 
@@ -20,32 +21,27 @@
 #include "tactigrasp/core/yaml.hpp"
 #include "tactigrasp/physics/lift_json.hpp"
 #include "tactigrasp/physics/lift_yaml.hpp"
+#include "tactigrasp/sim/scene.hpp"
+#include "experiments/spec_yaml.hpp"
 
-namespace tg::pipeline {
+namespace tg::experiments {
 
-void RunSpec::validate() const {
+using namespace pipeline;
+
+void ClosedLoopSpec::validate() const {
   if (trials < 1) throw Error("pipeline::RunSpec.trials: expected >= 1");
   options.validate();
 }
 
-namespace {
-
-std::string relative_to(const std::string& file, const std::string& p) {
-  const std::filesystem::path q = p;
-  return q.is_absolute() ? p : (std::filesystem::path(file).parent_path() / q).lexically_normal().string();
-}
-
-}  // namespace
-
-RunSpec load_run_spec(const std::string& path) {
+ClosedLoopSpec load_closed_loop_spec(const std::string& path) {
   const YamlNode root = load_yaml_file(path);
   if (!root.is_map()) root.fail("expected a map of settings");
   root.check_keys({"experience_spec", "stability_model", "seed", "trials", "objects", "mode", "baseline",
                    "max_adjustments", "stall_adjustments", "stall_distance", "lift_on_give_up", "adjust", "execution",
                    "lift"});
-  RunSpec s;
-  if (root.has("experience_spec")) s.experience_spec = relative_to(path, root["experience_spec"].as<std::string>());
-  if (root.has("stability_model")) s.stability_model = relative_to(path, root["stability_model"].as<std::string>());
+  ClosedLoopSpec s;
+  if (root.has("experience_spec")) s.experience_spec = spec_relative_path(root["experience_spec"], path);
+  if (root.has("stability_model")) s.stability_model = spec_relative_path(root["stability_model"], path);
   s.seed = root.get<std::uint64_t>("seed", s.seed);
   s.trials = root.get<int>("trials", s.trials);
   if (root.has("objects")) s.objects = root["objects"].as<std::vector<std::string>>("a list of object names");
@@ -63,20 +59,8 @@ RunSpec load_run_spec(const std::string& path) {
   s.options.stall_adjustments = root.get<int>("stall_adjustments", s.options.stall_adjustments);
   if (root.has("stall_distance")) s.options.stall_distance = root["stall_distance"].as_finite();
   s.options.lift_on_give_up = root.get<bool>("lift_on_give_up", s.options.lift_on_give_up);
-  if (root.has("adjust")) {
-    const YamlNode a = root["adjust"];
-    a.check_keys({"k", "local", "t1", "t2"});
-    s.options.adjust.k = a.get<int>("k", s.options.adjust.k);
-    s.options.adjust.local = a.get<int>("local", s.options.adjust.local);
-    if (a.has("t1")) s.options.adjust.t1 = a["t1"].as_finite();
-    if (a.has("t2")) s.options.adjust.t2 = a["t2"].as_finite();
-  }
-  if (root.has("execution")) {
-    const YamlNode e = root["execution"];
-    e.check_keys({"standoff", "max_backoff"});
-    if (e.has("standoff")) s.options.execution.standoff = e["standoff"].as_finite();
-    if (e.has("max_backoff")) s.options.execution.max_backoff = e["max_backoff"].as_finite();
-  }
+  if (root.has("adjust")) read_adjust_block(root["adjust"], s.options.adjust);
+  if (root.has("execution")) read_execution_block(root["execution"], s.options.execution);
   if (root.has("lift")) physics::read_lift_options(root["lift"], s.options.lift);
   try {
     s.validate();
@@ -155,7 +139,7 @@ json lift_settings(const physics::LiftOptions& lift) {
 }
 
 // What a checkpoint's runs depend on (the trial count does not matter: trials are keyed).
-json settings_json(const RunSpec& s) {
+json settings_json(const ClosedLoopSpec& s) {
   const PipelineOptions& o = s.options;
   return {{"seed", s.seed}, {"mode", to_string(o.mode)}, {"baseline", to_string(s.baseline)},
           {"max_adjustments", o.max_adjustments}, {"stall", {o.stall_adjustments, o.stall_distance}},
@@ -210,13 +194,13 @@ Done read_checkpoint(const std::string& path, const json& settings) {
 
 }  // namespace
 
-Summary summarise(const std::vector<const RunTrial*>& trials, int max_adjustments) {
-  Summary s;
+ClosedLoopSummary summarise_closed_loop(const std::vector<const ClosedLoopTrial*>& trials, int max_adjustments) {
+  ClosedLoopSummary s;
   s.grasps = static_cast<int>(trials.size());
   s.stage_seconds.assign(8, 0.0);
   s.adjustment_histogram.assign(static_cast<std::size_t>(max_adjustments) + 1, 0);
   std::vector<double> with, without, diff;
-  for (const RunTrial* t : trials) {
+  for (const ClosedLoopTrial* t : trials) {
     s.mean_adjustments += t->with.adjustments;
     s.lift_ups += t->with.lifted;
     s.baseline_lift_ups += t->without.lifted;
@@ -244,14 +228,15 @@ Summary summarise(const std::vector<const RunTrial*>& trials, int max_adjustment
   return s;
 }
 
-RunResult run_experiment(const RunSpec& spec_in, const experience::ExperienceData& data, const hand::HandModel& hand,
-                         const std::string& catalog, const learning::StabilityModel* model,
-                         const RunOptions& options) {
-  RunSpec spec = spec_in;
+ClosedLoopResult run_closed_loop(const ClosedLoopSpec& spec_in, const experience::ExperienceData& data,
+                                 const hand::HandModel& hand, const std::string& catalog,
+                                 const learning::StabilityModel* model, const ExperimentOptions& options,
+                                 const std::string& checkpoint_path) {
+  ClosedLoopSpec spec = spec_in;
   if (options.trials_override > 0) spec.trials = options.trials_override;
   if (options.seed_override > 0) spec.seed = options.seed_override;
   spec.validate();
-  if (options.threads < 0) throw Error("pipeline::RunOptions.threads: expected >= 0");
+  if (options.threads < 0) throw Error("experiments::ExperimentOptions.threads: expected >= 0");
   if (!data.stable.empty() && static_cast<std::size_t>(data.stable[0].dofs.size()) != hand.dofs.size())
     throw Error("pipeline run: the experience database was built for another hand (DOF count differs)");
   const auto t0 = std::chrono::steady_clock::now();
@@ -265,19 +250,22 @@ RunResult run_experiment(const RunSpec& spec_in, const experience::ExperienceDat
   for (const auto& name : spec.objects)
     if (std::none_of(objects.begin(), objects.end(), [&](const auto* o) { return o->name == name; }))
       throw Error("pipeline run: object '" + name + "' is not in the experience database");
-  RunResult res;
+  ClosedLoopResult res;
   std::vector<experience::ExperienceIndex> indices;
-  std::vector<ObjectScene> scenes;
+  std::vector<sim::Scene> scenes;
+  std::vector<sim::GraspQuality> qualities;
+  std::vector<TrialContext> contexts;
   indices.reserve(objects.size());
+  qualities.reserve(objects.size());
   for (const auto* o : objects) {
     std::vector<int> ids;
     indices.push_back(experience::make_index(data, o->id, &ids));
     if (ids.empty()) throw Error("pipeline run: object '" + o->name + "' has no stable grasp in the database");
-    ObjectScene sc(hand, o->name, catalog, data.spec);
-    sc.experience = &indices.back();
-    sc.planned = &data.stable[ids.front()];
-    sc.model = model;
-    scenes.push_back(std::move(sc));
+    geometry::ResolveOptions ro;
+    ro.catalog_path = catalog;
+    scenes.push_back(sim::Scene::on_table(hand, sim::load_object(o->name, ro)));
+    qualities.push_back(experience::spec_quality(data.spec, scenes.back().object()));
+    contexts.push_back({&qualities.back(), &indices.back(), &data.stable[ids.front()], model});
     res.objects.push_back(o->name);
   }
   const int n_obj = static_cast<int>(scenes.size());
@@ -286,7 +274,7 @@ RunResult run_experiment(const RunSpec& spec_in, const experience::ExperienceDat
   baseline.mode = spec.baseline;
   // Each trial draws its error first; the two runs of a trial are separate items.
   for (std::size_t j = 0; j < res.trials.size(); ++j) {
-    RunTrial& tr = res.trials[j];
+    ClosedLoopTrial& tr = res.trials[j];
     tr.object = static_cast<int>(j / spec.trials);
     tr.trial = static_cast<int>(j % spec.trials);
     // Keyed by the database's object id: a subset of objects sees the same errors.
@@ -298,11 +286,11 @@ RunResult run_experiment(const RunSpec& spec_in, const experience::ExperienceDat
   const json settings = settings_json(spec);
   Done done;
   std::ofstream checkpoint;
-  if (!options.checkpoint.empty()) {
-    done = read_checkpoint(options.checkpoint, settings);
-    const bool fresh = !std::filesystem::exists(options.checkpoint) || std::filesystem::file_size(options.checkpoint) == 0;
-    checkpoint.open(options.checkpoint, std::ios::app);
-    if (!checkpoint) throw Error(options.checkpoint + ": cannot write");
+  if (!checkpoint_path.empty()) {
+    done = read_checkpoint(checkpoint_path, settings);
+    const bool fresh = !std::filesystem::exists(checkpoint_path) || std::filesystem::file_size(checkpoint_path) == 0;
+    checkpoint.open(checkpoint_path, std::ios::app);
+    if (!checkpoint) throw Error(checkpoint_path + ": cannot write");
     if (fresh) checkpoint << json{{"settings", settings}}.dump() << "\n" << std::flush;
   }
   ProgressOptions popt;
@@ -310,19 +298,19 @@ RunResult run_experiment(const RunSpec& spec_in, const experience::ExperienceDat
   Progress progress("run", 2 * res.trials.size(), popt);
 #pragma omp parallel num_threads(threads)
   {
-    std::vector<std::unique_ptr<collision::World>> worlds(scenes.size());
+    std::vector<std::optional<sim::Scene>> own(scenes.size());  // this thread's copies
 #pragma omp for schedule(dynamic)
     for (std::size_t k = 0; k < 2 * res.trials.size(); ++k) {
-      RunTrial& tr = res.trials[k / 2];
+      ClosedLoopTrial& tr = res.trials[k / 2];
       const int run = static_cast<int>(k % 2);
       TrialResult& out = run == 0 ? tr.with : tr.without;
       const auto key = std::make_tuple(res.objects[tr.object], tr.trial, run);
       if (const auto it = done.find(key); it != done.end()) {
         out = it->second;
       } else {
-        auto& w = worlds[tr.object];
-        if (!w) w = std::make_unique<collision::World>(scenes[tr.object].make_world());
-        out = run_trial(scenes[tr.object], *w, tr.error, run == 0 ? spec.options : baseline, tr.lift_seed);
+        auto& sc = own[tr.object];
+        if (!sc) sc.emplace(scenes[tr.object]);
+        out = run_trial(*sc, contexts[tr.object], tr.error, run == 0 ? spec.options : baseline, tr.lift_seed);
         if (checkpoint.is_open()) {
           const std::string line =
               json{{"object", std::get<0>(key)}, {"trial", tr.trial}, {"run", run}, {"result", trial_json(out)}}.dump();
@@ -334,16 +322,16 @@ RunResult run_experiment(const RunSpec& spec_in, const experience::ExperienceDat
     }
   }
   progress.finish();
-  std::vector<const RunTrial*> all;
+  std::vector<const ClosedLoopTrial*> all;
   for (int o = 0; o < n_obj; ++o) {
-    std::vector<const RunTrial*> ts;
+    std::vector<const ClosedLoopTrial*> ts;
     for (const auto& t : res.trials)
       if (t.object == o) ts.push_back(&t), all.push_back(&t);
-    res.per_object.push_back(summarise(ts, spec.options.max_adjustments));
+    res.per_object.push_back(summarise_closed_loop(ts, spec.options.max_adjustments));
   }
-  res.overall = summarise(all, spec.options.max_adjustments);
+  res.overall = summarise_closed_loop(all, spec.options.max_adjustments);
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }
 
-}  // namespace tg::pipeline
+}  // namespace tg::experiments

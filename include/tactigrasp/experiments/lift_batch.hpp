@@ -1,0 +1,78 @@
+#pragma once
+// Many ODE lift-and-shake tests from one spec: every run's grasp is executed on the table
+// (serially), then the lift tests run in forked children, `threads` at a time. Run i's ODE
+// seed is seed + i unless the run gives one, so results do not depend on the thread count.
+//
+// Spec YAML (paths relative to the spec; example in tests/physics/lift_batch_example.yaml):
+//   hand: ../../models/hands/barrett_bh8_280     # required
+//   catalog: ../../models/objects/objects.yaml   # optional (default: the caller's default)
+//   seed: 1
+//   options: {...}             # any physics::LiftOptions field by name (physics/lift_yaml.hpp)
+//   runs:
+//     - {object: cylinder, approach_dir: [1, 0, 0]}
+//     - {object: box, grasp: box_grasp.yaml, squeeze_torque: 2.0, seed: 7}
+// Per run: `object` (required), the sim::GraspRequest fields (grasp, approach_dir, roll,
+// spread, scale_to, no_approach) and overrides mu, squeeze_torque, squeeze_force,
+// lift_height, shake_deg, seed. Without mu, a run uses its object's catalog friction.
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "tactigrasp/experiments/options.hpp"
+#include "tactigrasp/hand/hand_model.hpp"
+#include "tactigrasp/physics/lift_test.hpp"
+#include "tactigrasp/sim/grasp_request.hpp"
+
+namespace tg::experiments {
+
+struct LiftBatchRun {
+  sim::GraspRequest grasp;   ///< on_table: the table is part of the protocol
+  physics::LiftOptions options;
+  bool mu_given = false;     ///< false: mu is the object's friction
+};
+
+struct LiftBatchSpec {
+  std::string hand;     ///< absolute after loading
+  std::string catalog;  ///< absolute after loading
+  std::uint64_t seed = 1;
+  std::vector<LiftBatchRun> runs;
+};
+
+/// Reads a spec; errors name the file, line and field. `default_catalog` serves a spec
+/// without `catalog`.
+LiftBatchSpec load_lift_batch_spec(const std::string& path, const std::string& default_catalog);
+
+/// One executed run.
+struct LiftBatchItem {
+  std::string object, file;  ///< the object's name and mesh file
+  double mass = 0, friction = 0;
+  std::size_t triangles = 0;
+  sim::AutograspResult grasp;
+  physics::LiftOptions options;  ///< as run (mu resolved)
+  bool executed = false;         ///< the grasp could be executed: a lift test ran
+  physics::LiftResult lift;
+};
+
+struct LiftBatchResult {
+  std::vector<LiftBatchItem> items;
+  int lifted = 0;
+  double mean_score = 0;  ///< over the executed runs
+};
+
+/// Runs the batch with `hand` (the spec's). tg::Error names the run that failed to load.
+LiftBatchResult run_lift_batch(const LiftBatchSpec& spec, const hand::HandModel& hand, const std::string& spec_path,
+                               const ExperimentOptions& options = {});
+
+/// Whether an autograsp result can be lifted (not missed, not in collision at the start).
+bool liftable(const sim::AutograspResult& grasp);
+
+/// The JSON of a grasp as `lift` and `lift-batch` print it: object and autograsp blocks.
+nlohmann::json lift_grasp_json(const LiftBatchItem& item);
+/// lift-batch's JSON: hand, spec, jobs, per run grasp, options, lift; lifted, mean_score.
+nlohmann::json lift_batch_json(const LiftBatchResult& result, const std::string& hand, const std::string& spec_path,
+                               int threads);
+/// One CSV line per run.
+void write_lift_batch_csv(const std::string& path, const LiftBatchResult& result);
+
+}  // namespace tg::experiments

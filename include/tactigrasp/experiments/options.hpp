@@ -1,0 +1,15 @@
+#pragma once
+// How an experiment runs (not what it computes): threads, progress, and the command
+// line's overrides of the spec's trials and seed.
+#include <cstdint>
+
+namespace tg::experiments {
+
+struct ExperimentOptions {
+  int threads = 0;                  ///< OpenMP threads; 0: the OpenMP default
+  bool progress = true;             ///< tg::Progress on stderr
+  int trials_override = 0;          ///< > 0 replaces the spec's trials
+  std::uint64_t seed_override = 0;  ///< > 0 replaces the spec's seed
+};
+
+}  // namespace tg::experiments

@@ -1,0 +1,113 @@
+#pragma once
+// The planners' convergence benchmark. For each problem of the spec and each algorithm,
+// `repeats` seeded runs:
+//   cold: from the problem's reference palm pose perturbed by a pose error (uniform
+//         translation in a cube of ±cold.position, rotation about a uniform axis through
+//         the object's centre of mass by an angle uniform in ±cold.angle_deg) and a
+//         uniform random pre-shape, local bounds around that start;
+//   warm: from a nearby stable grasp, i.e. the problem's stable grasp (planned once from
+//         the unperturbed reference) moved by a smaller pose error (warm.position,
+//         warm.angle_deg), warm-start bounds.
+// The pose error of repeat r is the same for every algorithm. Runs are spread over the
+// threads (one plan() per thread), so results do not depend on their number.
+//
+// Spec YAML (problems/planning/convergence.yaml; defaults shown):
+//   seed: 1
+//   repeats: 10
+//   budget: 2000                # evaluations per cold run
+//   target_epsilon: 0.1
+//   stop_at_target: true
+//   algorithms: [LN_BOBYQA, SA, RANDOM, ...]     # required
+//   cold: {position: 0.02, angle_deg: 10}
+//   warm: {algorithms: [], budget: 300, position: 0.005, angle_deg: 3,
+//          reference_budget: 1000, reference_starts: 4, reference_algorithm: LN_SBPLX}
+//   problems:                   # required; each one of object / cgal_mesh
+//     - {name: cup, object: cup, approach_dir: [1, 0, 0], roll: 0, paper: true}
+//     - {name: bunny, cgal_mesh: bunny00.off, scale_to: 0.15}
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tactigrasp/experiments/options.hpp"
+#include "tactigrasp/hand/hand_model.hpp"
+#include "tactigrasp/planning/planner.hpp"
+
+namespace tg::experiments {
+
+struct PlannerBenchmarkProblem {
+  std::string name, object, cgal_mesh;  ///< a catalog object or mesh file, or a libcgal-demo mesh
+  double scale_to = 0;                  ///< metres; > 0 scales the mesh
+  Vec3 approach = Vec3::UnitX();        ///< object frame: the reference palm's side
+  double roll = 0;                      ///< rad
+  bool paper = false;                   ///< one of the paper's objects
+};
+
+struct PlannerBenchmarkSpec {
+  std::uint64_t seed = 1;
+  int repeats = 10;
+  int budget = 2000;
+  double target = 0.1;
+  bool stop_at_target = true;
+  std::vector<std::string> algorithms;
+  double cold_position = 0.02, cold_angle = 0.174532925199433;  ///< m, rad (10 degrees)
+  std::vector<std::string> warm_algorithms;
+  int warm_budget = 300;
+  double warm_position = 0.005, warm_angle = 0.0523598775598299;  ///< m, rad (3 degrees)
+  int reference_budget = 1000, reference_starts = 4;
+  std::string reference_algorithm = "LN_SBPLX";
+  std::vector<PlannerBenchmarkProblem> problems;
+};
+
+/// Reads a spec; errors name the file, line and field (unknown algorithms included).
+PlannerBenchmarkSpec load_planner_benchmark_spec(const std::string& path);
+
+struct PlannerBenchmarkRun {
+  int problem = 0;
+  std::string mode, algorithm;  ///< mode: cold or warm
+  int repeat = 0;
+  planning::StartResult start;  ///< one start per run
+  double start_epsilon = 0;     ///< epsilon of the first evaluation
+  double best_epsilon = 0;
+  double evaluations_per_second = 0;
+};
+
+struct PlannerBenchmarkProblemResult {
+  PlannerBenchmarkProblem problem;
+  std::string skipped;  ///< why the problem was not run (empty: it was)
+  std::size_t triangles = 0;
+  std::optional<planning::PlannedGrasp> stable;  ///< the warm runs' stable grasp
+};
+
+/// Per (problem, mode, algorithm).
+struct PlannerBenchmarkSummary {
+  std::string problem, mode, algorithm;
+  bool paper = false;
+  int runs = 0;
+  double success_rate = 0, start_success_rate = 0;
+  double median_evaluations_to_target = 0, median_seconds_to_target = 0;  ///< +inf: most runs failed
+  double median_best_epsilon = 0, max_best_epsilon = 0, evaluations_per_second = 0;
+};
+
+struct PlannerBenchmarkResult {
+  std::vector<PlannerBenchmarkProblemResult> problems;
+  std::vector<PlannerBenchmarkRun> runs;
+  std::vector<PlannerBenchmarkSummary> summary;
+  double single_thread_evaluations_per_second = 0;
+  int threads = 0;
+};
+
+/// Runs the benchmark with `hand`; catalog objects come from `catalog`, libcgal-demo
+/// meshes are extracted into `mesh_dir` (a problem whose mesh is not available is
+/// skipped, with the reason). options.trials_override replaces the repeats.
+PlannerBenchmarkResult run_planner_benchmark(const PlannerBenchmarkSpec& spec, const hand::HandModel& hand,
+                                             const std::string& catalog, const std::string& mesh_dir,
+                                             const ExperimentOptions& options = {});
+
+/// Writes OUT/runs.csv (one row per run), OUT/traces.csv (every improvement), OUT/summary.csv
+/// and OUT/summary.json (returned).
+nlohmann::json write_planner_benchmark_files(const std::string& out, const std::string& spec_path,
+                                             const PlannerBenchmarkSpec& spec, const PlannerBenchmarkResult& result);
+
+}  // namespace tg::experiments

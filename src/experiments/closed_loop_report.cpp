@@ -1,0 +1,176 @@
+// The closed loop's files and report (closed_loop.hpp).
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "tactigrasp/core/error.hpp"
+#include "tactigrasp/core/units.hpp"
+#include "tactigrasp/experiments/closed_loop.hpp"
+
+namespace tg::experiments {
+
+namespace {
+
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+const std::map<std::string, PaperRow> kTable4 = {{"snapple_bottle", {5.5, 1.0}},
+                                                 {"box", {3.3, 0.95}},
+                                                 {"detergent_bottle", {2.1, 0.75}},
+                                                 {"cup", {2.4, 0.95}},
+                                                 {"rock", {3.0, 0.95}}};
+
+constexpr int kStates = 8;
+
+json summary_json(const ClosedLoopSummary& s) {
+  json st = json::object();
+  for (int i = 0; i < kStates; ++i) st[pipeline::to_string(static_cast<pipeline::State>(i))] = s.stage_seconds[i];
+  auto ci = [](double x) { return std::isnan(x) ? json(nullptr) : json(x); };
+  return {{"grasps", s.grasps},
+          {"mean_adjustments", s.mean_adjustments},
+          {"lift_ups", s.lift_ups},
+          {"baseline_lift_ups", s.baseline_lift_ups},
+          {"score_with_adjustment", s.score_with_adjustment},
+          {"score_without_adjustment", s.score_without_adjustment},
+          {"ci95_with", ci(s.ci_with)},
+          {"ci95_without", ci(s.ci_without)},
+          {"ci95_difference", ci(s.ci_difference)},
+          {"explorations", s.explorations},
+          {"gave_up", s.gave_up},
+          {"mean_seconds", s.mean_seconds},
+          {"baseline_mean_seconds", s.baseline_mean_seconds},
+          {"stage_seconds", st},
+          {"adjustment_histogram", s.adjustment_histogram}};
+}
+
+void write_trials_csv(const std::string& path, const ClosedLoopResult& r) {
+  std::ofstream csv(path);
+  if (!csv) throw Error(path + ": cannot write");
+  csv << "object,trial,x_mm,y_mm,theta_deg,adjustments,explorations,lifted,gave_up,score,epsilon,volume,seconds,"
+         "baseline_lifted,baseline_score,baseline_epsilon,baseline_volume,baseline_seconds\n";
+  for (const auto& t : r.trials)
+    csv << r.objects[t.object] << ',' << t.trial << ',' << t.error.x * 1e3 << ',' << t.error.y * 1e3 << ','
+        << t.error.theta * 180 / kPi << ',' << t.with.adjustments << ',' << t.with.explorations << ','
+        << t.with.lifted << ',' << t.with.gave_up << ',' << t.with.score << ',' << t.with.epsilon << ','
+        << t.with.volume << ',' << t.with.seconds << ',' << t.without.lifted << ',' << t.without.score << ','
+        << t.without.epsilon << ',' << t.without.volume << ',' << t.without.seconds << "\n";
+}
+
+std::string fmt(const char* f, double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, x);
+  return buf;
+}
+
+std::string with_ci(double m, double ci) { return std::isnan(ci) ? fmt("%.2f", m) : fmt("%.2f", m) + fmt(" ± %.2f", ci); }
+
+std::string stage_table(const ClosedLoopResult& r) {
+  std::string s = "| object |";
+  for (int i = 0; i < kStates; ++i) s += std::string(" ") + pipeline::to_string(static_cast<pipeline::State>(i)) + " |";
+  s += " total |\n|---|";
+  for (int i = 0; i <= kStates; ++i) s += "---:|";
+  s += "\n";
+  auto row = [&](const std::string& name, const ClosedLoopSummary& m) {
+    s += "| " + name + " |";
+    for (int i = 0; i < kStates; ++i) s += fmt(" %.3f |", m.stage_seconds[i]);
+    s += fmt(" %.3f |\n", m.mean_seconds);
+  };
+  for (std::size_t o = 0; o < r.objects.size(); ++o) row(r.objects[o], r.per_object[o]);
+  row("overall", r.overall);
+  return s;
+}
+
+}  // namespace
+
+std::optional<PaperRow> paper_table4(const std::string& object) {
+  const auto p = kTable4.find(object);
+  if (p == kTable4.end()) return std::nullopt;
+  return p->second;
+}
+
+std::string closed_loop_table(const ClosedLoopResult& r) {
+  std::string s =
+      "| object | grasps | mean adjustments (paper) | lift-ups | score with adjustment (paper) | score without "
+      "adjustment | explorations | s / trial |\n|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  auto row = [&](const std::string& name, const ClosedLoopSummary& m) {
+    const auto p = kTable4.find(name);
+    const std::string pa = p == kTable4.end() ? "" : fmt(" (%.1f)", p->second.adjustments);
+    const std::string ps = p == kTable4.end() ? "" : fmt(" (%.2f)", p->second.score);
+    s += "| " + name + " | " + std::to_string(m.grasps) + " | " + fmt("%.1f", m.mean_adjustments) + pa + " | " +
+         std::to_string(m.lift_ups) + " / " + std::to_string(m.grasps) + " | " + with_ci(m.score_with_adjustment, m.ci_with) +
+         ps + " | " + with_ci(m.score_without_adjustment, m.ci_without) + " | " + std::to_string(m.explorations) +
+         " | " + fmt("%.2f", m.mean_seconds) + " |\n";
+  };
+  for (std::size_t o = 0; o < r.objects.size(); ++o) row(r.objects[o], r.per_object[o]);
+  row("overall", r.overall);
+  return s;
+}
+
+json write_closed_loop_files(const std::string& out_dir, const ClosedLoopSpec& spec, const ClosedLoopResult& r,
+                             const ClosedLoopProvenance& provenance) {
+  const fs::path out = out_dir;
+  json j = {{"problem", provenance.problem},
+            {"seed", spec.seed},
+            {"trials_per_object", spec.trials},
+            {"mode", pipeline::to_string(spec.options.mode)},
+            {"baseline", pipeline::to_string(spec.baseline)},
+            {"max_adjustments", spec.options.max_adjustments},
+            {"database", provenance.database},
+            {"model", provenance.model},
+            {"seconds", r.seconds}};
+  j["objects"] = json::array();
+  for (std::size_t o = 0; o < r.objects.size(); ++o) {
+    json x = summary_json(r.per_object[o]);
+    x["name"] = r.objects[o];
+    if (const auto p = paper_table4(r.objects[o]))
+      x["paper"] = {{"mean_adjustments", p->adjustments}, {"score_with_adjustment", p->score}};
+    j["objects"].push_back(x);
+  }
+  j["overall"] = summary_json(r.overall);
+  write_trials_csv((out / "trials.csv").string(), r);
+  std::vector<pipeline::LabelledTrace> traces;
+  for (const auto& t : r.trials) {
+    traces.push_back({r.objects[t.object], t.trial, t.with.mode, t.with.trace});
+    traces.push_back({r.objects[t.object], t.trial, t.without.mode, t.without.trace});
+  }
+  pipeline::write_traces_csv((out / "traces.csv").string(), traces);
+  const std::string results = (out / "results.json").string();
+  {
+    std::ofstream f(results);
+    if (!f) throw Error(results + ": cannot write");
+    f << j.dump(2) << "\n";
+  }
+  j["files"] = {{"report", (out / "REPORT.md").string()}, {"results", results}, {"trials", (out / "trials.csv").string()},
+                {"traces", (out / "traces.csv").string()}};
+  return j;
+}
+
+void write_closed_loop_report(const std::string& path, const ClosedLoopSpec& spec, const ClosedLoopResult& r,
+                              const ClosedLoopProvenance& provenance, bool plots) {
+  std::ofstream md(path);
+  if (!md) throw Error(path + ": cannot write");
+  md << "# Pipeline run (Fig. 2; paper Sec. 5.2.4, Table 4, Fig. 18)\n\n"
+     << "Problem `" << provenance.problem << "`, seed " << spec.seed << ", " << r.overall.grasps << " trials ("
+     << (r.objects.empty() ? 0 : r.overall.grasps / static_cast<int>(r.objects.size())) << " per object), mode `"
+     << pipeline::to_string(spec.options.mode) << "` against `" << pipeline::to_string(spec.baseline) << "`, at most "
+     << spec.options.max_adjustments << " adjustments. Experience `" << provenance.database << "`, classifier `"
+     << (provenance.model.empty() ? "none" : provenance.model) << "`. Wall time " << fmt("%.1f", r.seconds) << " s.\n\n"
+     << "Scores are the ODE lift-and-shake's (0 fell, 0.5 moved in the hand, 1 held); a trial the pipeline "
+        "never lifted (it gave up) scores 0. Paper values (real robot, Table 4) in parentheses. "
+        "± : 95 % interval (normal approximation), shown from 30 trials.\n\n"
+     << closed_loop_table(r) << "\n";
+  if (!std::isnan(r.overall.ci_difference))
+    md << "Overall difference with − without adjustment: "
+       << fmt("%.3f", r.overall.score_with_adjustment - r.overall.score_without_adjustment) << " ± "
+       << fmt("%.3f", r.overall.ci_difference) << " (paired 95 % interval).\n\n";
+  md << "## Time per trial by stage (s, mean over the pipeline's trials)\n\n" << stage_table(r) << "\n";
+  if (plots)
+    md << "## Plots\n\n![scores](pipeline_scores.png)\n\n![adjustments](pipeline_adjustments.png)\n\n"
+          "![timing](pipeline_timing.png)\n\n";
+  md << "Files: `results.json` (summaries), `trials.csv` (one row per trial), `traces.csv` (every state of every "
+        "trial, both runs), `checkpoint.jsonl` (finished runs; a rerun reuses them).\n";
+}
+
+}  // namespace tg::experiments

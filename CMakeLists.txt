@@ -16,24 +16,18 @@ option(TG_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TG_BUILD_BENCH "Build the benchmarks in bench/" ON)
 
 # ---- dependencies (Debian packages, see cmake/install-deps.sh) ----------------------
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(Ceres REQUIRED)
-find_package(NLopt REQUIRED)
-find_package(fcl REQUIRED)
-find_package(CGAL REQUIRED)
-find_package(SQLite3 REQUIRED)
-find_package(yaml-cpp REQUIRED)
-find_package(nlohmann_json REQUIRED)
-find_package(CLI11 REQUIRED)
-find_package(urdfdom REQUIRED)
-find_package(OpenMP REQUIRED COMPONENTS CXX)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
-find_library(LIBSVM_LIBRARY NAMES svm REQUIRED)
-find_path(LIBSVM_INCLUDE_DIR NAMES libsvm/svm.h REQUIRED)
+# The libraries' list is shared with the package config (cmake/tactigraspDependencies.cmake).
+list(PREPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+macro(tg_dependency)
+  find_package(${ARGV} REQUIRED)
+endmacro()
+macro(tg_pkg_config prefix module)
+  pkg_check_modules(${prefix} REQUIRED IMPORTED_TARGET ${module})
+endmacro()
+include(cmake/tactigraspDependencies.cmake)
+find_package(CLI11 REQUIRED)  # the command line only
 add_library(tg_libsvm INTERFACE)
-target_link_libraries(tg_libsvm INTERFACE ${LIBSVM_LIBRARY})
-target_include_directories(tg_libsvm SYSTEM INTERFACE ${LIBSVM_INCLUDE_DIR})
+target_link_libraries(tg_libsvm INTERFACE libsvm::libsvm)
 
 set(TG_WARNINGS -Wall -Wextra -Wpedantic)
 
@@ -59,7 +53,7 @@ endfunction()
 
 tg_module(core      DEPS Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 tg_module(geometry  DEPS tg_core)
-tg_module(hand      DEPS tg_geometry ${urdfdom_LIBRARIES})
+tg_module(hand      DEPS tg_geometry urdfdom::urdfdom_model)
 tg_module(collision DEPS tg_hand fcl)
 tg_module(sim       DEPS tg_collision)
 tg_module(quality   DEPS tg_sim)  # wrench sets alone need only core; grasp_contacts uses sim
@@ -73,7 +67,6 @@ tg_module(experience DEPS tg_learning tg_planning)
 tg_module(pipeline  DEPS tg_experience tg_physics)
 # CGAL is a private dependency of geometry (mesh I/O) so its heavy headers stay there.
 target_link_libraries(tg_geometry PRIVATE CGAL::CGAL)
-target_include_directories(tg_hand SYSTEM PUBLIC ${urdfdom_INCLUDE_DIRS})
 
 add_library(tactigrasp INTERFACE)
 target_link_libraries(tactigrasp INTERFACE ${TG_MODULES})

@@ -70,6 +70,7 @@ target_link_libraries(tg_geometry PRIVATE CGAL::CGAL)
 
 add_library(tactigrasp INTERFACE)
 target_link_libraries(tactigrasp INTERFACE ${TG_MODULES})
+target_compile_features(tactigrasp INTERFACE cxx_std_20)  # the public headers are C++20
 add_library(tactigrasp::tactigrasp ALIAS tactigrasp)
 
 # ---- the command-line tool -----------------------------------------------------------
@@ -92,5 +93,5 @@ if(TG_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-install(TARGETS tactigrasp_cli RUNTIME DESTINATION bin)
-install(DIRECTORY include/ DESTINATION include)
+# The data directory in the build tree, the install and the exported package.
+include(cmake/package.cmake)

@@ -80,7 +80,6 @@ set_target_properties(tactigrasp_cli PROPERTIES OUTPUT_NAME tactigrasp)
 target_link_libraries(tactigrasp_cli PRIVATE tactigrasp::tactigrasp CLI11::CLI11)
 target_include_directories(tactigrasp_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(tactigrasp_cli PRIVATE ${TG_WARNINGS})
-target_compile_definitions(tactigrasp_cli PRIVATE TG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(TG_BUILD_TESTS)
   enable_testing()

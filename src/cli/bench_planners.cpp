@@ -173,7 +173,7 @@ double median(std::vector<double> v) {
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 struct BenchArgs {
-  std::string spec, out, hand = kDefaultHand, catalog = kDefaultCatalog;
+  std::string spec, out, hand = kDefaultHand.path(), catalog = kDefaultCatalog.path();
   int jobs = 0;
   std::optional<int> repeats;
   bool quiet = false;
@@ -407,8 +407,8 @@ void add_bench_planners_command(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", a->out, "Output directory")->required();
-  cmd->add_option("--hand", a->hand, "Hand directory")->capture_default_str();
-  cmd->add_option("--catalog", a->catalog, "Object catalog YAML")->capture_default_str();
+  cmd->add_option("--hand", a->hand, "Hand directory")->default_str(kDefaultHand.shown());
+  cmd->add_option("--catalog", a->catalog, "Object catalog YAML")->default_str(kDefaultCatalog.shown());
   cmd->add_option("--jobs", a->jobs, "Parallel runs (0: OpenMP default)")->capture_default_str();
   cmd->add_option_function<int>("--repeats", [a](int v) { a->repeats = v; }, "Override the spec's repeats");
   cmd->add_flag("--quiet", a->quiet, "No progress on stderr");

@@ -14,6 +14,7 @@
 #include "cli/commands.hpp"
 #include "cli/experience_db.hpp"
 #include "cli/grasp_options.hpp"
+#include "tactigrasp/core/data_dir.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/experience/database.hpp"
 #include "tactigrasp/experience/experiment.hpp"
@@ -280,10 +281,8 @@ void run_adjust(const AdjustArgs& a) {
       }
   }
   if (!a.no_plot) {
-    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string cmd = python + " '" + std::string(TG_SOURCE_DIR) + "/bench/plot_adjust.py' '" +
-                            (fs::path(a.out) / "adjust.json").string() + "' '" + a.out + "'";
-    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "warning: the plots failed (%s)\n", cmd.c_str());
+    const ScriptRun plot = run_plot_script("plot_adjust.py", {(fs::path(a.out) / "adjust.json").string(), a.out});
+    if (!plot.ok) std::fprintf(stderr, "warning: the plots failed (%s)\n", plot.command.c_str());
     else j["plots"] = {(fs::path(a.out) / "adjust_distance.png").string(), (fs::path(a.out) / "adjust_stable.png").string()};
   }
   if (a.json_out) {

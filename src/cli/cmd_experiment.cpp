@@ -36,8 +36,8 @@ using nlohmann::json;
 const std::array<const char*, 5> kPaperObjects = {"snapple_bottle", "box", "detergent_bottle", "cup", "rock"};
 
 struct LiftVsQualityArgs {
-  std::string hand = kDefaultHand;
-  std::string catalog = kDefaultCatalog;
+  std::string hand = kDefaultHand.path();
+  std::string catalog = kDefaultCatalog.path();
   int grasps = 500;
   std::uint64_t seed = 1;
   std::string out = ".";
@@ -230,8 +230,8 @@ void add_experiment_commands(CLI::App& app) {
   lvq->add_option("--out", a->out, "Output folder")->capture_default_str();
   lvq->add_option("--jobs", a->jobs, "Lift tests run at once (forked processes; default: the cores)")
       ->capture_default_str();
-  lvq->add_option("--hand", a->hand, "Hand directory (needs a 'spread' DOF)")->capture_default_str();
-  lvq->add_option("--catalog", a->catalog, "Object catalog YAML")->capture_default_str();
+  lvq->add_option("--hand", a->hand, "Hand directory (needs a 'spread' DOF)")->default_str(kDefaultHand.shown());
+  lvq->add_option("--catalog", a->catalog, "Object catalog YAML")->default_str(kDefaultCatalog.shown());
   lvq->add_option("--epsilon-threshold", a->epsilon_threshold, "Predicted good: epsilon above this")
       ->capture_default_str();
   lvq->add_option("--volume-threshold", a->volume_threshold, "... and volume above this")->capture_default_str();

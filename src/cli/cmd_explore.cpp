@@ -441,8 +441,8 @@ PatchesSpec load_patches_spec(const std::string& path) {
 
 struct PatchesArgs {
   std::string spec;
-  std::string hand = kDefaultHand;
-  std::string catalog = kDefaultCatalog;
+  std::string hand = kDefaultHand.path();
+  std::string catalog = kDefaultCatalog.path();
   std::optional<std::uint64_t> seed;
   std::optional<int> trials;
   std::string out;
@@ -645,8 +645,8 @@ void add_explore_commands(CLI::App& app) {
   xp->add_option_function<std::uint64_t>("--seed", [xa](std::uint64_t v) { xa->seed = v; }, "Override the spec's seed");
   xp->add_option_function<int>("--trials", [xa](int v) { xa->trials = v; }, "Override the trials per object");
   xp->add_option("--out", xa->out, "Output folder (CSV, JSON, the first trial's patches and meshes)");
-  xp->add_option("--hand", xa->hand, "Hand directory")->capture_default_str();
-  xp->add_option("--catalog", xa->catalog, "Object catalog YAML")->capture_default_str();
+  xp->add_option("--hand", xa->hand, "Hand directory")->default_str(kDefaultHand.shown());
+  xp->add_option("--catalog", xa->catalog, "Object catalog YAML")->default_str(kDefaultCatalog.shown());
   xp->add_flag("--json", xa->json, "JSON summary on stdout");
   xp->callback([xa] { run_patches_experiment(*xa); });
 }

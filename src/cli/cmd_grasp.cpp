@@ -212,9 +212,9 @@ void run_grasp(const GraspCommandArgs& args) {
 }
 
 struct DemoArgs {
-  std::string hand = kDefaultHand;
+  std::string hand = kDefaultHand.path();
   std::string object = "snapple_bottle";
-  std::string catalog = kDefaultCatalog;
+  std::string catalog = kDefaultCatalog.path();
   bool json = false;
 };
 
@@ -275,9 +275,9 @@ void add_grasp_commands(CLI::App& app) {
 
   auto da = std::make_shared<DemoArgs>();
   auto* demo = app.add_subcommand("demo", "Grasp the default object from a few directions and summarise");
-  demo->add_option("--hand", da->hand, "Hand directory")->capture_default_str();
+  demo->add_option("--hand", da->hand, "Hand directory")->default_str(kDefaultHand.shown());
   demo->add_option("--object", da->object, "Catalog name or mesh file")->capture_default_str();
-  demo->add_option("--catalog", da->catalog, "Object catalog YAML")->capture_default_str();
+  demo->add_option("--catalog", da->catalog, "Object catalog YAML")->default_str(kDefaultCatalog.shown());
   demo->add_flag("--json", da->json, "JSON on stdout");
   demo->callback([da] { run_demo(*da); });
 }

@@ -138,7 +138,7 @@ void run_batch(const std::string& spec_path, int jobs, const std::string& csv_pa
   };
   spec.check_keys({"hand", "catalog", "seed", "options", "runs"});
   const std::string hand_dir = resolve(spec["hand"].as<std::string>("a folder"));
-  const std::string catalog = spec.has("catalog") ? resolve(spec["catalog"].as<std::string>()) : kDefaultCatalog;
+  const std::string catalog = spec.has("catalog") ? resolve(spec["catalog"].as<std::string>()) : kDefaultCatalog.path();
   physics::LiftOptions base;
   bool base_mu = false;
   if (spec.has("options")) {
@@ -284,11 +284,11 @@ void run_pinch(const std::string& hand_dir, bool critical, double tolerance) {
 }  // namespace
 
 void add_lift_commands(CLI::App& app) {
-  auto pinch_hand = std::make_shared<std::string>(std::string(TG_SOURCE_DIR) + "/models/hands/parallel_jaw");
+  auto pinch_hand = std::make_shared<std::string>(kParallelJawHand.path());
   auto critical = std::make_shared<bool>(false);
   auto tolerance = std::make_shared<double>(0.01);
   auto* pinch = app.add_subcommand("lift-pinch", "Validate the lift test on the analytic two-finger pinch (24 cases)");
-  pinch->add_option("--hand", *pinch_hand, "Parallel-jaw hand folder")->capture_default_str();
+  pinch->add_option("--hand", *pinch_hand, "Parallel-jaw hand folder")->default_str(kParallelJawHand.shown());
   pinch->add_flag("--critical", *critical, "Also bisect the critical squeeze force per object and mu");
   pinch->add_option("--tolerance", *tolerance, "Bisection tolerance, fraction of mg/(2 mu)")->capture_default_str();
   pinch->callback([=] { run_pinch(*pinch_hand, *critical, *tolerance); });

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/shipped.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/geometry/objects.hpp"
 
@@ -13,8 +14,6 @@ namespace {
 
 using nlohmann::json;
 using namespace tg::geometry;
-
-const std::string kDefaultCatalog = std::string(TG_SOURCE_DIR) + "/models/objects/objects.yaml";
 
 json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
@@ -66,9 +65,9 @@ void add_objects_commands(CLI::App& app) {
   objects->require_subcommand(1);
 
   auto* gen = objects->add_subcommand("generate", "Write the procedural test objects and objects.yaml");
-  auto out = std::make_shared<std::string>(std::string(TG_SOURCE_DIR) + "/models/objects");
+  auto out = std::make_shared<std::string>(kObjectsDir.path());
   auto seed = std::make_shared<std::uint64_t>(1);
-  gen->add_option("--out", *out, "Output folder")->capture_default_str();
+  gen->add_option("--out", *out, "Output folder")->default_str(kObjectsDir.shown());
   gen->add_option("--seed", *seed, "Seed (the rock's shape)")->capture_default_str();
   gen->callback([out, seed] {
     const auto objs = generate_objects(*seed);
@@ -84,12 +83,12 @@ void add_objects_commands(CLI::App& app) {
 
   auto* info = objects->add_subcommand("info", "List the catalog, or report one object or mesh file");
   auto target = std::make_shared<std::string>();
-  auto catalog = std::make_shared<std::string>(kDefaultCatalog);
+  auto catalog = std::make_shared<std::string>(kDefaultCatalog.path());
   auto scale_to = std::make_shared<double>(0);
   auto units = std::make_shared<std::string>("m");
   auto as_json = std::make_shared<bool>(false);
   info->add_option("object", *target, "Catalog name or mesh file (OFF, OBJ, PLY, STL); none: list the catalog");
-  info->add_option("--catalog", *catalog, "Object catalog YAML")->capture_default_str();
+  info->add_option("--catalog", *catalog, "Object catalog YAML")->default_str(kDefaultCatalog.shown());
   info->add_option("--scale-to", *scale_to, "Scale so the largest bbox side is L metres, recentred at the COM");
   info->add_option("--units", *units, "Units of a mesh file: m, cm, mm, in")
       ->check(CLI::IsMember({"m", "cm", "mm", "in"}))

@@ -13,6 +13,7 @@
 #include "cli/commands.hpp"
 #include "cli/experience_db.hpp"
 #include "cli/grasp_options.hpp"
+#include "tactigrasp/core/data_dir.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/units.hpp"
 #include "tactigrasp/pipeline/experiment.hpp"
@@ -178,7 +179,7 @@ void run(const RunArgs& a) {
   const ex::ExperienceData data = ex::load_experience(db);
 
   const std::string model_dir =
-      !a.model.empty() ? a.model : !spec.stability_model.empty() ? spec.stability_model : kDefaultStabilityModel;
+      !a.model.empty() ? a.model : !spec.stability_model.empty() ? spec.stability_model : kDefaultStabilityModel.path();
   auto needs = [](pl::Mode m) { return m != pl::Mode::conventional && m != pl::Mode::ground_truth; };
   std::unique_ptr<learning::StabilityModel> model;
   if (needs(spec.options.mode) || needs(spec.baseline)) {
@@ -239,11 +240,9 @@ void run(const RunArgs& a) {
   }
   bool plots = false;
   if (!a.no_plot) {
-    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string cmd = python + " '" + std::string(TG_SOURCE_DIR) + "/bench/plot_pipeline.py' '" + results +
-                            "' '" + a.out + "'";
-    plots = std::system(cmd.c_str()) == 0;
-    if (!plots) std::fprintf(stderr, "warning: the plots failed (%s)\n", cmd.c_str());
+    const ScriptRun plot = run_plot_script("plot_pipeline.py", {results, a.out});
+    plots = plot.ok;
+    if (!plots) std::fprintf(stderr, "warning: the plots failed (%s)\n", plot.command.c_str());
   }
   const std::string report = (out / "REPORT.md").string();
   write_report(report, a, used, r, db, model ? model_dir : "none", plots);

@@ -2,7 +2,6 @@
 // `tactigrasp stability train | eval | predict`: the bag-of-words + SVM classifier.
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -12,6 +11,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/grasp_options.hpp"
+#include "tactigrasp/core/data_dir.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/geometry/surface_fit.hpp"
 #include "tactigrasp/learning/dataset.hpp"
@@ -47,7 +47,7 @@ json metrics_json(const learning::Metrics& m) {
 // ---- dataset generate ------------------------------------------------------------------
 
 struct GenerateArgs {
-  std::string spec, out, hand = kDefaultHand;
+  std::string spec, out, hand = kDefaultHand.path();
   std::optional<std::uint64_t> seed;
   std::vector<std::string> objects;
   int threads = 0;
@@ -154,7 +154,7 @@ void run_train(const TrainArgs& a) {
 // ---- stability eval --------------------------------------------------------------------
 
 struct EvalArgs {
-  std::string model = kDefaultStabilityModel, data, subset = "test", plot;
+  std::string model = kDefaultStabilityModel.path(), data, subset = "test", plot;
   bool json_out = false;
 };
 
@@ -205,12 +205,8 @@ void run_eval(const EvalArgs& a) {
   if (!a.plot.empty()) {
     const std::string tmp = a.plot + ".json";
     std::ofstream(tmp) << j.dump();
-    // Debian's python3 has python3-matplotlib (cmake/install-deps.sh); a python3 earlier on
-    // PATH may not.
-    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string cmd = python + " '" + std::string(TG_SOURCE_DIR) + "/bench/plot_stability.py' '" + tmp + "' '" +
-                            a.plot + "'";
-    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "warning: the plot failed (%s)\n", cmd.c_str());
+    const ScriptRun plot = run_plot_script("plot_stability.py", {tmp, a.plot});
+    if (!plot.ok) std::fprintf(stderr, "warning: the plot failed (%s)\n", plot.command.c_str());
     fs::remove(tmp);
     j["plot"] = a.plot;
   }
@@ -230,7 +226,7 @@ void run_eval(const EvalArgs& a) {
 // ---- stability predict -----------------------------------------------------------------
 
 struct PredictArgs {
-  std::string model = kDefaultStabilityModel;
+  std::string model = kDefaultStabilityModel.path();
   GraspArgs grasp;
   int repeat = 1;
   bool json_out = false;
@@ -284,7 +280,7 @@ void add_stability_commands(CLI::App& app) {
   gen->add_option("--out", ga->out, "SQLite file; an existing one of the same spec is resumed")->required();
   gen->add_option("--seed", ga->seed, "Override the spec's seed");
   gen->add_option("--objects", ga->objects, "Extra mesh files grasped after the families");
-  gen->add_option("--hand", ga->hand, "Hand directory")->capture_default_str();
+  gen->add_option("--hand", ga->hand, "Hand directory")->default_str(kDefaultHand.shown());
   gen->add_option("--threads", ga->threads, "OpenMP threads (0: all)");
   gen->add_flag("--quiet", ga->quiet, "No progress on stderr");
   gen->callback([ga] { run_generate(*ga); });
@@ -321,17 +317,17 @@ void add_stability_commands(CLI::App& app) {
 
   auto ea = std::make_shared<EvalArgs>();
   auto* ev = stab->add_subcommand("eval", "Accuracy, FPR, FNR, confusion matrix and per-family table");
-  ev->add_option("--model", ea->model, "Model folder")->capture_default_str();
+  ev->add_option("--model", ea->model, "Model folder")->default_str(kDefaultStabilityModel.shown());
   ev->add_option("--data", ea->data, "Dataset SQLite file")->required();
   ev->add_option("--subset", ea->subset, "test or train (the model's split, from report.json) or all")
       ->capture_default_str();
-  ev->add_option("--plot", ea->plot, "Write a per-family bar chart PNG (bench/plot_stability.py)");
+  ev->add_option("--plot", ea->plot, "Write a per-family bar chart PNG (<data>/scripts/plot_stability.py)");
   ev->add_flag("--json", ea->json_out, "JSON on stdout");
   ev->callback([ea] { run_eval(*ea); });
 
   auto pa = std::make_shared<PredictArgs>();
   auto* pr = stab->add_subcommand("predict", "Execute a grasp, read the pads and predict its stability");
-  pr->add_option("--model", pa->model, "Model folder")->capture_default_str();
+  pr->add_option("--model", pa->model, "Model folder")->default_str(kDefaultStabilityModel.shown());
   add_grasp_options(*pr, pa->grasp);
   pr->add_option("--repeat", pa->repeat, "Time the tactile simulation and the prediction over N runs")
       ->capture_default_str();

@@ -11,8 +11,8 @@ namespace tg::cli {
 namespace fs = std::filesystem;
 namespace ex = tg::experience;
 
-std::string hand_of(const ex::ExperienceSpec& s) { return s.hand.empty() ? kDefaultHand : s.hand; }
-std::string catalog_of(const ex::ExperienceSpec& s) { return s.catalog.empty() ? kDefaultCatalog : s.catalog; }
+std::string hand_of(const ex::ExperienceSpec& s) { return s.hand.empty() ? kDefaultHand.path() : s.hand; }
+std::string catalog_of(const ex::ExperienceSpec& s) { return s.catalog.empty() ? kDefaultCatalog.path() : s.catalog; }
 
 namespace {
 

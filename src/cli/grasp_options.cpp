@@ -12,10 +12,6 @@
 
 namespace tg::cli {
 
-const std::string kDefaultHand = std::string(TG_SOURCE_DIR) + "/models/hands/barrett_bh8_280";
-const std::string kDefaultCatalog = std::string(TG_SOURCE_DIR) + "/models/objects/objects.yaml";
-const std::string kDefaultStabilityModel = std::string(TG_SOURCE_DIR) + "/models/stability";
-
 namespace {
 
 Vec3 parse_vec3(const std::string& text, const std::string& option) {
@@ -53,9 +49,9 @@ Scene load_scene(const std::string& hand_dir, const std::string& object, const s
 }
 
 void add_grasp_options(CLI::App& cmd, GraspArgs& a) {
-  cmd.add_option("--hand", a.hand, "Hand directory (hand.yaml + URDF)")->capture_default_str();
+  cmd.add_option("--hand", a.hand, "Hand directory (hand.yaml + URDF)")->default_str(kDefaultHand.shown());
   cmd.add_option("--object", a.object, "Catalog name or mesh file (OFF, OBJ, PLY, STL)")->required();
-  cmd.add_option("--catalog", a.catalog, "Object catalog YAML")->capture_default_str();
+  cmd.add_option("--catalog", a.catalog, "Object catalog YAML")->default_str(kDefaultCatalog.shown());
   cmd.add_option("--scale-to", a.scale_to,
                  "Scale the mesh so its largest bounding-box side is L metres and recentre it at its centre of mass");
   cmd.add_option("--approach-dir", a.approach_dir,

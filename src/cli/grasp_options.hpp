@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/shipped.hpp"
 #include "tactigrasp/core/pose.hpp"
 #include "tactigrasp/geometry/objects.hpp"
 #include "tactigrasp/hand/hand_model.hpp"
@@ -14,10 +15,6 @@
 #include "tactigrasp/sim/placement.hpp"
 
 namespace tg::cli {
-
-extern const std::string kDefaultHand;     ///< models/hands/barrett_bh8_280
-extern const std::string kDefaultCatalog;  ///< models/objects/objects.yaml
-extern const std::string kDefaultStabilityModel;  ///< models/stability (the shipped classifier)
 
 struct Scene {
   hand::HandModel hand;
@@ -31,9 +28,9 @@ Scene load_scene(const std::string& hand_dir, const std::string& object, const s
 
 /// The options of `tactigrasp grasp` that say what to grasp and how.
 struct GraspArgs {
-  std::string hand = kDefaultHand;
+  std::string hand = kDefaultHand.path();
   std::string object;
-  std::string catalog = kDefaultCatalog;
+  std::string catalog = kDefaultCatalog.path();
   double scale_to = 0;
   std::string approach_dir;
   double roll = 0;

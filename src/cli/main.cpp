@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "cli/commands.hpp"
+#include "cli/shipped.hpp"
 #include "tactigrasp/core/error.hpp"
 
 namespace {
@@ -23,18 +24,21 @@ int main(int argc, char** argv) {
   CLI::App app{"tactigrasp: grasp planning under pose uncertainty with tactile feedback"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Print help for every subcommand");
-  tg::cli::add_hand_commands(app);
-  tg::cli::add_objects_commands(app);
-  tg::cli::add_grasp_commands(app);
-  tg::cli::add_quality_commands(app);
-  tg::cli::add_lift_commands(app);
-  tg::cli::add_experiment_commands(app);
-  tg::cli::add_plan_commands(app);
-  tg::cli::add_stability_commands(app);
-  tg::cli::add_experience_commands(app);
-  tg::cli::add_explore_commands(app);
-  tg::cli::add_run_commands(app);
+  app.footer(tg::cli::kDataHelp);
   try {
+    // The commands' defaults are resolved in the data directory here, so a missing one is
+    // reported like any other bad input.
+    tg::cli::add_hand_commands(app);
+    tg::cli::add_objects_commands(app);
+    tg::cli::add_grasp_commands(app);
+    tg::cli::add_quality_commands(app);
+    tg::cli::add_lift_commands(app);
+    tg::cli::add_experiment_commands(app);
+    tg::cli::add_plan_commands(app);
+    tg::cli::add_stability_commands(app);
+    tg::cli::add_experience_commands(app);
+    tg::cli::add_explore_commands(app);
+    tg::cli::add_run_commands(app);
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);

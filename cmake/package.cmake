@@ -47,7 +47,7 @@ foreach(target ${TG_MODULES})
 endforeach()
 set_target_properties(tg_libsvm PROPERTIES EXPORT_NAME libsvm)
 install(TARGETS ${TG_MODULES} tg_libsvm tactigrasp EXPORT tactigraspTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION include)
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(EXPORT tactigraspTargets NAMESPACE tactigrasp:: DESTINATION ${TG_CMAKE_DESTINATION})
 configure_package_config_file(cmake/tactigraspConfig.cmake.in ${PROJECT_BINARY_DIR}/tactigraspConfig.cmake
   INSTALL_DESTINATION ${TG_CMAKE_DESTINATION} PATH_VARS TG_DATA_DESTINATION)

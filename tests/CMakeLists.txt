@@ -32,3 +32,8 @@ tg_module_tests(cli)
 if(TARGET test_cli)
   add_dependencies(test_cli tactigrasp_cli)
 endif()
+
+# The installed package: the example built against it, the CLI moved with the source hidden.
+add_test(NAME install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${PROJECT_BINARY_DIR}
+  ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER} ${CMAKE_COMMAND})
+set_tests_properties(install PROPERTIES LABELS install TIMEOUT 600)

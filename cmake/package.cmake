@@ -4,8 +4,9 @@
 # Layout of an install into PREFIX:
 #   bin/tactigrasp                     the command line
 #   include/tactigrasp/<module>/       public headers
-#   lib/libtg_<module>.a               one static library per module
-#   lib/cmake/tactigrasp/              tactigraspConfig.cmake, its version and targets files
+#   lib/libtg_<module>.a               one static library per module (lib: CMAKE_INSTALL_LIBDIR)
+#   lib/cmake/tactigrasp/              tactigraspConfig.cmake, its version and targets files,
+#                                      the dependency list and Findlibsvm.cmake
 #   share/tactigrasp/                  the data directory: models/{hands,objects,stability},
 #                                      scripts/ (plot scripts), problems/
 # tg::data_dir() (tactigrasp/core/data_dir.hpp) finds share/tactigrasp from bin/, so the

@@ -18,8 +18,8 @@ namespace {
 namespace xp = tg::experiments;
 
 struct LiftVsQualityArgs {
-  std::string hand = kDefaultHand;
-  std::string catalog = kDefaultCatalog;
+  std::string hand = kDefaultHand.path();
+  std::string catalog = kDefaultCatalog.path();
   xp::LiftVsQualitySpec spec;
   std::string out = ".";
   int jobs = std::max(1, omp_get_num_procs());
@@ -51,8 +51,8 @@ void add_experiment_commands(CLI::App& app) {
   lvq->add_option("--out", a->out, "Output folder")->capture_default_str();
   lvq->add_option("--jobs", a->jobs, "Lift tests run at once (forked processes; default: the cores)")
       ->capture_default_str();
-  lvq->add_option("--hand", a->hand, "Hand directory (needs a 'spread' DOF)")->capture_default_str();
-  lvq->add_option("--catalog", a->catalog, "Object catalog YAML")->capture_default_str();
+  lvq->add_option("--hand", a->hand, "Hand directory (needs a 'spread' DOF)")->default_str(kDefaultHand.shown());
+  lvq->add_option("--catalog", a->catalog, "Object catalog YAML")->default_str(kDefaultCatalog.shown());
   lvq->add_option("--epsilon-threshold", a->spec.epsilon_threshold, "Predicted good: epsilon above this")
       ->capture_default_str();
   lvq->add_option("--volume-threshold", a->spec.volume_threshold, "... and volume above this")->capture_default_str();

@@ -256,8 +256,8 @@ void run_explore_and_plan(ExploreArgs a) {
 
 struct PatchesArgs {
   std::string spec;
-  std::string hand = kDefaultHand;
-  std::string catalog = kDefaultCatalog;
+  std::string hand = kDefaultHand.path();
+  std::string catalog = kDefaultCatalog.path();
   std::optional<std::uint64_t> seed;
   std::optional<int> trials;
   std::string out;
@@ -316,8 +316,8 @@ void add_explore_commands(CLI::App& app) {
   patches_cmd->add_option_function<std::uint64_t>("--seed", [xa](std::uint64_t v) { xa->seed = v; }, "Override the spec's seed");
   patches_cmd->add_option_function<int>("--trials", [xa](int v) { xa->trials = v; }, "Override the trials per object");
   patches_cmd->add_option("--out", xa->out, "Output folder (CSV, JSON, the first trial's patches and meshes)");
-  patches_cmd->add_option("--hand", xa->hand, "Hand directory")->capture_default_str();
-  patches_cmd->add_option("--catalog", xa->catalog, "Object catalog YAML")->capture_default_str();
+  patches_cmd->add_option("--hand", xa->hand, "Hand directory")->default_str(kDefaultHand.shown());
+  patches_cmd->add_option("--catalog", xa->catalog, "Object catalog YAML")->default_str(kDefaultCatalog.shown());
   patches_cmd->add_flag("--json", xa->json, "JSON summary on stdout");
   patches_cmd->callback([xa] { run_patches_experiment(*xa); });
 }

@@ -106,7 +106,7 @@ void run_lift(const LiftArgs& a) {
 }
 
 void run_batch(const std::string& spec_path, int jobs, const std::string& csv_path) {
-  const xp::LiftBatchSpec spec = xp::load_lift_batch_spec(spec_path, kDefaultCatalog);
+  const xp::LiftBatchSpec spec = xp::load_lift_batch_spec(spec_path, kDefaultCatalog.path());
   const hand::HandModel hand = hand::HandModel::load(spec.hand);
   xp::ExperimentOptions eo;
   eo.threads = jobs;
@@ -163,11 +163,11 @@ void run_pinch(const std::string& hand_dir, bool critical, double tolerance) {
 }  // namespace
 
 void add_lift_commands(CLI::App& app) {
-  auto pinch_hand = std::make_shared<std::string>(std::string(TG_SOURCE_DIR) + "/models/hands/parallel_jaw");
+  auto pinch_hand = std::make_shared<std::string>(kParallelJawHand.path());
   auto critical = std::make_shared<bool>(false);
   auto tolerance = std::make_shared<double>(0.01);
   auto* pinch = app.add_subcommand("lift-pinch", "Validate the lift test on the analytic two-finger pinch (24 cases)");
-  pinch->add_option("--hand", *pinch_hand, "Parallel-jaw hand folder")->capture_default_str();
+  pinch->add_option("--hand", *pinch_hand, "Parallel-jaw hand folder")->default_str(kParallelJawHand.shown());
   pinch->add_flag("--critical", *critical, "Also bisect the critical squeeze force per object and mu");
   pinch->add_option("--tolerance", *tolerance, "Bisection tolerance, fraction of mg/(2 mu)")->capture_default_str();
   pinch->callback([=] { run_pinch(*pinch_hand, *critical, *tolerance); });

@@ -11,6 +11,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/grasp_options.hpp"
+#include "tactigrasp/core/data_dir.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/experiments/closed_loop.hpp"
 #include "tactigrasp/experiments/experience_builder.hpp"
@@ -63,7 +64,7 @@ void run(const RunArgs& a) {
   const ex::ExperienceData data = ex::load_experience(db);
 
   const std::string model_dir =
-      !a.model.empty() ? a.model : !spec.stability_model.empty() ? spec.stability_model : kDefaultStabilityModel;
+      !a.model.empty() ? a.model : !spec.stability_model.empty() ? spec.stability_model : kDefaultStabilityModel.path();
   auto needs = [](pl::Mode m) { return m != pl::Mode::conventional && m != pl::Mode::ground_truth; };
   std::unique_ptr<learning::StabilityModel> model;
   if (needs(spec.options.mode) || needs(spec.baseline)) {
@@ -91,11 +92,9 @@ void run(const RunArgs& a) {
   json j = xp::write_closed_loop_files(a.out, spec, r, provenance);
   bool plots = false;
   if (!a.no_plot) {
-    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string cmd = python + " '" + std::string(TG_SOURCE_DIR) + "/bench/plot_pipeline.py' '" +
-                            j["files"]["results"].get<std::string>() + "' '" + a.out + "'";
-    plots = std::system(cmd.c_str()) == 0;
-    if (!plots) std::fprintf(stderr, "warning: the plots failed (%s)\n", cmd.c_str());
+    const ScriptRun plot = run_plot_script("plot_pipeline.py", {j["files"]["results"].get<std::string>(), a.out});
+    plots = plot.ok;
+    if (!plots) std::fprintf(stderr, "warning: the plots failed (%s)\n", plot.command.c_str());
   }
   const std::string report = j["files"]["report"].get<std::string>();
   xp::write_closed_loop_report(report, spec, r, provenance, plots);

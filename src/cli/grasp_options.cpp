@@ -10,12 +10,10 @@
 
 namespace tg::cli {
 
-const std::string kDefaultHand = std::string(TG_SOURCE_DIR) + "/models/hands/barrett_bh8_280";
-const std::string kDefaultCatalog = std::string(TG_SOURCE_DIR) + "/models/objects/objects.yaml";
-const std::string kDefaultStabilityModel = std::string(TG_SOURCE_DIR) + "/models/stability";
-
-std::string hand_of(const experience::ExperienceSpec& s) { return s.hand.empty() ? kDefaultHand : s.hand; }
-std::string catalog_of(const experience::ExperienceSpec& s) { return s.catalog.empty() ? kDefaultCatalog : s.catalog; }
+std::string hand_of(const experience::ExperienceSpec& s) { return s.hand.empty() ? kDefaultHand.path() : s.hand; }
+std::string catalog_of(const experience::ExperienceSpec& s) {
+  return s.catalog.empty() ? kDefaultCatalog.path() : s.catalog;
+}
 
 namespace {
 
@@ -61,9 +59,9 @@ void print_warnings(const geometry::ResolvedObject& object) {
 }
 
 void add_grasp_options(CLI::App& cmd, GraspArgs& a) {
-  cmd.add_option("--hand", a.hand, "Hand directory (hand.yaml + URDF)")->capture_default_str();
+  cmd.add_option("--hand", a.hand, "Hand directory (hand.yaml + URDF)")->default_str(kDefaultHand.shown());
   cmd.add_option("--object", a.object, "Catalog name or mesh file (OFF, OBJ, PLY, STL)")->required();
-  cmd.add_option("--catalog", a.catalog, "Object catalog YAML")->capture_default_str();
+  cmd.add_option("--catalog", a.catalog, "Object catalog YAML")->default_str(kDefaultCatalog.shown());
   cmd.add_option("--scale-to", a.scale_to,
                  "Scale the mesh so its largest bounding-box side is L metres and recentre it at its centre of mass");
   cmd.add_option("--approach-dir", a.approach_dir,

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/shipped.hpp"
 #include "tactigrasp/core/pose.hpp"
 #include "tactigrasp/experience/database.hpp"
 #include "tactigrasp/geometry/objects.hpp"
@@ -18,10 +19,6 @@
 #include "tactigrasp/sim/scene.hpp"
 
 namespace tg::cli {
-
-extern const std::string kDefaultHand;     ///< models/hands/barrett_bh8_280
-extern const std::string kDefaultCatalog;  ///< models/objects/objects.yaml
-extern const std::string kDefaultStabilityModel;  ///< models/stability (the shipped classifier)
 
 /// An experience spec's hand and catalog, or the defaults when it names none.
 std::string hand_of(const experience::ExperienceSpec& spec);
@@ -36,9 +33,9 @@ void print_warnings(const geometry::ResolvedObject& object);
 
 /// The options of `tactigrasp grasp` that say what to grasp and how (sim::GraspRequest).
 struct GraspArgs {
-  std::string hand = kDefaultHand;
+  std::string hand = kDefaultHand.path();
   std::string object;
-  std::string catalog = kDefaultCatalog;
+  std::string catalog = kDefaultCatalog.path();
   double scale_to = 0;
   std::string approach_dir;
   double roll = 0;

@@ -80,47 +80,28 @@ struct GraspQualityArgs {
 nlohmann::json vec_json(const Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
 
 void run_grasp_quality(const GraspQualityArgs& a) {
-  if (a.mu && !(*a.mu >= 0 && std::isfinite(*a.mu)))
-    throw Error("--mu: expected a finite coefficient >= 0, got " + std::to_string(*a.mu));
-  if (a.cone_edges < 3) throw Error("--cone-edges: expected at least 3 edges, got " + std::to_string(a.cone_edges));
+  sim::GraspQualityOptions qo;
+  qo.model = a.model == "soft" ? quality::ContactModel::soft : quality::ContactModel::point;
+  qo.mu = a.mu;
+  qo.cone_edges = a.cone_edges;
+  qo.validate();
   const GraspRun e = execute_grasp(a.grasp);
   const auto& obj = e.scene.object();
-
-  quality::Contact prototype;
-  prototype.mu = a.mu.value_or(obj.info.friction);
-  prototype.model = a.model == "soft" ? quality::ContactModel::soft : quality::ContactModel::point;
-  // Soft contacts carry their own ellipse from the soft-contact model (sim/soft_contact.hpp).
-  std::vector<sim::SoftContact> soft;
-  if (prototype.model == quality::ContactModel::soft) {
-    const geometry::SurfaceIndex index(obj.mesh);
-    soft = sim::soft_contacts(e.scene.hand(), e.result.joints, e.result.T_world_palm, e.result.contacts, index,
-                              Pose::Identity());
-  }
-  const auto contacts = prototype.model == quality::ContactModel::soft
-                            ? sim::quality_contacts(soft, Pose::Identity(), prototype.mu)
-                            : sim::quality_contacts(e.result.contacts, Pose::Identity(), prototype);
-  quality::WrenchOptions wo = sim::object_wrench_options(obj.mesh, obj.mass.center_of_mass);
-  wo.cone_edges = a.cone_edges;
-  wo.validate();
-
-  const quality::WrenchSetResult ws = quality::build_wrench_set(contacts, wo);
-  quality::QualityResult q;
-  if (contacts.empty()) {
-    q.message = "the grasp has no contacts on the object";
-  } else if (ws.status != quality::WrenchStatus::ok) {
-    q.message = ws.message;
-  } else {
-    q = quality::evaluate(ws.wrenches);
-    if (!a.dump.empty()) quality::write_wrench_file(a.dump, ws.wrenches);
-  }
+  const sim::GraspQualityReport report = sim::evaluate_grasp(e.scene, e.result, qo);
+  const auto& q = report.quality;
+  const auto& contacts = report.contacts;
+  const auto& wo = report.wrench;
+  const auto& ws = report.wrenches;
+  if (!a.dump.empty() && !contacts.empty() && ws.status == quality::WrenchStatus::ok)
+    quality::write_wrench_file(a.dump, ws.wrenches);
 
   nlohmann::json j = quality_json(q);
   if (contacts.empty()) j["status"] = "no_contacts";
   j["object"] = obj.info.name;
   j["hand"] = e.scene.hand().name;
   j["grasp_status"] = sim::status_name(e.result.status);
-  j["contact_model"] = quality::to_string(prototype.model);
-  j["mu"] = prototype.mu;
+  j["contact_model"] = quality::to_string(qo.model);
+  j["mu"] = report.mu;
   j["cone_edges"] = wo.cone_edges;
   j["gws"] = quality::to_string(wo.type);
   j["torque_center"] = vec_json(wo.torque_center);

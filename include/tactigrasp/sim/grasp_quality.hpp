@@ -3,13 +3,16 @@
 // contacts in the object frame, and an object's mesh and centre of mass give the torque
 // centre and scale (GraspIt! conventions). The quality module itself works on wrench sets
 // alone and knows nothing of hands or meshes.
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "tactigrasp/geometry/trimesh.hpp"
 #include "tactigrasp/quality/quality.hpp"
 #include "tactigrasp/quality/wrench_set.hpp"
+#include "tactigrasp/sim/autograsp.hpp"
 #include "tactigrasp/sim/contacts.hpp"
+#include "tactigrasp/sim/scene.hpp"
 #include "tactigrasp/sim/soft_contact.hpp"
 
 namespace tg::sim {
@@ -30,6 +33,32 @@ std::vector<quality::Contact> quality_contacts(std::span<const SoftContact> cont
 /// Wrench options for an object: torque centre its centre of mass, torque scale rho the
 /// largest centre-to-vertex distance (quality::torque_scale_from_vertices).
 quality::WrenchOptions object_wrench_options(const geometry::TriMesh& mesh, const Vec3& center_of_mass);
+
+/// How to score an executed grasp.
+struct GraspQualityOptions {
+  /// point: cone_edges friction-cone edges per contact; soft: GraspIt!'s 20 friction-
+  /// ellipsoid directions, each contact with its own ellipse and torsion (soft_contacts:
+  /// local curvature fits, joint-torque normal forces).
+  quality::ContactModel model = quality::ContactModel::point;
+  std::optional<double> mu;  ///< friction; unset: the object's catalog friction
+  int cone_edges = 8;
+  quality::GwsType gws = quality::GwsType::l1;
+  void validate() const;     ///< throws tg::Error naming the field
+};
+
+/// The quality of an executed grasp and what it was computed from.
+struct GraspQualityReport {
+  quality::QualityResult quality;          ///< status invalid_input and a message without object contacts
+  std::vector<quality::Contact> contacts;  ///< object frame
+  quality::WrenchOptions wrench;           ///< torque centre and scale of the object, cone edges, GWS
+  quality::WrenchSetResult wrenches;
+  double mu = 0;                           ///< as used
+};
+
+/// Quality of `grasp` (world frame) on the scene's object at its current pose: the `quality`
+/// command's computation.
+GraspQualityReport evaluate_grasp(const Scene& scene, const AutograspResult& grasp,
+                                  const GraspQualityOptions& options = {});
 
 /// A run's one definition of point-contact grasp quality on one object: the contacts'
 /// friction and the wrench-space options (torque centre and scale from the object's mesh,

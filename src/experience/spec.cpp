@@ -90,8 +90,8 @@ void ExperienceSpec::validate() const {
   if (!approach_dir.allFinite() || approach_dir.norm() == 0)
     throw Error("experience::ExperienceSpec.planner.approach_dir: expected a finite non-zero direction");
   if (!std::isfinite(roll)) throw Error("experience::ExperienceSpec.planner.roll_deg: expected a finite angle");
-  if (!planning::is_known_algorithm(algorithm))
-    throw Error("experience::ExperienceSpec.planner.algorithm: unknown algorithm '" + algorithm + "'");
+  // Throws naming the field and the registered algorithms.
+  planning::PlannerRegistry::builtin().get(algorithm, "experience::ExperienceSpec.planner.algorithm");
   if (evaluations < 1) throw Error("experience::ExperienceSpec.planner.evaluations: expected >= 1");
   if (starts < 1) throw Error("experience::ExperienceSpec.planner.starts: expected >= 1");
   if (candidates < stable_grasps_per_object)

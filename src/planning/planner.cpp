@@ -7,7 +7,6 @@
 #include <cmath>
 #include <exception>
 #include <limits>
-#include <nlopt.hpp>
 #include <optional>
 
 #include "tactigrasp/core/error.hpp"
@@ -15,42 +14,8 @@
 
 namespace tg::planning {
 
-void AnnealingOptions::validate() const {
-  if (!(t0 > 0 && std::isfinite(t0))) throw Error("AnnealingOptions.t0: expected a temperature > 0");
-  if (!(c > 0 && std::isfinite(c))) throw Error("AnnealingOptions.c: expected a value > 0");
-  if (!(d > 0 && std::isfinite(d))) throw Error("AnnealingOptions.d: expected a value > 0");
-  if (!(k0 >= 0 && std::isfinite(k0))) throw Error("AnnealingOptions.k0: expected a step >= 0");
-  if (!(err_adj > 0 && std::isfinite(err_adj))) throw Error("AnnealingOptions.err_adj: expected a value > 0");
-  if (!(max_jump > 0 && max_jump <= 1)) throw Error("AnnealingOptions.max_jump: expected a fraction in (0, 1]");
-}
-
-double annealing_temperature(const AnnealingOptions& o, double k) { return o.t0 * std::exp(-o.c * std::pow(k, 1.0 / o.d)); }
-
-double ingber_step(double temperature, double u) {
-  const double y = temperature * (std::pow(1.0 + 1.0 / temperature, std::abs(2.0 * u - 1.0)) - 1.0);
-  return u < 0.5 ? -y : y;
-}
-
-namespace {
-
-bool is_nlopt_name(const std::string& name) {
-  return (name.rfind("LN_", 0) == 0 || name.rfind("GN_", 0) == 0) && nlopt_algorithm_from_string(name.c_str()) >= 0;
-}
-bool needs_local(const std::string& name) { return name.rfind("GN_MLSL", 0) == 0; }
-
-}  // namespace
-
-bool is_known_algorithm(const std::string& name) { return name == "SA" || name == "RANDOM" || is_nlopt_name(name); }
-
-void PlannerOptions::validate() const {
-  if (!is_known_algorithm(algorithm))
-    throw Error("PlannerOptions.algorithm: unknown algorithm '" + algorithm +
-                "' (expected SA, RANDOM or a derivative-free NLopt name such as LN_SBPLX, LN_BOBYQA, GN_CRS2_LM)");
-  if (needs_local(algorithm) && local_algorithm.rfind("LN_", 0) != 0)
-    throw Error("PlannerOptions.local_algorithm: expected a local derivative-free NLopt algorithm (LN_...), got '" +
-                local_algorithm + "'");
-  if (needs_local(algorithm) && !is_nlopt_name(local_algorithm))
-    throw Error("PlannerOptions.local_algorithm: unknown NLopt algorithm '" + local_algorithm + "'");
+void PlannerOptions::validate(const PlannerRegistry& planners) const {
+  planners.make(*this);  // the algorithm's name and the options it reads
   if (max_evaluations < 1) throw Error("PlannerOptions.max_evaluations: expected at least 1");
   if (!(max_seconds >= 0 && std::isfinite(max_seconds))) throw Error("PlannerOptions.max_seconds: expected seconds >= 0");
   if (!(target_epsilon >= 0 && std::isfinite(target_epsilon)))
@@ -89,22 +54,27 @@ struct Candidate {
 };
 
 /// One start: the evaluation counter, stopping rules, best-so-far trace and candidates.
-class StartRun {
+class Start final : public StartRun {
  public:
-  StartRun(const Objective& objective, const SearchSpace& space, collision::World& world, const PlannerOptions& o,
-           long budget, StartResult& result, std::vector<Candidate>& candidates)
+  Start(const Objective& objective, const SearchSpace& space, collision::World& world, const PlannerOptions& o,
+        long budget, StartResult& result, std::vector<Candidate>& candidates)
       : objective_(objective), space_(space), world_(world), o_(o), budget_(budget), r_(result),
         candidates_(candidates), t0_(Clock::now()) {
     r_.best_energy = std::numeric_limits<double>::infinity();
   }
 
-  bool done() const { return !r_.stop.empty(); }
-  long evaluations() const { return r_.evaluations; }
-  const Eigen::VectorXd& best_u() const { return best_u_; }
-  double best_energy() const { return r_.best_energy; }
+  int dimension() const override { return space_.dimension(); }
+  bool done() const override { return !r_.stop.empty(); }
+  long evaluations() const override { return r_.evaluations; }
+  long remaining_evaluations() const override { return budget_ - r_.evaluations; }
+  double remaining_seconds() const override {
+    if (o_.max_seconds <= 0) return std::numeric_limits<double>::infinity();
+    return o_.max_seconds - std::chrono::duration<double>(Clock::now() - t0_).count();
+  }
+  double best_energy() const override { return r_.best_energy; }
+  const Eigen::VectorXd& best_point() const override { return best_u_; }
 
-  /// Energy at the unit-cube point u (clamped into the cube).
-  double operator()(const Eigen::VectorXd& u_in) {
+  double evaluate(const Eigen::VectorXd& u_in) override {
     const Eigen::VectorXd u = u_in.cwiseMax(0.0).cwiseMin(1.0);
     const Eigen::VectorXd x = space_.from_unit(u);
     const Evaluation e = objective_.evaluate(space_.grasp(x, objective_.hand().eigengrasps), world_);
@@ -129,11 +99,6 @@ class StartRun {
     return e.energy;
   }
 
-  double remaining_seconds() const {
-    return o_.max_seconds - std::chrono::duration<double>(Clock::now() - t0_).count();
-  }
-  long remaining_evaluations() const { return budget_ - r_.evaluations; }
-
  private:
   const Objective& objective_;
   const SearchSpace& space_;
@@ -146,110 +111,6 @@ class StartRun {
   Eigen::VectorXd best_u_;
 };
 
-struct NloptContext {
-  StartRun* run = nullptr;
-  nlopt::opt* opt = nullptr;
-  std::exception_ptr error;
-};
-
-double nlopt_objective(unsigned n, const double* x, double* grad, void* data) {
-  auto* c = static_cast<NloptContext*>(data);
-  if (grad) std::fill(grad, grad + n, 0.0);  // derivative-free algorithms only; never read
-  try {
-    if (c->run->done()) {
-      c->opt->force_stop();
-      return std::numeric_limits<double>::max();
-    }
-    const double e = (*c->run)(Eigen::Map<const Eigen::VectorXd>(x, n));
-    if (c->run->done()) c->opt->force_stop();
-    return e;
-  } catch (...) {
-    c->error = std::current_exception();
-    c->opt->force_stop();
-    return std::numeric_limits<double>::max();
-  }
-}
-
-Eigen::VectorXd perturbed(const Eigen::VectorXd& u, double sigma, Rng& rng) {
-  Eigen::VectorXd v(u.size());
-  for (int i = 0; i < u.size(); ++i) v[i] = std::clamp(u[i] + sigma * rng.normal(), 0.0, 1.0);
-  return v;
-}
-
-nlopt::opt make_nlopt(const std::string& name, unsigned dim, const PlannerOptions& o) {
-  nlopt::opt opt(name.c_str(), dim);
-  opt.set_lower_bounds(std::vector<double>(dim, 0.0));
-  opt.set_upper_bounds(std::vector<double>(dim, 1.0));
-  opt.set_xtol_abs(o.xtol);
-  opt.set_ftol_rel(o.ftol_rel);
-  if (name.rfind("LN_", 0) == 0) opt.set_initial_step(o.initial_step);
-  return opt;
-}
-
-/// NLopt from u0, restarting from the best point perturbed whenever a run ends before
-/// the budget (local convergence, or a global algorithm's own termination).
-void run_nlopt(StartRun& run, const Eigen::VectorXd& u0, const PlannerOptions& o, Rng& rng) {
-  const unsigned dim = static_cast<unsigned>(u0.size());
-  Eigen::VectorXd u = u0;
-  while (!run.done()) {
-    nlopt::srand(rng.next_u64());  // NLopt's generator is per thread: seed it per round
-    nlopt::opt opt = make_nlopt(o.algorithm, dim, o);
-    if (needs_local(o.algorithm)) opt.set_local_optimizer(make_nlopt(o.local_algorithm, dim, o));
-    opt.set_maxeval(static_cast<int>(run.remaining_evaluations()));
-    if (o.max_seconds > 0) opt.set_maxtime(std::max(1e-3, run.remaining_seconds()));
-    NloptContext ctx{&run, &opt, nullptr};
-    opt.set_min_objective(nlopt_objective, &ctx);
-    std::vector<double> x(u.data(), u.data() + dim);
-    double f = 0;
-    const long before = run.evaluations();
-    try {
-      opt.optimize(x, f);
-    } catch (const nlopt::forced_stop&) {
-    } catch (const nlopt::roundoff_limited&) {
-    } catch (const std::invalid_argument& e) {
-      throw Error(std::string("NLopt ") + o.algorithm + ": " + e.what());
-    }
-    if (ctx.error) std::rethrow_exception(ctx.error);
-    if (run.done()) break;
-    if (run.evaluations() == before) return;  // the algorithm cannot make progress
-    if (run.best_energy() >= 0)
-      for (int i = 0; i < u.size(); ++i) u[i] = rng.uniform();
-    else
-      u = perturbed(run.best_u(), o.restart_sigma, rng);
-  }
-}
-
-/// GraspIt!'s simulated annealing (simAnn.cpp): Ingber neighbours, one step per evaluation.
-void run_annealing(StartRun& run, const Eigen::VectorXd& u0, const AnnealingOptions& a, Rng& rng) {
-  Eigen::VectorXd u = u0;
-  double energy = run(u);
-  for (double k = a.k0; !run.done(); k += 1) {
-    const double T = annealing_temperature(a, k);
-    Eigen::VectorXd v = u;
-    for (int i = 0; i < u.size(); ++i) {
-      // Redraw until inside the bounds, as GraspIt! does (clamped after 100 tries).
-      double w = u[i] + ingber_step(T, rng.uniform()) * a.max_jump;
-      for (int tries = 0; (w < 0 || w > 1) && tries < 100; ++tries) w = u[i] + ingber_step(T, rng.uniform()) * a.max_jump;
-      v[i] = std::clamp(w, 0.0, 1.0);
-    }
-    const double e = run(v);
-    const double p = e < energy ? 1.0 : std::exp(a.err_adj * (energy - e) / T);
-    if (p > rng.uniform()) {
-      u = v;
-      energy = e;
-    }
-  }
-}
-
-void run_random(StartRun& run, const Eigen::VectorXd& u0, Rng& rng) {
-  run(u0);
-  Eigen::VectorXd u(u0.size());
-  while (!run.done()) {
-    for (int i = 0; i < u.size(); ++i) u[i] = rng.uniform();
-    run(u);
-  }
-}
-
 bool same_grasp(const sim::GraspSpec& a, const sim::GraspSpec& b, const PlannerOptions& o) {
   return (a.T_object_palm.translation() - b.T_object_palm.translation()).norm() < o.distinct_position &&
          rotation_angle(a.T_object_palm.inverse() * b.T_object_palm) < o.distinct_angle &&
@@ -258,8 +119,10 @@ bool same_grasp(const sim::GraspSpec& a, const sim::GraspSpec& b, const PlannerO
 
 }  // namespace
 
-PlanResult plan(const Objective& objective, std::span<const SearchSpace> spaces, const PlannerOptions& o) {
-  o.validate();
+PlanResult plan(const Objective& objective, std::span<const SearchSpace> spaces, const PlannerOptions& o,
+                const PlannerRegistry& planners) {
+  o.validate(planners);
+  const std::unique_ptr<const Planner> planner = planners.make(o);
   const auto& hand = objective.hand();
   const int dim = hand.eigengrasps.num_eigengrasps() + 6;
   if (spaces.empty()) throw Error("plan: no search space given");
@@ -293,13 +156,8 @@ PlanResult plan(const Objective& objective, std::span<const SearchSpace> spaces,
       Eigen::VectorXd u0 = space.to_unit(space.start);
       if (i >= static_cast<int>(spaces.size()))
         for (int d = 0; d < dim; ++d) u0[d] = rng.uniform();
-      StartRun run(objective, space, *world, o, budget, sr, candidates[i]);
-      if (o.algorithm == "SA")
-        run_annealing(run, u0, o.annealing, rng);
-      else if (o.algorithm == "RANDOM")
-        run_random(run, u0, rng);
-      else
-        run_nlopt(run, u0, o, rng);
+      Start run(objective, space, *world, o, budget, sr, candidates[i]);
+      planner->search(run, u0, rng);
       if (sr.stop.empty()) sr.stop = "converged";
     } catch (...) {
       errors[i] = std::current_exception();

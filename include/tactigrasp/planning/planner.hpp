@@ -1,10 +1,12 @@
 #pragma once
-// The eigengrasp planner (issue 4 items 3-5): NLopt's local and global algorithms by name,
-// GraspIt!'s simulated annealing and uniform random search as baselines, all on the same
-// Objective and evaluation counter, over one or more SearchSpaces (local, global, warm).
+// The eigengrasp planner: NLopt's local and global algorithms by name, GraspIt!'s
+// simulated annealing and uniform random search as baselines, all on the same Objective
+// and evaluation counter, over one or more SearchSpaces (local, global, warm).
 //
-// Every algorithm works on the unit cube u in [0, 1]^D mapped linearly onto the space's
-// bounds, so step sizes and tolerances mean the same in every dimension.
+// Algorithms are Planners looked up by name (PlannerOptions::algorithm) in a
+// PlannerRegistry: the built-in one by default, or a copy extended by the caller. A
+// planner searches one start at a time on the unit cube u in [0, 1]^D, mapped linearly
+// onto the space's bounds, so step sizes and tolerances mean the same in every dimension.
 //
 // Starts: `starts` independent runs; start i searches space i mod (number of spaces), from
 // that space's start point (the first time) or from a point drawn with Rng::for_item(seed,
@@ -21,10 +23,14 @@
 // (sim::grasp_to_yaml + sim::parse_grasp_yaml) and re-evaluated with full quality: the
 // figures reported are exactly those `tactigrasp quality --grasp` gives for the file.
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "tactigrasp/core/registry.hpp"
+#include "tactigrasp/core/rng.hpp"
 #include "tactigrasp/planning/objective.hpp"
 #include "tactigrasp/planning/search_space.hpp"
 
@@ -49,10 +55,59 @@ double annealing_temperature(const AnnealingOptions& options, double k);
 /// for u in [0, 1].
 double ingber_step(double temperature, double u);
 
+struct PlannerOptions;
+
+/// One start of plan() as a planner sees it: the objective's energy on the unit cube
+/// [0, 1]^dimension(), with the start's evaluation budget, target and deadline. Every
+/// evaluate() counts against the budget, extends the start's trace and offers a
+/// force-closure grasp as a candidate for the best grasps.
+class StartRun {
+ public:
+  virtual ~StartRun() = default;
+  virtual int dimension() const = 0;
+  /// The energy (minimised) at u, clamped into the cube.
+  virtual double evaluate(const Eigen::VectorXd& u) = 0;
+  /// The budget, the target (with stop_at_target) or max_seconds is reached: stop.
+  virtual bool done() const = 0;
+  virtual long evaluations() const = 0;
+  virtual long remaining_evaluations() const = 0;
+  /// Seconds left of max_seconds; infinity without a time limit.
+  virtual double remaining_seconds() const = 0;
+  /// The lowest energy so far (infinity before the first evaluation) and its point.
+  virtual double best_energy() const = 0;
+  virtual const Eigen::VectorXd& best_point() const = 0;
+};
+
+/// A search algorithm of plan().
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  /// Searches one start from u0 until run.done(); returning earlier ends the start as
+  /// "converged". `rng` is the start's own generator: drawing every random number from it
+  /// keeps results a function of the seed. Called concurrently for different starts.
+  virtual void search(StartRun& run, const Eigen::VectorXd& u0, Rng& rng) const = 0;
+};
+
+/// Makes a planner from the options it reads; throws tg::Error naming a field it cannot use.
+using PlannerFactory = std::function<std::unique_ptr<const Planner>(const PlannerOptions&)>;
+
+/// Planners by name. To add one: a Planner and its factory in a file of their own, then
+/// `registry.add("NAME", make_name)` on a copy of builtin() (or in builtin() itself).
+class PlannerRegistry : public Registry<PlannerFactory> {
+ public:
+  PlannerRegistry() : Registry("algorithm") {}
+  /// NLopt's derivative-free algorithms (every LN_* and GN_* name), "SA" (GraspIt!'s
+  /// simulated annealing) and "RANDOM" (uniform random search).
+  static PlannerRegistry builtin();
+  /// The planner named by options.algorithm, made from the options; throws tg::Error
+  /// naming PlannerOptions.algorithm and the registered names if it is unknown.
+  std::unique_ptr<const Planner> make(const PlannerOptions& options) const;
+};
+
 struct PlannerOptions {
-  /// An NLopt algorithm name (LN_BOBYQA, LN_SBPLX, LN_COBYLA, LN_NELDERMEAD, GN_CRS2_LM,
-  /// GN_ISRES, GN_DIRECT_L, GN_ESCH, GN_MLSL_LDS, ...), "SA" (simulated annealing) or
-  /// "RANDOM" (uniform random search).
+  /// A name in the planner registry: by default an NLopt algorithm (LN_BOBYQA, LN_SBPLX,
+  /// LN_COBYLA, LN_NELDERMEAD, GN_CRS2_LM, GN_ISRES, GN_DIRECT_L, GN_ESCH, GN_MLSL_LDS,
+  /// ...), "SA" (simulated annealing) or "RANDOM" (uniform random search).
   std::string algorithm = "LN_BOBYQA";  ///< the best local algorithm of the benchmark
   std::string local_algorithm = "LN_SBPLX";  ///< the local optimiser of GN_MLSL / GN_MLSL_LDS
   int max_evaluations = 2000;      ///< over all starts
@@ -75,7 +130,9 @@ struct PlannerOptions {
   double ftol_rel = 1e-3;
   int threads = 0;                 ///< OpenMP threads; 0: the OpenMP default
   AnnealingOptions annealing;
-  void validate() const;           ///< throws tg::Error naming the field
+  /// Throws tg::Error naming the field; the algorithm must be in `planners`, which also
+  /// checks the options that algorithm reads (NLopt: local_algorithm).
+  void validate(const PlannerRegistry& planners = PlannerRegistry::builtin()) const;
 };
 
 /// One improvement of the best energy (or of the best epsilon).
@@ -128,11 +185,13 @@ struct PlanResult {
   std::vector<StartResult> starts;
 };
 
-/// True for the names PlannerOptions::algorithm accepts.
+/// True for the names of PlannerRegistry::builtin().
 bool is_known_algorithm(const std::string& name);
 
-/// Plans over the spaces (at least one). Throws tg::Error for invalid options or spaces of
-/// the wrong dimension for the objective's hand.
-PlanResult plan(const Objective& objective, std::span<const SearchSpace> spaces, const PlannerOptions& options);
+/// Plans over the spaces (at least one) with the planner options.algorithm names in
+/// `planners`. Throws tg::Error for invalid options or spaces of the wrong dimension for
+/// the objective's hand.
+PlanResult plan(const Objective& objective, std::span<const SearchSpace> spaces, const PlannerOptions& options,
+                const PlannerRegistry& planners = PlannerRegistry::builtin());
 
 }  // namespace tg::planning

@@ -21,6 +21,7 @@
 #include "tactigrasp/core/yaml.hpp"
 #include "tactigrasp/planning/patch_planning.hpp"
 #include "tactigrasp/planning/planner.hpp"
+#include "tactigrasp/quality/measure.hpp"
 
 namespace tg::cli {
 
@@ -91,7 +92,7 @@ void run_plan_patches(const PlanArgs& a, const CLI::App& cmd) {
   const hand::HandModel hand = hand::HandModel::load(a.grasp.hand);
   const planning::PatchSet set = planning::load_patch_set(a.patches);
   planning::AdjustmentPlanOptions o;
-  o.objective.measure = planning::quality_measure_from_string(a.measure);
+  o.objective.measure = a.measure;
   o.objective.mu = a.mu;
   o.objective.autograsp.approach = !a.grasp.no_approach;
   o.bounds = bounds_from(a, o.bounds);
@@ -157,7 +158,7 @@ void run_plan(PlanArgs a) {
   const sim::GraspSpec ref = start_grasp(a.grasp, scene);
 
   planning::ObjectiveOptions oo;
-  oo.measure = planning::quality_measure_from_string(a.measure);
+  oo.measure = a.measure;
   oo.mu = obj.info.friction;
   oo.autograsp.approach = !a.grasp.no_approach;
   const planning::Objective objective(hand, obj.mesh, obj.mass.center_of_mass, oo);
@@ -257,8 +258,13 @@ void add_plan_commands(CLI::App& app) {
                                 "Multi-start count (default: 1, or one per reference with --global)");
   cmd->add_option("--num-best", p.num_best, "Distinct grasps to return")->capture_default_str();
   cmd->add_option("--threads", p.threads, "OpenMP threads (0: default)")->capture_default_str();
-  cmd->add_option("--measure", a->measure, "Quality to maximise: epsilon, volume, graspit (100 eps + 30 v)")
-      ->check(CLI::IsMember({"epsilon", "volume", "graspit"}))
+  const quality::MeasureRegistry measures = quality::MeasureRegistry::builtin();
+  std::string measure_help;
+  for (const auto& name : measures.names())
+    measure_help += (measure_help.empty() ? "Quality to maximise: " : "; ") + name + " (" +
+                    measures.get(name, "--measure").doc + ")";
+  cmd->add_option("--measure", a->measure, measure_help)
+      ->check(CLI::IsMember(measures.names()))
       ->capture_default_str();
   cmd->add_flag("--local", a->local, "Local mode (default): bounds around the start pose");
   cmd->add_flag("--global", a->global, "Global mode: references over the sphere of approach directions");

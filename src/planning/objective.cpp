@@ -9,21 +9,6 @@
 
 namespace tg::planning {
 
-const char* to_string(QualityMeasure m) {
-  switch (m) {
-    case QualityMeasure::epsilon: return "epsilon";
-    case QualityMeasure::volume: return "volume";
-    case QualityMeasure::graspit: return "graspit";
-  }
-  return "?";
-}
-
-QualityMeasure quality_measure_from_string(const std::string& name) {
-  for (auto m : {QualityMeasure::epsilon, QualityMeasure::volume, QualityMeasure::graspit})
-    if (name == to_string(m)) return m;
-  throw Error("quality measure: expected epsilon, volume or graspit, got '" + name + "'");
-}
-
 const char* to_string(EvaluationStatus s) {
   switch (s) {
     case EvaluationStatus::force_closure: return "force_closure";
@@ -53,9 +38,10 @@ constexpr double kAlignmentWeight = 50.0;  // GraspIt! contact energy: |d| + 50 
 }  // namespace
 
 Objective::Objective(const hand::HandModel& hand, const geometry::TriMesh& object, const Vec3& center_of_mass,
-                     ObjectiveOptions options)
+                     ObjectiveOptions options, const quality::MeasureRegistry& measures)
     : hand_(hand), object_(object), com_(center_of_mass), options_(std::move(options)) {
   options_.validate();
+  measure_ = measures.get(options_.measure, "ObjectiveOptions.measure");
   if (object.empty()) throw Error("planning objective: the object mesh is empty");
   wrench_options_ = quality::object_wrench_options(object, center_of_mass);
   wrench_options_.cone_edges = options_.cone_edges;
@@ -131,7 +117,7 @@ Evaluation Objective::evaluate(const sim::GraspSpec& grasp, collision::World& wo
     const quality::WrenchSetResult ws = quality::build_wrench_set(contacts, wrench_options_);
     if (ws.status == quality::WrenchStatus::ok) {
       quality::QualityOptions qo;
-      qo.epsilon_only = !full && options_.measure == QualityMeasure::epsilon;
+      qo.epsilon_only = !full && !measure_.needs_volume;
       q = quality::evaluate(ws.wrenches, qo);
     }
   }
@@ -140,11 +126,7 @@ Evaluation Objective::evaluate(const sim::GraspSpec& grasp, collision::World& wo
   e.volume_computed = q.volume_computed;
   if (q.status == quality::QualityStatus::ok && q.epsilon > 0) {
     e.status = EvaluationStatus::force_closure;
-    switch (options_.measure) {
-      case QualityMeasure::epsilon: e.energy = -100.0 * q.epsilon; break;
-      case QualityMeasure::volume: e.energy = -30.0 * q.volume; break;
-      case QualityMeasure::graspit: e.energy = -100.0 * q.epsilon - 30.0 * q.volume; break;
-    }
+    e.energy = -(measure_.energy_scale * measure_.value(q));
     return e;
   }
   // GraspIt! (guided autograsp energy) scores the pre-grasp state: the pre-shaped hand

@@ -262,5 +262,14 @@ TEST(Planner, OptionsAreValidated) {
   planning::SearchSpace bad = p.space;
   bad.lower.conservativeResize(5);
   EXPECT_THROW(planning::plan(p.objective, std::span(&bad, 1), quick("SA", 10)), Error);
-  EXPECT_THROW(planning::quality_measure_from_string("force"), Error);
+  planning::ObjectiveOptions oo;
+  oo.measure = "force";
+  try {
+    planning::Objective(barrett(), p.obj.mesh, p.obj.mass.center_of_mass, oo);
+    ADD_FAILURE() << "an unknown measure was accepted";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("ObjectiveOptions.measure: unknown quality measure 'force'"), std::string::npos) << m;
+    EXPECT_NE(m.find("epsilon, graspit, volume"), std::string::npos) << m;
+  }
 }

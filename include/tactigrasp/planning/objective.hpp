@@ -1,10 +1,13 @@
 #pragma once
-// The planner's objective (issue 4 item 2): set the pre-shape, approach to contact,
-// autograsp, evaluate the wrench-space quality. An energy to MINIMISE, in GraspIt!'s units:
+// The planner's objective: set the pre-shape, approach to contact, autograsp, evaluate
+// the wrench-space quality. An energy to MINIMISE, in GraspIt!'s units:
 //
-//   force closure          E = -100 eps            (measure epsilon)
-//                          E = -30 v               (measure volume)
-//                          E = -100 eps - 30 v     (measure graspit: GraspIt!'s
+//   force closure          E = -s m, m the quality measure named by
+//                          ObjectiveOptions::measure and s its energy_scale
+//                          (quality::Measure); the built-in measures give
+//                          E = -100 eps            (epsilon)
+//                          E = -30 v               (volume)
+//                          E = -(100 eps + 30 v)   (graspit: GraspIt!'s
 //                                                   autograsp-quality energy)
 //   no force closure       E = contact energy >= 0 (GraspIt!'s contact energy of the
 //                          pre-grasp state, the pre-shaped hand where the approach
@@ -27,19 +30,17 @@
 #include "tactigrasp/collision/world.hpp"
 #include "tactigrasp/geometry/trimesh.hpp"
 #include "tactigrasp/hand/hand_model.hpp"
+#include "tactigrasp/quality/measure.hpp"
 #include "tactigrasp/quality/quality.hpp"
 #include "tactigrasp/sim/autograsp.hpp"
 #include "tactigrasp/sim/placement.hpp"
 
 namespace tg::planning {
 
-enum class QualityMeasure { epsilon, volume, graspit };
-const char* to_string(QualityMeasure m);
-/// "epsilon", "volume" or "graspit"; throws tg::Error otherwise.
-QualityMeasure quality_measure_from_string(const std::string& name);
-
 struct ObjectiveOptions {
-  QualityMeasure measure = QualityMeasure::epsilon;
+  /// The quality maximised: a name in the measure registry given to the Objective
+  /// (built-in: epsilon, volume, graspit).
+  std::string measure = "epsilon";
   double mu = 1.0;                      ///< friction (the CLI passes the object's)
   int cone_edges = quality::WrenchOptions{}.cone_edges;
   sim::AutograspOptions autograsp;      ///< default: as `tactigrasp grasp`
@@ -78,8 +79,10 @@ struct Evaluation {
 /// state that changes lives in the World each thread passes in.
 class Objective {
  public:
+  /// Throws tg::Error for invalid options or a measure not in `measures`.
   Objective(const hand::HandModel& hand, const geometry::TriMesh& object, const Vec3& center_of_mass,
-            ObjectiveOptions options = {});
+            ObjectiveOptions options = {},
+            const quality::MeasureRegistry& measures = quality::MeasureRegistry::builtin());
 
   /// A World for this objective (the object at the origin, default options, the table if
   /// use_table): one per thread.
@@ -87,7 +90,7 @@ class Objective {
 
   /// Executes the grasp (palm start pose in the object frame, pre-shape DOFs) in `world`.
   /// `full`: epsilon and volume from the whole hull; otherwise only what the measure needs
-  /// (epsilon alone for QualityMeasure::epsilon: much faster).
+  /// (epsilon alone unless Measure::needs_volume: much faster).
   Evaluation evaluate(const sim::GraspSpec& grasp, collision::World& world, bool full = false) const;
 
   /// GraspIt!'s contact energy (mm) of the hand at palm pose T_object_palm with kinematics k.
@@ -103,6 +106,7 @@ class Objective {
   const geometry::TriMesh& object_;
   Vec3 com_;
   ObjectiveOptions options_;
+  quality::Measure measure_;
   quality::WrenchOptions wrench_options_;
   Eigen::Matrix3Xd samples_;  ///< surface points for the contact energy
   Eigen::Matrix3Xd sample_normals_;

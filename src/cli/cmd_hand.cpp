@@ -106,7 +106,8 @@ json info_json(const HandModel& h) {
                          {"joints", joints},
                          {"lower", d.lower},
                          {"upper", d.upper},
-                         {"closes", d.closes},
+                         {"role", hand::to_string(d.role)},
+                         {"closes", d.closes()},
                          {"breakaway_torque", d.breakaway_torque},
                          {"default", d.default_value}});
   }
@@ -138,7 +139,7 @@ void print_info_text(const HandModel& h) {
     for (int k : d.joints) joints += (joints.empty() ? "" : ", ") + h.joints[k].name;
     char breakaway[48] = "";
     if (d.breakaway_torque > 0) std::snprintf(breakaway, sizeof breakaway, "  breakaway %g N.m", d.breakaway_torque);
-    std::printf("  %-8s [%g, %g]%s%s  joints: %s\n", d.name.c_str(), d.lower, d.upper, d.closes ? "  closes" : "",
+    std::printf("  %-8s [%g, %g]  %s%s  joints: %s\n", d.name.c_str(), d.lower, d.upper, hand::to_string(d.role),
                 breakaway, joints.c_str());
   }
   std::printf("joints:\n");

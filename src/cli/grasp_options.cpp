@@ -63,7 +63,7 @@ void add_grasp_options(CLI::App& cmd, GraspArgs& a) {
                  "toward the centre (default 1,0,0)");
   cmd.add_option("--roll", a.roll, "Roll of the palm about the approach direction, rad")->capture_default_str();
   cmd.add_option_function<double>(
-      "--spread", [&a](double v) { a.spread = v; }, "Spread DOF value, rad (hands with a DOF named 'spread')");
+      "--spread", [&a](double v) { a.spread = v; }, "Value of the hand's DOF of role spread, rad");
   cmd.add_option("--grasp", a.grasp_file, "Grasp YAML: palm pose in the object frame and DOF values");
   cmd.add_flag("--no-approach", a.no_approach, "Close from the given palm pose without approaching");
 }
@@ -77,7 +77,7 @@ sim::GraspSpec start_grasp(const GraspArgs& a, const Scene& scene) {
   g.dofs = h.default_dofs();
   if (!a.grasp_file.empty()) g = sim::load_grasp_file(a.grasp_file, h);
   if (a.spread) {
-    const int d = h.dof_index("spread");
+    const int d = h.dof_index(hand::DofRole::spread);
     if (!(*a.spread >= h.dofs[d].lower && *a.spread <= h.dofs[d].upper))
       throw Error("--spread: " + std::to_string(*a.spread) + " is outside [" + std::to_string(h.dofs[d].lower) + ", " +
                   std::to_string(h.dofs[d].upper) + "]");

@@ -158,7 +158,7 @@ AdjustResult compute_adjustment(const ExperienceIndex& index, const GraspSignatu
 std::vector<int> selected_dofs(const hand::HandModel& hand) {
   std::vector<int> s;
   for (int d = 0; d < hand.num_dofs(); ++d)
-    if (!hand.dofs[d].closes) s.push_back(d);
+    if (!hand.dofs[d].closes()) s.push_back(d);
   return s;
 }
 

@@ -59,12 +59,30 @@ std::vector<std::pair<double, double>> columns(const YamlNode& n) {
   return out;
 }
 
+/// `role:` (close, spread, preshape); without it, hand files that only say `closes:` give
+/// close or preshape. Both given must agree.
+DofRole read_role(const YamlNode& n) {
+  const bool closes = n.get<bool>("closes", false);
+  if (!n.has("role")) return closes ? DofRole::close : DofRole::preshape;
+  const auto name = n["role"].as<std::string>();
+  std::string roles;
+  for (DofRole r : {DofRole::close, DofRole::spread, DofRole::preshape}) {
+    if (name == to_string(r)) {
+      if (n.has("closes") && closes != (r == DofRole::close))
+        n["closes"].fail("contradicts role '" + name + "' (closes is true for role close only)");
+      return r;
+    }
+    roles += (roles.empty() ? "" : ", ") + std::string(to_string(r));
+  }
+  n["role"].fail("unknown role (expected one of: " + roles + ")");
+}
+
 void read_dofs(HandModel& h, const YamlNode& list, const std::vector<detail::Mimic>& mimics) {
   if (list.size() == 0) list.fail("expected at least one DOF");
   std::vector<int> leader_dof(h.joints.size(), -1);
   for (std::size_t d = 0; d < list.size(); ++d) {
     const YamlNode n = list[d];
-    n.check_keys({"name", "joint", "closes", "breakaway_torque", "default"});
+    n.check_keys({"name", "joint", "role", "closes", "breakaway_torque", "default"});
     Dof dof;
     dof.name = n["name"].as<std::string>();
     for (const auto& other : h.dofs)
@@ -81,7 +99,11 @@ void read_dofs(HandModel& h, const YamlNode& list, const std::vector<detail::Mim
     dof.joints.push_back(leader);
     dof.lower = h.joints[leader].lower;
     dof.upper = h.joints[leader].upper;
-    dof.closes = n.get<bool>("closes", false);
+    dof.role = read_role(n);
+    if (dof.role == DofRole::spread)
+      for (const auto& other : h.dofs)
+        if (other.role == DofRole::spread)
+          n["role"].fail("only one DOF may have this role (DOF '" + other.name + "' has it already)");
     if (n.has("breakaway_torque")) {
       dof.breakaway_torque = n["breakaway_torque"].as_finite();
       if (dof.breakaway_torque < 0) n["breakaway_torque"].fail("expected a torque >= 0");

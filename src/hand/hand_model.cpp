@@ -1,11 +1,9 @@
 #include "tactigrasp/hand/hand_model.hpp"
 
-#include <cmath>
-#include <sstream>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 #include "tactigrasp/core/error.hpp"
 
@@ -41,6 +39,28 @@ int HandModel::link_index(const std::string& n) const { return index_by_name(lin
 int HandModel::joint_index(const std::string& n) const { return index_by_name(joints, n, "joint", name); }
 int HandModel::dof_index(const std::string& n) const { return index_by_name(dofs, n, "DOF", name); }
 int HandModel::pad_index(const std::string& n) const { return index_by_name(pads, n, "tactile pad", name); }
+
+const char* to_string(DofRole role) {
+  switch (role) {
+    case DofRole::close: return "close";
+    case DofRole::spread: return "spread";
+    case DofRole::preshape: return "preshape";
+  }
+  return "?";
+}
+
+std::optional<int> HandModel::dof_with_role(DofRole role) const {
+  for (int d = 0; d < num_dofs(); ++d)
+    if (dofs[d].role == role) return d;
+  return std::nullopt;
+}
+
+int HandModel::dof_index(DofRole role) const {
+  if (const auto d = dof_with_role(role)) return *d;
+  std::string known;
+  for (const auto& d : dofs) known += (known.empty() ? "" : ", ") + d.name + ": " + to_string(d.role);
+  throw Error("hand '" + name + "' has no DOF with role '" + to_string(role) + "' (its DOFs: " + known + ")");
+}
 
 std::vector<int> HandModel::fingertip_links() const {
   std::vector<int> out;

@@ -184,12 +184,6 @@ LoadedObject load_object(const DatasetObject& o, std::uint64_t seed, const std::
   return l;
 }
 
-int spread_dof(const hand::HandModel& hand) {
-  for (int d = 0; d < hand.num_dofs(); ++d)
-    if (hand.dofs[d].name == "spread") return d;
-  return -1;
-}
-
 }  // namespace
 
 GenerateSummary generate_dataset(const DatasetSpec& spec, const hand::HandModel& hand, const GenerateOptions& options) {
@@ -226,7 +220,7 @@ GenerateSummary generate_dataset(const DatasetSpec& spec, const hand::HandModel&
   sum.objects_resumed = objects.size() - pending.size();
 
   const sim::TactileSensor sensor(hand, spec.tactile);
-  const int spread = spread_dof(hand);
+  const std::optional<int> spread = hand.dof_with_role(hand::DofRole::spread);  // none: not sampled
   ProgressOptions po;
   po.enabled = options.progress;
   Progress progress("grasps", pending.size() * static_cast<std::uint64_t>(spec.grasps_per_object), po);
@@ -269,7 +263,7 @@ GenerateSummary generate_dataset(const DatasetSpec& spec, const hand::HandModel&
         const double spread_value = deg_to_rad(rng.uniform(sr.spread_min, sr.spread_max));
         const Vec3 aim = obj.com + Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)) * sr.aim_offset;
         Eigen::VectorXd dofs = hand.default_dofs();
-        if (spread >= 0) dofs[spread] = std::clamp(spread_value, hand.dofs[spread].lower, hand.dofs[spread].upper);
+        if (spread) dofs[*spread] = std::clamp(spread_value, hand.dofs[*spread].lower, hand.dofs[*spread].upper);
         const hand::HandState st = hand.state_from_dofs(dofs);
         const Pose T = sim::palm_pose_from_direction(hand, st, obj.mesh, aim, dir, roll);
         const auto ga = std::chrono::steady_clock::now();

@@ -197,11 +197,11 @@ void simulate(const hand::HandModel& hand, const LiftObject& object, const Pose&
     const auto& dof = hand.dofs[d];
     DofDrive& dr = drives[d];
     dr.leader = dof.joints.front();
-    dr.closes = dof.closes;
+    dr.closes = dof.closes();
     const bool prismatic = hand.joints[dr.leader].type == hand::Joint::Type::prismatic;
     dr.limit = opt.squeeze_limits.size() ? opt.squeeze_limits[static_cast<Eigen::Index>(d)]
                                          : (prismatic ? opt.squeeze_force : opt.squeeze_torque);
-    dr.can_break = dof.closes && dof.breakaway_torque > 0 && dr.limit >= dof.breakaway_torque;
+    dr.can_break = dof.closes() && dof.breakaway_torque > 0 && dr.limit >= dof.breakaway_torque;
     for (std::size_t i = 1; i < dof.joints.size(); ++i) {
       const int j = dof.joints[i];
       const auto& J = hand.joints[j];

@@ -7,7 +7,7 @@ namespace tg::physics {
 
 PinchSetup make_pinch(const hand::HandModel& hand, const geometry::TriMesh& mesh, double mass_kg, double table_height,
                       double gap, double clearance) {
-  if (hand.num_dofs() != 1 || !hand.dofs[0].closes ||
+  if (hand.num_dofs() != 1 || !hand.dofs[0].closes() ||
       hand.joints[hand.dofs[0].joints.front()].type != hand::Joint::Type::prismatic)
     throw Error("pinch: hand " + hand.name + " needs one prismatic closing DOF");
   const int leader = hand.dofs[0].joints.front();

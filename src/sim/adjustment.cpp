@@ -20,7 +20,7 @@ hand::HandState opened_state(const hand::HandModel& hand, const Eigen::VectorXd&
                 std::to_string(dofs.size()));
   Eigen::VectorXd open = dofs;
   for (int d = 0; d < hand.num_dofs(); ++d)
-    if (hand.dofs[d].closes) open[d] = hand.dofs[d].default_value;
+    if (hand.dofs[d].closes()) open[d] = hand.dofs[d].default_value;
   return hand.state_from_dofs(open);
 }
 
@@ -34,7 +34,7 @@ AutograspResult execute_adjustment(const hand::HandModel& hand, collision::World
                   std::to_string(options.open_dofs.size()));
     Eigen::VectorXd v = open.dofs;
     for (int d = 0; d < hand.num_dofs(); ++d)
-      if (hand.dofs[d].closes) v[d] = options.open_dofs[d];
+      if (hand.dofs[d].closes()) v[d] = options.open_dofs[d];
     open = hand.state_from_dofs(v);
   }
   const Vec3 approach = (T_world_goal.linear() * hand.approach_direction).normalized();

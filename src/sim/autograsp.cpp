@@ -86,7 +86,7 @@ class Closer {
     std::vector<int> group(nd, -1);
     int next = 0;
     for (int d = 0; d < nd; ++d) {
-      if (!hand_.dofs[d].closes) continue;
+      if (!hand_.dofs[d].closes()) continue;
       if (group[d] < 0) group[d] = next++;
       for (std::size_t l = 0; l < paths_.size(); ++l) {
         const auto moved_by = [&](int e) {
@@ -94,7 +94,7 @@ class Closer {
         };
         if (!moved_by(d)) continue;
         for (int e = 0; e < nd; ++e)
-          if (e != d && hand_.dofs[e].closes && moved_by(e)) {
+          if (e != d && hand_.dofs[e].closes() && moved_by(e)) {
             const int from = group[e], to = group[d];
             if (from < 0) group[e] = to;
             else if (from != to)

@@ -157,7 +157,7 @@ std::vector<double> forces_at(const hand::HandModel& hand, const hand::Kinematic
     bool driven = false;
     for (int j = hand.links[contacts[i].link].parent_joint; j >= 0 && !driven;
          j = hand.links[hand.joints[j].parent_link].parent_joint)
-      driven = hand.dofs[hand.joints[j].dof].closes;
+      driven = hand.dofs[hand.joints[j].dof].closes();
     (driven ? fingers : others).push_back(i);
   }
   if (options.force_model == NormalForceModel::fixed) return N;
@@ -170,7 +170,7 @@ std::vector<double> forces_at(const hand::HandModel& hand, const hand::Kinematic
     const Contact& c = contacts[fingers[col]];
     for (int j = hand.links[c.link].parent_joint; j >= 0; j = hand.links[hand.joints[j].parent_link].parent_joint) {
       const hand::Joint& joint = hand.joints[j];
-      if (!hand.dofs[joint.dof].closes) continue;
+      if (!hand.dofs[joint.dof].closes()) continue;
       const Pose T_world_joint = T_world_palm * k.T_palm_joint[j];
       const Vec3 axis = (joint.ratio < 0 ? -1.0 : 1.0) * (T_world_joint.linear() * joint.axis);
       const Vec3 motion = joint.type == hand::Joint::Type::revolute

@@ -51,9 +51,9 @@ TEST(BarrettFk, StructureMatchesTheBh8280) {
   }
   EXPECT_EQ(h.dofs[0].joints, (std::vector<int>{h.joint_index("f1_spread_joint"), h.joint_index("f2_spread_joint")}));
   EXPECT_EQ(h.dofs[3].joints, (std::vector<int>{h.joint_index("f3_proximal_joint"), h.joint_index("f3_distal_joint")}));
-  EXPECT_FALSE(h.dofs[0].closes);
+  EXPECT_FALSE(h.dofs[0].closes());
   for (int d = 1; d < 4; ++d) {
-    EXPECT_TRUE(h.dofs[d].closes);
+    EXPECT_TRUE(h.dofs[d].closes());
     EXPECT_DOUBLE_EQ(h.dofs[d].breakaway_torque, 0.5);
     EXPECT_NEAR(h.dofs[d].upper, deg_to_rad(140), 1e-3);
   }

@@ -68,7 +68,7 @@ TEST(GeneralFormat, IndependentJointsMakeSeparateDofs) {
   const HandModel h = HandModel::load(dir.string());
   EXPECT_EQ(h.num_dofs(), 3);
   EXPECT_DOUBLE_EQ(h.default_dofs()[2], 0.5);
-  EXPECT_FALSE(h.dofs[0].closes);
+  EXPECT_FALSE(h.dofs[0].closes());
   EXPECT_EQ(h.eigengrasps.num_eigengrasps(), 3);
   EXPECT_TRUE(h.pads.empty());
   EXPECT_TRUE(h.fingertip_links().empty());

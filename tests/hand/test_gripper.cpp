@@ -11,7 +11,7 @@ TEST(ParallelJaw, LoadsWithOneClosingDofAndTwoPads) {
   EXPECT_EQ(h.name, "parallel_jaw");
   ASSERT_EQ(h.num_dofs(), 1);
   ASSERT_EQ(h.num_joints(), 2);
-  EXPECT_TRUE(h.dofs[0].closes);
+  EXPECT_TRUE(h.dofs[0].closes());
   EXPECT_EQ(h.dofs[0].joints.size(), 2u);
   for (const auto& j : h.joints) EXPECT_EQ(j.type, Joint::Type::prismatic);
   EXPECT_EQ(h.pads.size(), 2u);

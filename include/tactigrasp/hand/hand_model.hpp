@@ -5,6 +5,7 @@
 // palm; every pose here is in the palm frame unless named otherwise. The palm frame has
 // z along the approach direction, out of the palm surface.
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,13 +46,23 @@ struct Joint {
   double ratio = 1.0, offset = 0.0;
 };
 
+/// What a DOF does, declared in the hand YAML (`role:`), so that commands find the DOF
+/// they act on whatever its name.
+enum class DofRole {
+  close,     ///< autograsp moves it toward `upper` (flexions, jaws)
+  spread,    ///< places the fingers around the palm (Barrett spread); at most one per hand
+  preshape,  ///< set by the grasp's pre-shape and held while the hand closes
+};
+const char* to_string(DofRole role);
+
 struct Dof {
   std::string name;
   std::vector<int> joints;        ///< driven joints, from the palm outward
   double lower = 0.0, upper = 0.0;  ///< DOF value limits (the leader joint's)
-  bool closes = false;            ///< autograsp moves it toward `upper` (flexions, jaws)
+  DofRole role = DofRole::preshape;
   double breakaway_torque = 0.0;  ///< N·m (Barrett TorqueSwitch); 0: no breakaway
   double default_value = 0.0;
+  bool closes() const { return role == DofRole::close; }
 };
 
 /// One tactile sensor cell: a box in its link's frame.
@@ -124,6 +135,11 @@ class HandModel {
   int link_index(const std::string& name) const;   ///< throws tg::Error if unknown
   int joint_index(const std::string& name) const;  ///< throws tg::Error if unknown
   int dof_index(const std::string& name) const;    ///< throws tg::Error if unknown
+  /// The DOF with `role` (the first, for close), if the hand has one.
+  std::optional<int> dof_with_role(DofRole role) const;
+  /// As dof_with_role; throws tg::Error naming the hand, the role and the hand's DOFs
+  /// ("hand 'parallel_jaw' has no DOF with role 'spread' (its DOFs: grip: close)").
+  int dof_index(DofRole role) const;
   int pad_index(const std::string& name) const;    ///< throws tg::Error if unknown
   /// Links carrying a tactile pad other than the palm's, i.e. the fingertips (Barrett:
   /// f1_distal, f2_distal, f3_distal; gripper: both jaws).

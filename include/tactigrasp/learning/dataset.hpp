@@ -13,7 +13,7 @@
 //   sampling:
 //     elevation_deg: [-60, 90]    # approach from the object: elevation of centre->palm
 //     roll_deg: [-180, 180]       # palm roll about the approach
-//     spread_deg: [0, 180]        # Barrett spread DOF
+//     spread_deg: [0, 180]        # the DOF of role spread, if the hand has one
 //     aim_offset_m: 0.02          # aim point = centre of mass + uniform cube of this half-side
 //   quality:
 //     mu: 1.0

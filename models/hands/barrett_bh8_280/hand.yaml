@@ -8,12 +8,14 @@ approach_direction: [0, 0, 1]   # palm frame; out of the palm surface
 
 # One entry per DOF, in the order of DOF vectors (--dofs s,f1,f2,f3). `joint` is the DOF's
 # leader joint; every joint whose <mimic> names it (directly or through another mimic)
-# follows it. DOF limits are the leader's URDF limits.
+# follows it. DOF limits are the leader's URDF limits. `role`: close (autograsp closes
+# it), spread (at most one; --spread and the dataset's spread sampling set it) or
+# preshape (set by the pre-shape only).
 dofs:
-  - {name: spread, joint: f1_spread_joint,   closes: false, default: 0.0}
-  - {name: f1,     joint: f1_proximal_joint, closes: true,  breakaway_torque: 0.5, default: 0.0}
-  - {name: f2,     joint: f2_proximal_joint, closes: true,  breakaway_torque: 0.5, default: 0.0}
-  - {name: f3,     joint: f3_proximal_joint, closes: true,  breakaway_torque: 0.5, default: 0.0}
+  - {name: spread, joint: f1_spread_joint,   role: spread, default: 0.0}
+  - {name: f1,     joint: f1_proximal_joint, role: close,  breakaway_torque: 0.5, default: 0.0}
+  - {name: f2,     joint: f2_proximal_joint, role: close,  breakaway_torque: 0.5, default: 0.0}
+  - {name: f3,     joint: f3_proximal_joint, role: close,  breakaway_torque: 0.5, default: 0.0}
 
 # GraspIt! barrett_eigen: dof = origin + directions^T * a. Rows are normalised on load.
 eigengrasps:

@@ -6,7 +6,7 @@ urdf: parallel_jaw.urdf
 palm_link: palm
 approach_direction: [0, 0, 1]
 dofs:
-  - {name: grip, joint: left_jaw_joint, closes: true, default: 0.0}
+  - {name: grip, joint: left_jaw_joint, role: close, default: 0.0}
 tactile_pads:
   - name: left
     link: left_jaw

@@ -1,4 +1,4 @@
-# Variant of convergence.yaml (see bench/RESULTS.md, "Planner convergence"): `tactigrasp bench planners
+# Variant of convergence.yaml (see docs/results/planner-convergence.md): `tactigrasp bench planners
 # --spec problems/planning/convergence_eps03.yaml --out DIR [--jobs N]`.
 #
 # cold: the problem's reference palm pose (palm_pose_from_direction along approach_dir,

@@ -51,7 +51,7 @@ void add_experiment_commands(CLI::App& app) {
   lvq->add_option("--out", a->out, "Output folder")->capture_default_str();
   lvq->add_option("--jobs", a->jobs, "Lift tests run at once (forked processes; default: the cores)")
       ->capture_default_str();
-  lvq->add_option("--hand", a->hand, "Hand directory (needs a 'spread' DOF)")->default_str(kDefaultHand.shown());
+  lvq->add_option("--hand", a->hand, "Hand directory")->default_str(kDefaultHand.shown());
   lvq->add_option("--catalog", a->catalog, "Object catalog YAML")->default_str(kDefaultCatalog.shown());
   lvq->add_option("--epsilon-threshold", a->spec.epsilon_threshold, "Predicted good: epsilon above this")
       ->capture_default_str();

@@ -210,7 +210,7 @@ void add_lift_commands(CLI::App& app) {
   auto jobs = std::make_shared<int>(std::max(1, omp_get_num_procs()));
   auto csv = std::make_shared<std::string>();
   auto* batch = app.add_subcommand("lift-batch", "Run many lift tests from a YAML spec, in parallel processes");
-  batch->add_option("--spec", *spec, "Batch spec YAML (see README)")->required()->check(CLI::ExistingFile);
+  batch->add_option("--spec", *spec, "Batch spec YAML (docs/formats.md, \"Lift batch spec\")")->required()->check(CLI::ExistingFile);
   batch->add_option("--jobs", *jobs, "Tests run at once (default: the cores)")->capture_default_str()->check(CLI::PositiveNumber);
   batch->add_option("--csv", *csv, "Also write one summary line per run (CSV)");
   batch->callback([=] { run_batch(*spec, *jobs, *csv); });

@@ -69,7 +69,7 @@ void add_grasp_options(CLI::App& cmd, GraspArgs& a) {
                  "toward the centre (default 1,0,0)");
   cmd.add_option("--roll", a.roll, "Roll of the palm about the approach direction, rad")->capture_default_str();
   cmd.add_option_function<double>(
-      "--spread", [&a](double v) { a.spread = v; }, "Spread DOF value, rad (hands with a DOF named 'spread')");
+      "--spread", [&a](double v) { a.spread = v; }, "Value of the hand's DOF of role spread, rad");
   cmd.add_option("--grasp", a.grasp_file, "Grasp YAML: palm pose in the object frame and DOF values");
   cmd.add_flag("--no-approach", a.no_approach, "Close from the given palm pose without approaching");
 }

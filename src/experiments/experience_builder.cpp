@@ -164,8 +164,8 @@ bool complete(const ExperienceStore& store) {
 BuildSummary build_experience(const ExperienceSpec& spec, const hand::HandModel& hand, const std::string& catalog,
                               const std::string& out, const BuildOptions& options) {
   spec.validate();
-  if (!planning::is_known_algorithm(spec.algorithm))
-    throw Error("experience spec: planner.algorithm: unknown algorithm '" + spec.algorithm + "'");
+  // Throws naming the field and the registered algorithms.
+  planning::PlannerRegistry::builtin().get(spec.algorithm, "experience spec: planner.algorithm");
   if (options.threads < 0) throw Error("experiments::BuildOptions.threads: expected >= 0");
   const auto t0 = std::chrono::steady_clock::now();
   const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();

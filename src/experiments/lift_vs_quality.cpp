@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/progress.hpp"
@@ -23,7 +24,7 @@ using json = nlohmann::json;
 
 // Candidate `candidate` of object `object`: its own random stream, so the sample set depends
 // only on the seed.
-LiftVsQualitySample draw(const hand::Dof& spread, int object, std::uint64_t candidate, std::uint64_t seed) {
+LiftVsQualitySample draw(const hand::Dof* spread, int object, std::uint64_t candidate, std::uint64_t seed) {
   Rng rng = Rng::for_item(seed, (static_cast<std::uint64_t>(object) << 32) | candidate);
   LiftVsQualitySample s;
   s.object = object;
@@ -31,7 +32,7 @@ LiftVsQualitySample draw(const hand::Dof& spread, int object, std::uint64_t cand
   const double z = rng.uniform(), phi = rng.uniform(0, 2 * M_PI), r = std::sqrt(1 - z * z);
   s.direction = Vec3(r * std::cos(phi), r * std::sin(phi), z);
   s.roll = rng.uniform(0, 2 * M_PI);
-  s.spread = rng.uniform(spread.lower, spread.upper);
+  if (spread) s.spread = rng.uniform(spread->lower, spread->upper);  // a hand without one: no draw
   return s;
 }
 
@@ -47,7 +48,7 @@ LiftVsQualityResult run_lift_vs_quality(const LiftVsQualitySpec& spec, const han
   spec.validate();
   if (options.threads < 0) throw Error("experiments::ExperimentOptions.threads: expected >= 0");
   const int jobs = options.threads > 0 ? options.threads : std::max(1, omp_get_num_procs());
-  const int spread = hand.dof_index("spread");
+  const std::optional<int> spread = hand.dof_with_role(hand::DofRole::spread);
   std::vector<sim::Scene> scenes;
   for (const auto& name : spec.objects) {
     geometry::ResolveOptions ro;
@@ -74,10 +75,10 @@ LiftVsQualityResult run_lift_vs_quality(const LiftVsQualitySpec& spec, const han
       for (std::uint64_t tries = 0;; ++tries) {
         if (tries == max_candidates)
           throw Error(spec.objects[o] + ": no executable grasp in " + std::to_string(max_candidates) + " candidates");
-        LiftVsQualitySample s = draw(hand.dofs[spread], o, next_candidate[o]++, spec.seed);
+        LiftVsQualitySample s = draw(spread ? &hand.dofs[*spread] : nullptr, o, next_candidate[o]++, spec.seed);
         sim::GraspSpec g;
         g.dofs = hand.default_dofs();
-        g.dofs[spread] = s.spread;
+        if (spread) g.dofs[*spread] = s.spread;
         g.T_object_palm = sim::palm_pose_from_direction(hand, hand.state_from_dofs(g.dofs), obj.mesh,
                                                         obj.mass.center_of_mass, s.direction, s.roll);
         s.grasp = sim::execute_grasp(sc, g);

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/progress.hpp"
@@ -174,7 +175,7 @@ PatchesExperimentResult run_patches_experiment(const PatchesExperimentSpec& spec
   if (options.threads < 0) throw Error("experiments::ExperimentOptions.threads: expected >= 0");
   s.explore.threads = options.threads;
   s.plan.planner.threads = options.threads;
-  const int spread = hand.dof_index("spread");
+  const std::optional<int> spread = hand.dof_with_role(hand::DofRole::spread);
   const auto t_start = Clock::now();
   PatchesExperimentResult res;
   ProgressOptions popt;
@@ -189,7 +190,10 @@ PatchesExperimentResult run_patches_experiment(const PatchesExperimentSpec& spec
     const InitialApproach& ap = it == s.approach_for.end() ? s.approach : it->second;
     sim::GraspSpec start;
     start.dofs = hand.default_dofs();
-    start.dofs[spread] = ap.spread;
+    if (spread)
+      start.dofs[*spread] = ap.spread;
+    else if (ap.spread != 0)
+      throw Error("initial_grasp.spread: hand '" + hand.name + "' has no DOF with role 'spread'");
     start.T_object_palm = sim::palm_pose_from_direction(hand, hand.state_from_dofs(start.dofs), obj.mesh,
                                                         obj.mass.center_of_mass, ap.direction, ap.roll);
     for (int k = 0; k < s.trials; ++k) {

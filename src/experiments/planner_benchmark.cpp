@@ -50,6 +50,12 @@ double median(std::vector<double> v) {
 
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
+std::string unknown_algorithm(const std::string& name) {
+  std::string known;
+  for (const auto& n : planning::PlannerRegistry::builtin().names()) known += (known.empty() ? "" : ", ") + n;
+  return "unknown algorithm '" + name + "' (registered: " + known + ")";
+}
+
 // A problem ready to run: its object, objective and reference grasp.
 struct LoadedProblem {
   std::shared_ptr<const geometry::ResolvedObject> object;
@@ -77,7 +83,7 @@ PlannerBenchmarkSpec load_planner_benchmark_spec(const std::string& path) {
     if (!n.is_sequence()) n.fail("expected a list of algorithm names");
     for (std::size_t i = 0; i < n.size(); ++i) {
       v.push_back(n[i].as<std::string>());
-      if (!planning::is_known_algorithm(v.back())) n[i].fail("unknown algorithm '" + v.back() + "'");
+      if (!planning::is_known_algorithm(v.back())) n[i].fail(unknown_algorithm(v.back()));
     }
     return v;
   };
@@ -94,7 +100,7 @@ PlannerBenchmarkSpec load_planner_benchmark_spec(const std::string& path) {
                   "reference_algorithm"});
     s.reference_algorithm = w.get<std::string>("reference_algorithm", s.reference_algorithm);
     if (!planning::is_known_algorithm(s.reference_algorithm))
-      w["reference_algorithm"].fail("unknown algorithm '" + s.reference_algorithm + "'");
+      w["reference_algorithm"].fail(unknown_algorithm(s.reference_algorithm));
     if (w.has("algorithms")) s.warm_algorithms = algorithms(w["algorithms"]);
     s.warm_budget = w.get<int>("budget", s.warm_budget);
     s.warm_position = w.get<double>("position", s.warm_position);

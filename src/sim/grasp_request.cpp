@@ -36,7 +36,7 @@ GraspSpec request_start(const GraspRequest& r, const Scene& scene) {
   g.dofs = h.default_dofs();
   if (!r.grasp.empty()) g = load_grasp_file(r.grasp, h);
   if (r.spread) {
-    const int d = h.dof_index("spread");
+    const int d = h.dof_index(hand::DofRole::spread);
     if (!(*r.spread >= h.dofs[d].lower && *r.spread <= h.dofs[d].upper))
       throw Error("spread: " + std::to_string(*r.spread) + " is outside [" + std::to_string(h.dofs[d].lower) + ", " +
                   std::to_string(h.dofs[d].upper) + "]");

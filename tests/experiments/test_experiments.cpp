@@ -167,6 +167,29 @@ TEST(PlannerBenchmark, SpecErrorsNameTheFileAndField) {
             false);
 }
 
+// A hand without a spread DOF (the parallel-jaw gripper) runs the experiments that only
+// sample the spread; asking it for a spread names the missing role.
+TEST(ParallelJaw, RunsLiftVsQualityAndPatchesAndRefusesASpread) {
+  const auto gripper = hand::HandModel::load(std::string(TG_SOURCE_DIR) + "/models/hands/parallel_jaw");
+  LiftVsQualitySpec lvq;
+  lvq.objects = {"cylinder"};
+  lvq.grasps = 2;
+  const auto r = run_lift_vs_quality(lvq, gripper, test::catalog(), quiet(1));
+  ASSERT_EQ(r.samples.size(), 2u);
+  for (const auto& s : r.samples) {
+    EXPECT_EQ(s.spread, 0.0);
+    EXPECT_GT(s.contacts, 0u);
+  }
+  PatchesExperimentSpec p = small_patches_spec();
+  p.trials = 1;
+  p.approach.direction = Vec3::UnitZ();  // from above: the jaws close across the cylinder
+  EXPECT_EQ(run_patches_experiment(p, gripper, test::catalog(), quiet(1)).trials.size(), 1u);
+  p.approach.spread = 0.3;
+  const std::string m = message_of([&] { run_patches_experiment(p, gripper, test::catalog(), quiet(1)); });
+  EXPECT_NE(m.find("spread"), std::string::npos) << m;
+  EXPECT_NE(m.find("parallel_jaw"), std::string::npos) << m;
+}
+
 TEST(LiftBatch, SpecRunsAreSeededPerRunAndGiveTheSameScoresAtOneAndTwoProcesses) {
   const std::string p = temp_file("batch.yaml");
   std::ofstream(p) << "hand: " << TG_SOURCE_DIR << "/models/hands/barrett_bh8_280\nseed: 5\n"

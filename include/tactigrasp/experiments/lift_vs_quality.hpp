@@ -32,7 +32,7 @@ struct LiftVsQualitySpec {
 struct LiftVsQualitySample {
   int object = 0;                  ///< index into spec.objects
   Vec3 direction = Vec3::UnitZ();  ///< object frame, from the centre of mass toward the palm
-  double roll = 0, spread = 0;     ///< rad
+  double roll = 0, spread = 0;     ///< rad (spread: 0 for a hand without a spread DOF)
   sim::AutograspResult grasp;
   std::size_t contacts = 0;        ///< on the object
   quality::QualityResult grasp_quality;
@@ -47,7 +47,8 @@ struct LiftVsQualityResult {
   double agreement = 0;
 };
 
-/// Runs the experiment with `hand` (it needs a spread DOF); options.threads lift tests at
+/// Runs the experiment with `hand` (a hand with a spread DOF also draws the spread);
+/// options.threads lift tests at
 /// once in forked processes (0: the cores). Results do not depend on the thread count.
 LiftVsQualityResult run_lift_vs_quality(const LiftVsQualitySpec& spec, const hand::HandModel& hand,
                                         const std::string& catalog, const ExperimentOptions& options = {});

@@ -66,7 +66,7 @@ FeatureKind feature_kind_from_string(const std::string& name);
 /// The layout of a feature vector: its kind and the hand's sizes it depends on.
 struct FeatureLayout {
   FeatureKind kind = FeatureKind::bag_of_words;
-  int joints = 0;  ///< bag_of_words_hand: joint values per grasp (Barrett: 7)
+  int joints = 0;  ///< bag_of_words_hand: joint values per grasp (Barrett: 8)
   int pads = 0;    ///< bag_of_words_hand: tactile pads of the hand (Barrett: 4)
   int dimension(const ContactDictionary& d) const {
     return d.size() + (kind == FeatureKind::bag_of_words_hand ? joints + 2 * pads : 0);

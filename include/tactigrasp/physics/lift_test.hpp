@@ -37,7 +37,7 @@
 // The closing DOFs keep squeezing with their limit throughout: a rigid position lock (the
 // BH8's worm drives taken literally) loses the preload at the first tenth of a millimetre
 // of slip, since nothing in the model has the drivetrain's compliance; on 100 sampled
-// grasps it let 94 fall against 63 with the squeeze held (bench/RESULTS.md). Two opt-in
+// grasps it let 94 fall against 63 with the squeeze held (docs/results/lift-fidelity.md). Two opt-in
 // models of the worm drive, which can be combined:
 //   non_backdrivable  a ratchet: the opening-side joint stop follows each closing joint
 //                  as it closes, the motor still pushes with its limit (ODE applies it

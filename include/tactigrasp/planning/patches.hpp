@@ -111,7 +111,7 @@ struct PatchSet {
   std::vector<Patch> patches;
 };
 
-/// The patch-set JSON (format in the README, "Patch files").
+/// The patch-set JSON (format in docs/formats.md, "Patch files").
 nlohmann::json patch_set_to_json(const PatchSet& set);
 /// Parses it; `name` stands for the file in errors, which name the field.
 PatchSet patch_set_from_json(const nlohmann::json& j, const std::string& name = "<patches>");

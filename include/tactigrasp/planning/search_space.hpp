@@ -32,7 +32,7 @@ struct SearchBounds {
   void validate() const;  ///< throws tg::Error naming the field
 };
 
-/// Bounds of a warm start (issue 4 item 5): shrunk around a seed grasp.
+/// Bounds of a warm start: shrunk around a seed grasp.
 SearchBounds warm_bounds();  ///< ±10 mm, ±7°, amplitudes ±0.3
 
 struct SearchSpace {

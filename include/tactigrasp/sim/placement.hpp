@@ -32,7 +32,7 @@ struct GraspSpec {
   Eigen::VectorXd dofs;  ///< one per hand DOF
 };
 
-/// Reads a grasp YAML file (format in README, "Grasp files"):
+/// Reads a grasp YAML file (format in docs/formats.md, "Grasp files"):
 ///   palm:
 ///     position: [x, y, z]              # metres, object frame
 ///     orientation_xyzw: [x, y, z, w]   # unit quaternion (normalised on load)

@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- Barrett BH8-280, after GraspIt!'s model (see ../../../README.md, "Hand models").
+<!-- Barrett BH8-280, after GraspIt!'s model (see ../../../docs/formats.md, "Hand directory").
      Frames: palm at the centre of the palm surface, z = approach (out of the palm), the
      palm body below z = 0, F1/F2 on +y (F1 at +x), thumb F3 on -y. Every finger link:
      x along the finger, y toward the palmar side, z along the flexion axis, origin on its

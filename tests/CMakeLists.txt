@@ -34,6 +34,13 @@ if(TARGET test_cli)
   add_dependencies(test_cli tactigrasp_cli)
 endif()
 
+# The committed reference pages of the problem-file formats equal what the schemas generate.
+foreach(page closed-loop-problem lift-options)
+  add_test(NAME reference_${page} COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:tactigrasp_cli> -DPAGE=${page}
+    -DDOC=${PROJECT_SOURCE_DIR}/docs/reference/${page}.md -DOUT=${CMAKE_CURRENT_BINARY_DIR}/reference_${page}.md
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_reference.cmake)
+endforeach()
+
 # The installed package: the example built against it, the CLI moved with the source hidden.
 add_test(NAME install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${PROJECT_BINARY_DIR}
   ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER} ${CMAKE_COMMAND})

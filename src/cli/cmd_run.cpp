@@ -7,6 +7,8 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <string>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
@@ -44,6 +46,7 @@ std::string build_fingerprint() {
 
 struct RunArgs {
   std::string problem, out = "pipeline-results", db, model;
+  std::vector<std::string> sets;  ///< --set key=value, in order
   std::uint64_t seed = 0;
   int trials = 0;
   int jobs = 0;
@@ -53,7 +56,7 @@ struct RunArgs {
 void run(const RunArgs& a) {
   if (a.jobs < 0) throw Error("--jobs: expected >= 0");
   if (a.trials < 0) throw Error("--trials: expected >= 1");
-  xp::ClosedLoopSpec spec = xp::load_closed_loop_spec(a.problem);
+  xp::ClosedLoopSpec spec = xp::load_closed_loop_spec(a.problem, a.sets);
   const ex::ExperienceSpec espec =
       spec.experience_spec.empty() ? ex::ExperienceSpec{} : ex::load_experience_spec(spec.experience_spec);
   const hand::HandModel hand = hand::HandModel::load(hand_of(espec));
@@ -114,6 +117,10 @@ void add_run_commands(CLI::App& app) {
                                  "The closed loop of Fig. 2: pose errors, tactile stability estimate, adjustment from "
                                  "experience or exploration, ODE lift-and-shake; against no adjustment");
   cmd->add_option("problem", a->problem, "Problem YAML (problems/paper/pipeline.yaml)")->required();
+  cmd->add_option("--set", a->sets,
+                  "Override a problem key, e.g. --set trials=3 --set lift.worm_lock=false (repeatable; "
+                  "keys: tactigrasp schema closed-loop-problem)")
+      ->allow_extra_args(false);
   cmd->add_option("--seed", a->seed, "Override the problem's seed (> 0)");
   cmd->add_option("--trials", a->trials, "Override the pose errors per object");
   cmd->add_option("--out", a->out, "Output folder: REPORT.md, results.json, trials.csv, traces.csv, PNG plots, checkpoint.jsonl")

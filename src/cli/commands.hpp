@@ -16,5 +16,6 @@ void add_stability_commands(CLI::App& app); // dataset generate, stability train
 void add_experience_commands(CLI::App& app);  // experience build/info/query, experiment adjust
 void add_explore_commands(CLI::App& app);     // explore, explore-and-plan, experiment patches
 void add_run_commands(CLI::App& app);         // run PROBLEM.yaml (the closed loop)
+void add_schema_commands(CLI::App& app);      // schema NAME (reference pages of problem files)
 
 }  // namespace tg::cli

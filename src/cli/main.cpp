@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
     tg::cli::add_experience_commands(app);
     tg::cli::add_explore_commands(app);
     tg::cli::add_run_commands(app);
+    tg::cli::add_schema_commands(app);
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);

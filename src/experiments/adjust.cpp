@@ -51,8 +51,8 @@ AdjustExperimentSpec load_adjust_experiment_spec(const std::string& path) {
   s.stop_when_close = root.get<bool>("stop_when_close", s.stop_when_close);
   s.spread_errors = root.get<bool>("spread_errors", s.spread_errors);
   s.stop_when_stable = root.get<bool>("stop_when_stable", s.stop_when_stable);
-  if (root.has("adjust")) read_adjust_block(root["adjust"], s.adjust);
-  if (root.has("execution")) read_execution_block(root["execution"], s.execution);
+  if (root.has("adjust")) adjust_block_schema().read(root["adjust"], s.adjust);
+  if (root.has("execution")) execution_block_schema().read(root["execution"], s.execution);
   try {
     s.validate();
   } catch (const Error& e) {

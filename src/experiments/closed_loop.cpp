@@ -33,35 +33,50 @@ void ClosedLoopSpec::validate() const {
   options.validate();
 }
 
-ClosedLoopSpec load_closed_loop_spec(const std::string& path) {
-  const YamlNode root = load_yaml_file(path);
-  if (!root.is_map()) root.fail("expected a map of settings");
-  root.check_keys({"experience_spec", "stability_model", "seed", "trials", "objects", "mode", "baseline",
-                   "max_adjustments", "stall_adjustments", "stall_distance", "lift_on_give_up", "adjust", "execution",
-                   "lift"});
+const Schema<ClosedLoopSpec>& closed_loop_spec_schema() {
+  static const Schema<ClosedLoopSpec> schema = [] {
+    using S = ClosedLoopSpec;
+    std::vector<std::pair<std::string, Mode>> modes;
+    for (Mode m : {Mode::full, Mode::conventional, Mode::ground_truth, Mode::experience_only, Mode::exploration_only})
+      modes.emplace_back(to_string(m), m);
+    Schema<S> s("Closed-loop problem",
+                "The problem file of `tactigrasp run` (`experiments::ClosedLoopSpec`, the closed loop of "
+                "Fig. 2 against a baseline, Sec. 5.2.4, Table 4): per object, pose errors drawn over the "
+                "experience database's uncertainty space, each run through the pipeline and through the "
+                "baseline, then scored by the lift test. Every key is optional; `--set KEY=VALUE` overrides "
+                "any of them, dotted into blocks (`--set lift.worm_lock=false`).");
+    s.path("experience_spec", &S::experience_spec,
+           "the experience database's spec (relative to the problem file); empty: the default spec");
+    s.path("stability_model", &S::stability_model,
+           "the stability classifier's folder (relative to the problem file); empty: the shipped one");
+    s.field("seed", &S::seed, "pose errors and ODE seeds are drawn from it per object and trial");
+    s.field("trials", &S::trials, "pose errors per object");
+    s.field("objects", &S::objects, "subset of the database's objects; empty: all");
+    s.choice("mode", [](auto& x) -> auto& { return x.options.mode; }, modes, "the pipeline's mode");
+    s.choice("baseline", &S::baseline, modes, "the mode it is compared with (conventional: no adjustment)");
+    s.field("max_adjustments", [](auto& x) -> auto& { return x.options.max_adjustments; },
+            "adjustments (experience or exploration) per trial");
+    s.field("stall_adjustments", [](auto& x) -> auto& { return x.options.stall_adjustments; },
+            "explore after this many experience adjustments that get no closer (0: never)");
+    s.field("stall_distance", [](auto& x) -> auto& { return x.options.stall_distance; }, unit::m,
+            "an adjustment gets closer when Eq. 6 falls by more than this");
+    s.field("lift_on_give_up", [](auto& x) -> auto& { return x.options.lift_on_give_up; },
+            "lift when the loop gives up (false: not lifted, score 0)");
+    s.block("adjust", [](auto& x) -> auto& { return x.options.adjust; }, adjust_block_schema(),
+            "Algorithm 1's settings");
+    s.block("execution", [](auto& x) -> auto& { return x.options.execution; }, execution_block_schema(),
+            "executing an adjustment (Sec. 4.6)");
+    s.block("lift", [](auto& x) -> auto& { return x.options.lift; }, physics::lift_options_schema(),
+            "the lift test (its seed is set per trial)");
+    return s;
+  }();
+  return schema;
+}
+
+ClosedLoopSpec load_closed_loop_spec(const std::string& path, const std::vector<std::string>& overrides) {
   ClosedLoopSpec s;
-  if (root.has("experience_spec")) s.experience_spec = spec_relative_path(root["experience_spec"], path);
-  if (root.has("stability_model")) s.stability_model = spec_relative_path(root["stability_model"], path);
-  s.seed = root.get<std::uint64_t>("seed", s.seed);
-  s.trials = root.get<int>("trials", s.trials);
-  if (root.has("objects")) s.objects = root["objects"].as<std::vector<std::string>>("a list of object names");
-  auto mode = [&](const char* key, Mode fallback) {
-    if (!root.has(key)) return fallback;
-    try {
-      return parse_mode(root[key].as<std::string>());
-    } catch (const Error& e) {
-      root[key].fail(e.what());
-    }
-  };
-  s.options.mode = mode("mode", s.options.mode);
-  s.baseline = mode("baseline", s.baseline);
-  s.options.max_adjustments = root.get<int>("max_adjustments", s.options.max_adjustments);
-  s.options.stall_adjustments = root.get<int>("stall_adjustments", s.options.stall_adjustments);
-  if (root.has("stall_distance")) s.options.stall_distance = root["stall_distance"].as_finite();
-  s.options.lift_on_give_up = root.get<bool>("lift_on_give_up", s.options.lift_on_give_up);
-  if (root.has("adjust")) read_adjust_block(root["adjust"], s.options.adjust);
-  if (root.has("execution")) read_execution_block(root["execution"], s.options.execution);
-  if (root.has("lift")) physics::read_lift_options(root["lift"], s.options.lift);
+  closed_loop_spec_schema().read(load_yaml_file(path), s);
+  for (const std::string& o : overrides) closed_loop_spec_schema().set(s, o);
   try {
     s.validate();
   } catch (const Error& e) {

@@ -117,6 +117,7 @@ json write_closed_loop_files(const std::string& out_dir, const ClosedLoopSpec& s
             {"mode", pipeline::to_string(spec.options.mode)},
             {"baseline", pipeline::to_string(spec.baseline)},
             {"max_adjustments", spec.options.max_adjustments},
+            {"settings", closed_loop_spec_schema().to_json(spec)},
             {"database", provenance.database},
             {"model", provenance.model},
             {"seconds", r.seconds}};

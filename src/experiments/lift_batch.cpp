@@ -29,7 +29,7 @@ LiftBatchSpec load_lift_batch_spec(const std::string& path, const std::string& d
   bool base_mu = false;
   if (spec.has("options")) {
     const YamlNode opts = spec["options"];
-    physics::read_lift_options(opts, base);
+    physics::lift_options_schema().read(opts, base);
     base_mu = opts.has("mu");
   }
   s.seed = spec.get<std::uint64_t>("seed", 1);
@@ -56,7 +56,7 @@ LiftBatchSpec load_lift_batch_spec(const std::string& path, const std::string& d
     b.mu_given = base_mu;
     for (const char* k : {"mu", "squeeze_torque", "squeeze_force", "lift_height", "shake_deg"}) {
       if (!r.has(k)) continue;
-      physics::set_lift_option(b.options, k, r[k]);
+      physics::lift_options_schema().read_key(k, r[k], b.options);
       if (std::string(k) == "mu") b.mu_given = true;
     }
     try {

@@ -4,18 +4,28 @@
 
 namespace tg::experiments {
 
-void read_adjust_block(const YamlNode& a, experience::AdjustOptions& o) {
-  a.check_keys({"k", "local", "t1", "t2"});
-  o.k = a.get<int>("k", o.k);
-  o.local = a.get<int>("local", o.local);
-  if (a.has("t1")) o.t1 = a["t1"].as_finite();
-  if (a.has("t2")) o.t2 = a["t2"].as_finite();
+const Schema<experience::AdjustOptions>& adjust_block_schema() {
+  static const Schema<experience::AdjustOptions> schema = [] {
+    using O = experience::AdjustOptions;
+    Schema<O> s("adjust", "Algorithm 1's settings.");
+    s.field("k", &O::k, "stable neighbours (Algorithm 1 line 1)");
+    s.field("local", &O::local, "nearest local entries summed and averaged (Algorithm 1 lines 8, 12)");
+    s.field("t1", &O::t1, unit::m, "Eq. 6 distance below which a stable grasp is close enough");
+    s.field("t2", &O::t2, unit::m, "Eq. 6 distance above which nothing in the experience is close: explore");
+    return s;
+  }();
+  return schema;
 }
 
-void read_execution_block(const YamlNode& e, sim::AdjustmentOptions& o) {
-  e.check_keys({"standoff", "max_backoff"});
-  if (e.has("standoff")) o.standoff = e["standoff"].as_finite();
-  if (e.has("max_backoff")) o.max_backoff = e["max_backoff"].as_finite();
+const Schema<sim::AdjustmentOptions>& execution_block_schema() {
+  static const Schema<sim::AdjustmentOptions> schema = [] {
+    using O = sim::AdjustmentOptions;
+    Schema<O> s("execution", "Executing an adjustment (Sec. 4.6).");
+    s.field("standoff", &O::standoff, unit::m, "the approach starts this far short of the goal");
+    s.field("max_backoff", &O::max_backoff, unit::m, "the farthest start behind the goal");
+    return s;
+  }();
+  return schema;
 }
 
 std::string spec_relative_path(const YamlNode& node, const std::string& spec_path) {

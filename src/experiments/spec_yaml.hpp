@@ -2,16 +2,16 @@
 // YAML blocks more than one experiment's spec reads, read one way.
 #include <string>
 
-#include "tactigrasp/core/yaml.hpp"
+#include "tactigrasp/core/schema.hpp"
 #include "tactigrasp/experience/adjustment.hpp"
 #include "tactigrasp/sim/adjustment.hpp"
 
 namespace tg::experiments {
 
-/// `adjust: {k, local, t1, t2}` (Algorithm 1's settings); keys absent keep their value.
-void read_adjust_block(const YamlNode& node, experience::AdjustOptions& options);
-/// `execution: {standoff, max_backoff}` (Sec. 4.6); keys absent keep their value.
-void read_execution_block(const YamlNode& node, sim::AdjustmentOptions& options);
+/// `adjust: {k, local, t1, t2}` (Algorithm 1's settings).
+const Schema<experience::AdjustOptions>& adjust_block_schema();
+/// `execution: {standoff, max_backoff}` (Sec. 4.6).
+const Schema<sim::AdjustmentOptions>& execution_block_schema();
 /// A path in a spec, absolute against the spec file's folder.
 std::string spec_relative_path(const YamlNode& node, const std::string& spec_path);
 

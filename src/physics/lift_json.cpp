@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "tactigrasp/core/error.hpp"
+#include "tactigrasp/physics/lift_yaml.hpp"
 
 namespace tg::physics {
 namespace {
@@ -26,27 +27,13 @@ LiftPhase phase_from(const std::string& s) {
 }  // namespace
 
 json to_json(const LiftOptions& o) {
-  json limits = json::array();
-  for (Eigen::Index i = 0; i < o.squeeze_limits.size(); ++i) limits.push_back(o.squeeze_limits[i]);
-  return {{"mu", o.mu}, {"table_mu", o.table_mu}, {"torsion", o.torsion}, {"contact_stiffness", o.contact_stiffness},
-          {"contact_damping", o.contact_damping}, {"link_contacts", o.link_contacts},
-          {"link_contact_buffer", o.link_contact_buffer},
-          {"table_contacts", o.table_contacts}, {"table_contact_buffer", o.table_contact_buffer},
-          {"time_step", o.time_step}, {"iterations", o.iterations}, {"exact_solver", o.exact_solver}, {"erp", o.erp}, {"cfm", o.cfm},
-          {"surface_layer", o.surface_layer}, {"gravity", o.gravity}, {"table", o.table},
-          {"table_height", o.table_height}, {"seed", o.seed}, {"squeeze_torque", o.squeeze_torque},
-          {"squeeze_force", o.squeeze_force}, {"squeeze_limits", limits}, {"squeeze_speed", o.squeeze_speed},
-          {"hold_torque", o.hold_torque}, {"coupling_factor", o.coupling_factor}, {"servo_time", o.servo_time},
-          {"non_backdrivable", o.non_backdrivable},
-          {"ratchet_backlash", o.ratchet_backlash}, {"ratchet_backlash_prismatic", o.ratchet_backlash_prismatic},
-          {"worm_lock", o.worm_lock}, {"lock_stiffness", o.lock_stiffness}, {"lock_damping", o.lock_damping},
-          {"lock_stiffness_prismatic", o.lock_stiffness_prismatic},
-          {"lock_damping_prismatic", o.lock_damping_prismatic}, {"link_density", o.link_density},
-          {"settle_time", o.settle_time}, {"squeeze_time", o.squeeze_time}, {"lift_height", o.lift_height},
-          {"lift_time", o.lift_time}, {"shake_angle", o.shake_angle}, {"shake_angle_deg", o.shake_angle * kDeg},
-          {"shake_time", o.shake_time}, {"shake_cycles", o.shake_cycles}, {"hold_time", o.hold_time},
-          {"slip_distance", o.slip_distance}, {"slip_angle", o.slip_angle}, {"drop_fraction", o.drop_fraction},
-          {"max_speed", o.max_speed}, {"record_interval", o.record_interval}};
+  json j = lift_options_schema().to_json(o);
+  // The angles and the slip threshold in SI as well, as lift JSON has always carried them.
+  j["shake_angle"] = o.shake_angle;
+  j["shake_angle_deg"] = o.shake_angle * kDeg;
+  j["slip_distance"] = o.slip_distance;
+  j["slip_angle"] = o.slip_angle;
+  return j;
 }
 
 json to_json(const LiftResult& r, bool with_trace) {

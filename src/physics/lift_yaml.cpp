@@ -1,92 +1,84 @@
 #include "tactigrasp/physics/lift_yaml.hpp"
 
-#include <cmath>
-#include <functional>
-#include <map>
-
 namespace tg::physics {
-namespace {
 
-using Setter = std::function<void(LiftOptions&, const YamlNode&)>;
-
-Setter real(double LiftOptions::*field, double unit = 1.0) {
-  return [field, unit](LiftOptions& o, const YamlNode& v) { o.*field = v.as_finite() * unit; };
-}
-Setter integer(int LiftOptions::*field) {
-  return [field](LiftOptions& o, const YamlNode& v) { o.*field = v.as<int>("an integer"); };
-}
-Setter flag(bool LiftOptions::*field) {
-  return [field](LiftOptions& o, const YamlNode& v) { o.*field = v.as<bool>(); };
-}
-
-const std::map<std::string, Setter>& setters() {
-  static const std::map<std::string, Setter> s = {
-      {"mu", real(&LiftOptions::mu)},
-      {"table_mu", real(&LiftOptions::table_mu)},
-      {"contact_stiffness", real(&LiftOptions::contact_stiffness)},
-      {"contact_damping", real(&LiftOptions::contact_damping)},
-      {"torsion", real(&LiftOptions::torsion)},
-      {"link_contact_buffer", integer(&LiftOptions::link_contact_buffer)},
-      {"link_contacts", integer(&LiftOptions::link_contacts)},
-      {"table_contacts", integer(&LiftOptions::table_contacts)},
-      {"table_contact_buffer", integer(&LiftOptions::table_contact_buffer)},
-      {"time_step", real(&LiftOptions::time_step)},
-      {"iterations", integer(&LiftOptions::iterations)},
-      {"exact_solver", flag(&LiftOptions::exact_solver)},
-      {"erp", real(&LiftOptions::erp)},
-      {"cfm", real(&LiftOptions::cfm)},
-      {"surface_layer", real(&LiftOptions::surface_layer)},
-      {"gravity", real(&LiftOptions::gravity)},
-      {"table_height", real(&LiftOptions::table_height)},
-      {"table", flag(&LiftOptions::table)},
-      {"squeeze_torque", real(&LiftOptions::squeeze_torque)},
-      {"squeeze_force", real(&LiftOptions::squeeze_force)},
-      {"squeeze_speed", real(&LiftOptions::squeeze_speed)},
-      {"hold_torque", real(&LiftOptions::hold_torque)},
-      {"coupling_factor", real(&LiftOptions::coupling_factor)},
-      {"servo_time", real(&LiftOptions::servo_time)},
-      {"non_backdrivable", flag(&LiftOptions::non_backdrivable)},
-      {"ratchet_backlash", real(&LiftOptions::ratchet_backlash)},
-      {"ratchet_backlash_prismatic", real(&LiftOptions::ratchet_backlash_prismatic)},
-      {"worm_lock", flag(&LiftOptions::worm_lock)},
-      {"lock_stiffness", real(&LiftOptions::lock_stiffness)},
-      {"lock_damping", real(&LiftOptions::lock_damping)},
-      {"lock_stiffness_prismatic", real(&LiftOptions::lock_stiffness_prismatic)},
-      {"lock_damping_prismatic", real(&LiftOptions::lock_damping_prismatic)},
-      {"link_density", real(&LiftOptions::link_density)},
-      {"settle_time", real(&LiftOptions::settle_time)},
-      {"squeeze_time", real(&LiftOptions::squeeze_time)},
-      {"lift_height", real(&LiftOptions::lift_height)},
-      {"lift_time", real(&LiftOptions::lift_time)},
-      {"shake_deg", real(&LiftOptions::shake_angle, M_PI / 180.0)},
-      {"shake_time", real(&LiftOptions::shake_time)},
-      {"shake_cycles", integer(&LiftOptions::shake_cycles)},
-      {"hold_time", real(&LiftOptions::hold_time)},
-      {"slip_mm", real(&LiftOptions::slip_distance, 1e-3)},
-      {"slip_deg", real(&LiftOptions::slip_angle, M_PI / 180.0)},
-      {"drop_fraction", real(&LiftOptions::drop_fraction)},
-      {"max_speed", real(&LiftOptions::max_speed)},
-  };
-  return s;
-}
-
-}  // namespace
-
-bool is_lift_option(const std::string& key) { return setters().count(key) > 0; }
-
-void set_lift_option(LiftOptions& options, const std::string& key, const YamlNode& value) {
-  const auto it = setters().find(key);
-  if (it == setters().end()) {
-    std::string keys;
-    for (const auto& [k, s] : setters()) keys += (keys.empty() ? "" : ", ") + k;
-    value.fail("unknown lift option '" + key + "' (valid: " + keys + ")");
-  }
-  it->second(options, value);
-}
-
-void read_lift_options(const YamlNode& node, LiftOptions& options) {
-  if (!node.is_map()) node.fail("expected a map of lift options");
-  for (const auto& k : node.keys()) set_lift_option(options, k, node[k]);
+const Schema<LiftOptions>& lift_options_schema() {
+  static const Schema<LiftOptions> schema = [] {
+    using O = LiftOptions;
+    Schema<O> s("Lift-test options",
+                "The dynamic lift-and-shake test of Sec. 5.2.4 (`physics::LiftOptions`): the `options:` block "
+                "and per-run keys of lift-batch specs, the `lift:` block of run problems. Every key is "
+                "optional; values are SI except the three keys ending in `_deg` and `_mm`.");
+    // Contacts
+    s.field("mu", &O::mu, unit::none, "hand-object Coulomb coefficient (rubber on wood)");
+    s.field("table_mu", &O::table_mu, unit::none, "object-table and hand-table Coulomb coefficient");
+    s.field("contact_stiffness", &O::contact_stiffness, Unit{"N/m"},
+            "kp per finger contact point (soft contacts; working range 5e3-1e5)");
+    s.field("contact_damping", &O::contact_damping, Unit{"N s/m"}, "kd per finger contact point");
+    s.field("torsion", &O::torsion, unit::m,
+            "torsional friction of finger contacts: spin about the normal resisted up to torsion * N; "
+            "0: point contacts");
+    s.field("link_contact_buffer", &O::link_contact_buffer, "link shape-object contacts collided before culling");
+    s.field("link_contacts", &O::link_contacts, "of which kept (deepest, then spread out)");
+    s.field("table_contacts", &O::table_contacts, "object-table contacts kept after culling");
+    s.field("table_contact_buffer", &O::table_contact_buffer, "object-table contacts collided before culling");
+    // Integrator
+    s.field("time_step", &O::time_step, unit::s, "integration step");
+    s.field("iterations", &O::iterations, "QuickStep iterations");
+    s.field("exact_solver", &O::exact_solver,
+            "dWorldStep (direct LCP) instead of QuickStep: no creep of held objects, up to 2x the wall time");
+    s.field("erp", &O::erp, unit::none, "ODE's global error reduction parameter");
+    s.field("cfm", &O::cfm, unit::none, "ODE's global constraint force mixing");
+    s.field("surface_layer", &O::surface_layer, unit::m, "dWorldSetContactSurfaceLayer");
+    s.field("gravity", &O::gravity, Unit{"m/s^2"}, "along world -z");
+    s.field("table_height", &O::table_height, unit::m, "the table plane z = table_height");
+    s.field("table", &O::table, "false: no table (the object starts in the hand)");
+    s.field("seed", &O::seed, "ODE's generator (QuickStep's constraint order); lift batches and the closed loop "
+                               "set it per run");
+    // Actuation
+    s.field("squeeze_torque", &O::squeeze_torque, unit::N_m, "limit per closing revolute DOF");
+    s.field("squeeze_force", &O::squeeze_force, unit::N, "limit per closing prismatic DOF");
+    s.field("squeeze_limits", &O::squeeze_limits,
+            "per-DOF limits (N m or N by the leader joint's type); empty: squeeze_torque and squeeze_force");
+    s.field("squeeze_speed", &O::squeeze_speed, Unit{"rad/s or m/s"}, "closing target of the leader motors");
+    s.field("hold_torque", &O::hold_torque, Unit{"N m or N"}, "holding the non-closing DOFs (spread)");
+    s.field("coupling_factor", &O::coupling_factor, unit::none,
+            "mimic joints' servo limit over their leader's limit (> 1)");
+    s.field("servo_time", &O::servo_time, unit::s, "time constant of the position servos");
+    s.field("non_backdrivable", &O::non_backdrivable,
+            "a ratchet on each closing joint from the squeeze on (the BH8's worm drives)");
+    s.field("ratchet_backlash", &O::ratchet_backlash, unit::rad,
+            "the ratchet's stop this far open of the most closed value (revolute joints)");
+    s.field("ratchet_backlash_prismatic", &O::ratchet_backlash_prismatic, unit::m, "the same for prismatic joints");
+    s.field("worm_lock", &O::worm_lock,
+            "from lift-off on, a stalled closing joint is held by a preloaded one-sided spring");
+    s.field("lock_stiffness", &O::lock_stiffness, Unit{"N m/rad"}, "lock spring of revolute closing joints");
+    s.field("lock_damping", &O::lock_damping, Unit{"N m s/rad"}, "lock damping of revolute closing joints");
+    s.field("lock_stiffness_prismatic", &O::lock_stiffness_prismatic, Unit{"N/m"},
+            "lock spring of prismatic closing joints");
+    s.field("lock_damping_prismatic", &O::lock_damping_prismatic, Unit{"N s/m"},
+            "lock damping of prismatic closing joints");
+    s.field("link_density", &O::link_density, Unit{"kg/m^3"}, "for links without a URDF mass");
+    // Protocol
+    s.field("settle_time", &O::settle_time, unit::s, "the hand holds its pose, the object settles");
+    s.field("squeeze_time", &O::squeeze_time, unit::s, "the motors close");
+    s.field("lift_height", &O::lift_height, unit::m, "the palm rises this far along world +z");
+    s.field("lift_time", &O::lift_time, unit::s, "duration of the minimum-jerk lift");
+    s.field("shake_deg", &O::shake_angle, unit::deg, "amplitude of the shake about the approach axis");
+    s.field("shake_time", &O::shake_time, unit::s, "duration of the shake");
+    s.field("shake_cycles", &O::shake_cycles, "full periods of the sine within shake_time");
+    s.field("hold_time", &O::hold_time, unit::s, "the palm holds still at the end");
+    // Scoring
+    s.field("slip_mm", &O::slip_distance, unit::mm, "moved (score 0.5) beyond this slip after lift-off");
+    s.field("slip_deg", &O::slip_angle, unit::deg, "moved (score 0.5) beyond this rotation after lift-off");
+    s.field("drop_fraction", &O::drop_fraction, unit::none,
+            "fell (score 0) if the object rose less than this times lift_height");
+    // Safety and output
+    s.field("max_speed", &O::max_speed, Unit{"m/s"}, "any body faster than this: diverged");
+    s.field("record_interval", &O::record_interval, unit::s, "> 0 records the trace every this often");
+    return s;
+  }();
+  return schema;
 }
 
 }  // namespace tg::physics

@@ -1,10 +1,9 @@
 // The YAML form of lift options (lift-batch specs, run problems' lift: block): units,
-// errors naming the file and the key, and every option of the JSON form settable.
+// errors naming the file and the key, and the JSON form carrying every key.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
-#include <set>
 
 #include "test_files.hpp"
 #include "tactigrasp/core/error.hpp"
@@ -19,6 +18,8 @@ YamlNode write_and_load(const std::string& name, const std::string& text) {
   std::ofstream(path) << text;
   return load_yaml_file(path);
 }
+
+void read_lift_options(const YamlNode& n, LiftOptions& o) { lift_options_schema().read(n, o); }
 
 TEST(LiftYaml, SetsFieldsInTheirUnits) {
   LiftOptions o;
@@ -54,17 +55,19 @@ TEST(LiftYaml, ErrorsNameTheFileAndKey) {
   EXPECT_NE(message(write_and_load("list.yaml", "[1, 2]\n")).find("map"), std::string::npos);
 }
 
-// Every option of the JSON form is settable from YAML (the angles and lengths in their
-// people's units), so a new LiftOptions field cannot be forgotten here.
-TEST(LiftYaml, EveryJsonOptionHasAKey) {
-  const std::set<std::string> per_run = {"seed", "record_interval", "squeeze_limits"};
-  const std::set<std::string> renamed = {"shake_angle", "shake_angle_deg", "slip_distance", "slip_angle"};
-  const nlohmann::json options = to_json(LiftOptions{});
-  for (const auto& [key, value] : options.items()) {
-    if (per_run.count(key) || renamed.count(key)) continue;
-    EXPECT_TRUE(is_lift_option(key)) << key;
-  }
-  for (const char* k : {"shake_deg", "slip_mm", "slip_deg"}) EXPECT_TRUE(is_lift_option(k)) << k;
+// Lift JSON keeps the SI copies it has always carried next to the schema's keys.
+TEST(LiftYaml, JsonHasEveryKeyAndTheSiCopies) {
+  LiftOptions o;
+  o.shake_angle = 0.5;
+  const nlohmann::json j = to_json(o);
+  for (const auto& key : lift_options_schema().keys()) EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_DOUBLE_EQ(j.at("shake_angle").get<double>(), 0.5);
+  EXPECT_NEAR(j.at("shake_angle_deg").get<double>(), 0.5 * 180 / M_PI, 1e-12);
+  EXPECT_NEAR(j.at("shake_deg").get<double>(), 0.5 * 180 / M_PI, 1e-12);
+  EXPECT_DOUBLE_EQ(j.at("slip_distance").get<double>(), o.slip_distance);
+  EXPECT_DOUBLE_EQ(j.at("slip_mm").get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(j.at("slip_angle").get<double>(), o.slip_angle);
+  EXPECT_EQ(j.size(), lift_options_schema().keys().size() + 4);
 }
 
 }  // namespace

@@ -5,7 +5,8 @@
 // run twice, through the pipeline (mode `mode`, default full) and through the baseline
 // (default conventional: execute, lift), then scored by the ODE lift-and-shake test.
 //
-// Problem YAML (problems/paper/pipeline.yaml; all optional, defaults shown):
+// Problem YAML (problems/paper/pipeline.yaml; all optional, defaults shown; every key in
+// docs/reference/closed-loop-problem.md):
 //   experience_spec: experience.yaml   # the database's spec (relative to this file)
 //   stability_model: ../../models/stability   # the classifier folder (relative to this file)
 //   seed: 1
@@ -24,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "tactigrasp/core/schema.hpp"
 #include "tactigrasp/experiments/options.hpp"
 #include "tactigrasp/pipeline/pipeline.hpp"
 
@@ -40,8 +42,11 @@ struct ClosedLoopSpec {
   void validate() const;        ///< throws tg::Error naming the field
 };
 
-/// Reads a problem; errors name the file, field and line.
-ClosedLoopSpec load_closed_loop_spec(const std::string& path);
+/// The problem file's keys (docs/reference/closed-loop-problem.md is generated from it).
+const Schema<ClosedLoopSpec>& closed_loop_spec_schema();
+/// Reads a problem, then applies `overrides` ("key=value", Schema::set); errors name the
+/// file (or --set), field and line.
+ClosedLoopSpec load_closed_loop_spec(const std::string& path, const std::vector<std::string>& overrides = {});
 
 struct ClosedLoopTrial {
   int object = 0;  ///< index into ClosedLoopResult::objects
@@ -114,10 +119,10 @@ struct ClosedLoopProvenance {
 /// (Markdown; what `tactigrasp run` prints).
 std::string closed_loop_table(const ClosedLoopResult& result);
 
-/// Writes OUT/results.json (settings and summaries), OUT/trials.csv (one row per trial)
-/// and OUT/traces.csv (every state of both runs of every trial); returns results.json's
-/// content plus a "files" block naming them and OUT/REPORT.md. `spec` is the spec as run
-/// (overrides applied).
+/// Writes OUT/results.json (every key of the spec under "settings", and the summaries),
+/// OUT/trials.csv (one row per trial) and OUT/traces.csv (every state of both runs of
+/// every trial); returns results.json's content plus a "files" block naming them and
+/// OUT/REPORT.md. `spec` is the spec as run (overrides applied).
 nlohmann::json write_closed_loop_files(const std::string& out, const ClosedLoopSpec& spec,
                                        const ClosedLoopResult& result, const ClosedLoopProvenance& provenance);
 

@@ -1,6 +1,8 @@
 #pragma once
-// JSON form of lift-test options and results (CLI output, isolated runs). Lengths in
-// metres and angles in radians as in the structs, plus *_mm / *_deg copies for people.
+// JSON form of lift-test options and results (CLI output, isolated runs). Options: every
+// key of lift_options_schema() plus shake_angle, slip_distance, slip_angle in SI and
+// shake_angle_deg. Results: lengths in metres and angles in radians as in the structs,
+// plus *_mm / *_deg copies for people.
 #include <nlohmann/json.hpp>
 
 #include "tactigrasp/physics/lift_test.hpp"

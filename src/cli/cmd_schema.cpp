@@ -1,0 +1,49 @@
+// schema [NAME]: the reference page of a problem-file format, generated from the one
+// description of its keys (core/schema.hpp); docs/reference/NAME.md are its output.
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "cli/commands.hpp"
+#include "tactigrasp/core/error.hpp"
+#include "tactigrasp/experiments/closed_loop.hpp"
+#include "tactigrasp/physics/lift_yaml.hpp"
+
+namespace tg::cli {
+
+namespace {
+
+using Page = std::string (*)();
+
+const std::map<std::string, Page>& pages() {
+  static const std::map<std::string, Page> p = {
+      {"closed-loop-problem", [] { return experiments::closed_loop_spec_schema().markdown(); }},
+      {"lift-options", [] { return physics::lift_options_schema().markdown(); }},
+  };
+  return p;
+}
+
+}  // namespace
+
+void add_schema_commands(CLI::App& app) {
+  auto name = std::make_shared<std::string>();
+  auto* cmd = app.add_subcommand("schema", "The reference page (Markdown) of a problem-file format; without NAME "
+                                           "the names");
+  cmd->add_option("name", *name, "closed-loop-problem | lift-options");
+  cmd->callback([name] {
+    if (name->empty()) {
+      for (const auto& [n, page] : pages()) std::cout << n << "\n";
+      return;
+    }
+    const auto it = pages().find(*name);
+    if (it == pages().end()) {
+      std::string names;
+      for (const auto& [n, page] : pages()) names += (names.empty() ? "" : ", ") + n;
+      throw Error("schema: unknown name '" + *name + "' (expected one of: " + names + ")");
+    }
+    std::cout << it->second();
+  });
+}
+
+}  // namespace tg::cli

@@ -84,6 +84,17 @@ TEST(LoopCli, RunRejectsABadProblemFile) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.out.find("p.yaml"), std::string::npos);
   EXPECT_EQ(run_cli("run " + (d / "absent.yaml").string()).exit_code, 2);
+  // --set overrides any key of the problem; an unknown one is named with the valid keys.
+  std::ofstream(d / "ok.yaml") << "seed: 1\n";
+  const auto unknown = run_cli("run --set trials=1 --set lift.worm_locks=true " + (d / "ok.yaml").string() +
+                                   " --out " + (d / "out").string(),
+                               true);
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.out.find("unknown key 'lift.worm_locks'"), std::string::npos) << unknown.out;
+  EXPECT_NE(unknown.out.find("lift.worm_lock,"), std::string::npos) << unknown.out;
+  const auto type = run_cli("run " + (d / "ok.yaml").string() + " --set trials=many", true);
+  EXPECT_EQ(type.exit_code, 2);
+  EXPECT_NE(type.out.find("field 'trials': expected an integer, got 'many'"), std::string::npos) << type.out;
 }
 
 // OUT's own experience database is derived: a change of the experience spec rebuilds it;

@@ -25,7 +25,6 @@
 //     return s;
 //   }
 #include <Eigen/Core>
-#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -236,7 +235,8 @@ class Schema {
   void set(S& s, const std::string& assignment) const {
     const std::size_t eq = assignment.find('=');
     if (eq == std::string::npos || eq == 0)
-      throw Error("--set " + assignment + ": expected key=value (keys: " + schema_detail::join(dotted_keys("")) + ")");
+      throw Error("--set '" + assignment + "': expected key=value (keys: " + schema_detail::join(dotted_keys("")) +
+                  ")");
     set_key(s, assignment.substr(0, eq), assignment.substr(eq + 1), "");
   }
 
@@ -271,8 +271,8 @@ class Schema {
     const std::string head = key.substr(0, dot);
     const Field* f = find(head);
     if (!f || (dot != std::string::npos && !f->set_below))
-      throw Error("--set " + prefix + key + ": unknown key '" + prefix + key +
-                  "' (expected one of: " + schema_detail::join(dotted_keys(prefix)) + ")");
+      throw Error("--set: unknown key '" + prefix + key + "' (expected one of: " +
+                  schema_detail::join(dotted_keys(prefix)) + ")");
     if (dot != std::string::npos)
       f->set_below(s, key.substr(dot + 1), value);
     else

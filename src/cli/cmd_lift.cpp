@@ -8,6 +8,8 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 #include <omp.h>
 
 #include "cli/commands.hpp"
@@ -47,6 +49,7 @@ struct LiftArgs {
   std::uint64_t seed = 1;
   bool in_process = false;
   bool as_json = false;
+  std::vector<std::string> sets;  ///< --set key=value on the options, after the flags
 };
 
 
@@ -68,6 +71,7 @@ void run_lift(const LiftArgs& a) {
   lo.exact_solver = a.exact_solver;
   lo.seed = a.seed;
   lo.record_interval = a.record.empty() ? 0.0 : a.record_interval;
+  for (const std::string& s : a.sets) physics::lift_options_schema().set(lo, s);
   lo.validate();
 
   const auto& obj = e.scene.object();
@@ -204,6 +208,10 @@ void add_lift_commands(CLI::App& app) {
   cmd->add_option("--record-interval", a->record_interval, "Seconds between recorded samples")->capture_default_str();
   cmd->add_flag("--in-process", a->in_process, "Run ODE in this process (default: a forked child, crash-safe)");
   cmd->add_flag("--json", a->as_json, "JSON output");
+  cmd->add_option("--set", a->sets,
+                  "Set any lift option, e.g. --set worm_lock=true --set slip_mm=1 (repeatable; after the flags; "
+                  "keys: tactigrasp schema lift-options)")
+      ->allow_extra_args(false);
   cmd->callback([a] { run_lift(*a); });
 
   auto spec = std::make_shared<std::string>();

@@ -143,6 +143,11 @@ TEST(LoopCli, LiftFidelityOptionsCutTheCreep) {
   const double plain = slip(""), faithful = slip("--non-backdrivable --torsion 0.003 --exact-solver");
   EXPECT_LT(faithful, 0.5 * plain) << plain << " m against " << faithful << " m";
   EXPECT_EQ(run_cli("lift --object cup --torsion -1").exit_code, 2);
+  // --set reaches every option by its problem-file key: the same options, the same run.
+  EXPECT_EQ(slip("--set non_backdrivable=true --set torsion=0.003 --set exact_solver=true"), faithful);
+  const auto bad = run_cli("lift --object cup --set torsio=0.003", true);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.out.find("unknown key 'torsio'"), std::string::npos) << bad.out;
 }
 
 }  // namespace

@@ -100,6 +100,9 @@ TEST(Schema, ReadsYamlInItsUnitsAndRoundTripsThroughJson) {
   EXPECT_EQ(t.limits[0], 1.5);
   EXPECT_EQ(t.inner.count, 4);
   EXPECT_EQ(t.inner.length, 0.25);  // absent: kept
+  toy_schema().read(load("null.yaml", "name:\ninner: {count: ~}\n"), t);
+  EXPECT_EQ(t.name, "box");  // null: kept, as absent
+  EXPECT_EQ(t.inner.count, 4);
 
   const nlohmann::json j = toy_schema().to_json(t);
   EXPECT_EQ(j.at("angle_deg"), 90.0);  // one key everywhere, in the key's unit

@@ -210,11 +210,12 @@ class Schema {
     return add(std::move(f));
   }
 
-  /// Reads the map `node` into `s`; keys absent keep their value.
+  /// Reads the map `node` into `s`; keys absent (or null, `key:` alone) keep their value.
   void read(const YamlNode& node, S& s) const {
     if (!node.is_map()) node.fail("expected a map (" + title_ + ")");
     node.check_keys(keys());
-    for (const std::string& k : node.keys()) find(k)->read(s, node[k]);
+    for (const std::string& k : node.keys())
+      if (node.has(k)) find(k)->read(s, node[k]);
   }
   /// One key of the map (for files that take a few of S's keys among their own).
   void read_key(const std::string& key, const YamlNode& value, S& s) const {

@@ -11,13 +11,14 @@
 // One key everywhere (YAML, JSON, --set). Values are SI in the struct; a field entered in
 // degrees or millimetres has a key ending in _deg / _mm and a Unit that converts.
 //
-// Describing a struct (in the manner of Ceres' and Pinocchio's option tables):
+// Describing a struct (in the manner of Ceres' and Pinocchio's option tables); a schema is
+// an immutable table built once, the first time it is asked for:
 //   const Schema<Opts>& opts_schema() {
 //     static const Schema<Opts> s = [] {
 //       Schema<Opts> d("Opts", "What these options control.");
 //       d.field("mu", &Opts::mu, unit::none, "Coulomb coefficient");
 //       d.field("shake_deg", &Opts::shake_angle, unit::deg, "shake amplitude");
-//       d.field("mode", [](auto& o) -> auto& { return o.inner.mode; }, "...");  // any accessor
+//       d.field("count", [](auto& o) -> auto& { return o.inner.count; }, "...");  // any accessor
 //       d.choice("kind", &Opts::kind, {{"a", Kind::a}, {"b", Kind::b}}, "...");
 //       d.block("lift", &Opts::lift, lift_schema(), "lift-test settings");
 //       return d;

@@ -84,6 +84,17 @@ TEST(LoopCli, RunRejectsABadProblemFile) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.out.find("p.yaml"), std::string::npos);
   EXPECT_EQ(run_cli("run " + (d / "absent.yaml").string()).exit_code, 2);
+  // --set overrides any key of the problem; an unknown one is named with the valid keys.
+  std::ofstream(d / "ok.yaml") << "seed: 1\n";
+  const auto unknown = run_cli("run --set trials=1 --set lift.worm_locks=true " + (d / "ok.yaml").string() +
+                                   " --out " + (d / "out").string(),
+                               true);
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.out.find("unknown key 'lift.worm_locks'"), std::string::npos) << unknown.out;
+  EXPECT_NE(unknown.out.find("lift.worm_lock,"), std::string::npos) << unknown.out;
+  const auto type = run_cli("run " + (d / "ok.yaml").string() + " --set trials=many", true);
+  EXPECT_EQ(type.exit_code, 2);
+  EXPECT_NE(type.out.find("field 'trials': expected an integer, got 'many'"), std::string::npos) << type.out;
 }
 
 // OUT's own experience database is derived: a change of the experience spec rebuilds it;
@@ -132,6 +143,11 @@ TEST(LoopCli, LiftFidelityOptionsCutTheCreep) {
   const double plain = slip(""), faithful = slip("--non-backdrivable --torsion 0.003 --exact-solver");
   EXPECT_LT(faithful, 0.5 * plain) << plain << " m against " << faithful << " m";
   EXPECT_EQ(run_cli("lift --object cup --torsion -1").exit_code, 2);
+  // --set reaches every option by its problem-file key: the same options, the same run.
+  EXPECT_EQ(slip("--set non_backdrivable=true --set torsion=0.003 --set exact_solver=true"), faithful);
+  const auto bad = run_cli("lift --object cup --set torsio=0.003", true);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.out.find("unknown key 'torsio'"), std::string::npos) << bad.out;
 }
 
 }  // namespace

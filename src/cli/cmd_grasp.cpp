@@ -221,7 +221,11 @@ struct DemoArgs {
 
 void run_demo(const DemoArgs& a) {
   const hand::HandModel h = hand::HandModel::load(a.hand);
-  sim::Scene s = sim::Scene::free_space(h, load_object(a.object, a.catalog, 0.0));
+  sim::GraspRequest request;
+  request.object = a.object;
+  request.catalog = a.catalog;
+  sim::Scene s = sim::request_scene(h, request);
+  print_warnings(s.object());
   const auto& object = s.object();
   const Vec3 com = object.mass.center_of_mass;
   const std::vector<std::pair<std::string, Vec3>> directions = {

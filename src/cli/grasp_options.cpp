@@ -38,22 +38,6 @@ Vec3 parse_vec3(const std::string& text, const std::string& option) {
 
 }  // namespace
 
-std::shared_ptr<const geometry::ResolvedObject> load_object(const std::string& object, const std::string& catalog,
-                                                            double scale_to) {
-  sim::GraspRequest r;
-  r.object = object;
-  r.catalog = catalog;
-  r.scale_to = scale_to;
-  r.validate();
-  geometry::ResolveOptions ro;
-  ro.catalog_path = std::filesystem::exists(catalog) ? catalog : "";
-  ro.scale_to = scale_to;
-  ro.recentre = scale_to > 0;
-  auto o = sim::load_object(object, ro);
-  print_warnings(*o);
-  return o;
-}
-
 void print_warnings(const geometry::ResolvedObject& object) {
   for (const auto& w : object.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
 }

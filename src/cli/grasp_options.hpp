@@ -24,11 +24,7 @@ namespace tg::cli {
 std::string hand_of(const experience::ExperienceSpec& spec);
 std::string catalog_of(const experience::ExperienceSpec& spec);
 
-/// Resolves the object (catalog name or mesh; scale_to > 0 scales and recentres it);
-/// warnings go to stderr (print_warnings).
-std::shared_ptr<const geometry::ResolvedObject> load_object(const std::string& object, const std::string& catalog,
-                                                            double scale_to);
-
+/// Prints an object's loading warnings (repairs) to stderr.
 void print_warnings(const geometry::ResolvedObject& object);
 
 /// The options of `tactigrasp grasp` that say what to grasp and how (sim::GraspRequest).

@@ -14,7 +14,7 @@ namespace tg::test {
 inline experience::ExperienceSpec small_box_spec() {
   experience::ExperienceSpec s;
   s.objects = {"box"};
-  s.evaluations = 300;
+  s.max_evaluations = 300;
   s.starts = 1;
   s.space.x = {-0.01, 0.01, 0.01};
   s.space.y = {0, 0, 0};

@@ -10,7 +10,7 @@ planner:
   approach_dir: [1, 0, 0]   # object frame: the palm starts on the +x side
   roll_deg: 0
   algorithm: LN_BOBYQA
-  evaluations: 600
+  max_evaluations: 600
   starts: 2
   candidates: 8             # distinct plans re-executed on the table
   min_pads: 2               # pads the kept stable grasp must touch (the pipeline's rule)

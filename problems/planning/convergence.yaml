@@ -6,13 +6,13 @@
 #       uniform in ±position per axis, rotation about a random axis by up to ±angle_deg),
 #       with a uniform random pre-shape; local bounds (±30 mm, ±20°, whole amplitude range).
 # warm: the problem's stable grasp (planned once from the unperturbed reference with
-#       reference_algorithm, reference_budget evaluations over reference_starts starts) moved by a smaller pose
+#       reference_algorithm, reference_max_evaluations evaluations over reference_starts starts) moved by a smaller pose
 #       error; warm-start bounds (±10 mm, ±7°, amplitudes ±0.3).
-# A run succeeds when it reaches epsilon >= target_epsilon within its budget; with
+# A run succeeds when it reaches epsilon >= target_epsilon within its max_evaluations; with
 # stop_at_target the run ends there (its curve stays at that value).
 seed: 1
 repeats: 10
-budget: 2000
+max_evaluations: 2000
 target_epsilon: 0.1
 stop_at_target: true
 algorithms: [LN_SBPLX, LN_BOBYQA, LN_COBYLA, LN_NELDERMEAD, GN_CRS2_LM, GN_ISRES, GN_DIRECT_L, GN_ESCH,
@@ -20,11 +20,11 @@ algorithms: [LN_SBPLX, LN_BOBYQA, LN_COBYLA, LN_NELDERMEAD, GN_CRS2_LM, GN_ISRES
 cold: {position: 0.03, angle_deg: 15}
 warm:
   algorithms: [LN_SBPLX, LN_BOBYQA, SA]
-  budget: 300
+  max_evaluations: 300
   position: 0.01
   angle_deg: 5
   reference_algorithm: LN_SBPLX
-  reference_budget: 1000
+  reference_max_evaluations: 1000
   reference_starts: 4
 problems:
   # The paper's five objects (Sec. 5.2.3), side approaches as their stable grasps.

@@ -10,7 +10,7 @@ sampling:
   elevation_deg: [-60, 90]  # direction from the object's centre to the palm
   roll_deg: [-180, 180]
   spread_deg: [0, 180]
-  aim_offset_m: 0.035       # the approach aims at the centre of mass +- this (each axis)
+  aim_offset: 0.035         # the approach aims at the centre of mass +- this (each axis)
 quality:                    # labels, Eq. 9: stable iff epsilon > 0.07 and volume > 0.1
   mu: 1.0
   gws: l1

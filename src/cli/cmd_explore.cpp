@@ -130,7 +130,8 @@ void add_explore_options(CLI::App& cmd, ExploreArgs& a) {
 void add_adjustment_planner_options(CLI::App& cmd, planning::AdjustmentPlanOptions& o) {
   auto& p = o.planner;
   cmd.add_option("--algorithm", p.algorithm, "Planner algorithm (as `plan`)")->capture_default_str();
-  cmd.add_option("--max-evals", p.max_evaluations, "Objective evaluations over all starts")->capture_default_str();
+  cmd.add_option("--max-evaluations", p.max_evaluations, "Objective evaluations over all starts")->capture_default_str();
+  renamed_flag(cmd, "--max-evals", "--max-evaluations");
   cmd.add_option("--starts", p.starts, "Planner starts (run in parallel)")->capture_default_str();
   cmd.add_option("--target-epsilon", p.target_epsilon, "A start stops at this epsilon (0: whole budget)")
       ->capture_default_str();

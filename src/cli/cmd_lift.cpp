@@ -209,7 +209,7 @@ void add_lift_commands(CLI::App& app) {
   cmd->add_flag("--in-process", a->in_process, "Run ODE in this process (default: a forked child, crash-safe)");
   cmd->add_flag("--json", a->as_json, "JSON output");
   cmd->add_option("--set", a->sets,
-                  "Set any lift option, e.g. --set worm_lock=true --set slip_mm=1 (repeatable; after the flags; "
+                  "Set any lift option, e.g. --set worm_lock=true --set slip_distance_mm=1 (repeatable; after the flags; "
                   "keys: tactigrasp schema lift-options)")
       ->allow_extra_args(false);
   cmd->callback([a] { run_lift(*a); });

@@ -100,7 +100,7 @@ void run_plan_patches(const PlanArgs& a, const CLI::App& cmd) {
   const auto& given = a.planner;
   if (cmd.count("--algorithm")) p.algorithm = given.algorithm;
   if (cmd.count("--local-algorithm")) p.local_algorithm = given.local_algorithm;
-  if (cmd.count("--max-evals")) p.max_evaluations = given.max_evaluations;
+  if (cmd.count("--max-evaluations")) p.max_evaluations = given.max_evaluations;
   if (cmd.count("--max-seconds")) p.max_seconds = given.max_seconds;
   if (cmd.count("--target-epsilon")) p.target_epsilon = given.target_epsilon;
   if (cmd.count("--seed")) p.seed = given.seed;
@@ -247,7 +247,8 @@ void add_plan_commands(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--local-algorithm", p.local_algorithm, "Local optimiser of GN_MLSL / GN_MLSL_LDS")
       ->capture_default_str();
-  cmd->add_option("--max-evals", p.max_evaluations, "Objective evaluations over all starts")->capture_default_str();
+  cmd->add_option("--max-evaluations", p.max_evaluations, "Objective evaluations over all starts")->capture_default_str();
+  renamed_flag(*cmd, "--max-evals", "--max-evaluations");
   cmd->add_option("--max-seconds", p.max_seconds, "Wall-time limit per start (0: none)")->capture_default_str();
   cmd->add_option("--target-epsilon", p.target_epsilon, "Stop a start at this epsilon (0: use the whole budget)")
       ->capture_default_str();

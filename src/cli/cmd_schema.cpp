@@ -7,7 +7,13 @@
 
 #include "cli/commands.hpp"
 #include "tactigrasp/core/error.hpp"
+#include "tactigrasp/experience/database.hpp"
+#include "tactigrasp/experiments/adjust.hpp"
 #include "tactigrasp/experiments/closed_loop.hpp"
+#include "tactigrasp/experiments/lift_batch.hpp"
+#include "tactigrasp/experiments/patches.hpp"
+#include "tactigrasp/experiments/planner_benchmark.hpp"
+#include "tactigrasp/learning/dataset.hpp"
 #include "tactigrasp/physics/lift_yaml.hpp"
 
 namespace tg::cli {
@@ -18,7 +24,13 @@ using Page = std::string (*)();
 
 const std::map<std::string, Page>& pages() {
   static const std::map<std::string, Page> p = {
+      {"adjust-spec", [] { return experiments::adjust_experiment_spec_schema().markdown(); }},
       {"closed-loop-problem", [] { return experiments::closed_loop_spec_schema().markdown(); }},
+      {"dataset-spec", [] { return learning::dataset_spec_schema().markdown(); }},
+      {"experience-spec", [] { return experience::experience_spec_schema().markdown(); }},
+      {"patches-spec", [] { return experiments::patches_experiment_spec_schema().markdown(); }},
+      {"planner-benchmark-spec", [] { return experiments::planner_benchmark_spec_schema().markdown(); }},
+      {"lift-batch-spec", [] { return experiments::lift_batch_spec_schema().markdown(); }},
       {"lift-options", [] { return physics::lift_options_schema().markdown(); }},
   };
   return p;
@@ -30,7 +42,7 @@ void add_schema_commands(CLI::App& app) {
   auto name = std::make_shared<std::string>();
   auto* cmd = app.add_subcommand("schema", "The reference page (Markdown) of a problem-file format; without NAME "
                                            "the names");
-  cmd->add_option("name", *name, "closed-loop-problem | lift-options");
+  cmd->add_option("name", *name, "a format (without NAME: the list)");
   cmd->callback([name] {
     if (name->empty()) {
       for (const auto& [n, page] : pages()) std::cout << n << "\n";

@@ -2,8 +2,18 @@
 // Each module's subcommands register themselves on the CLI11 app here; main.cpp calls
 // these in order. Handlers print JSON/text on stdout and throw tg::Error for bad input.
 #include <CLI/CLI.hpp>
+#include <string>
+
+#include "tactigrasp/core/error.hpp"
 
 namespace tg::cli {
+
+/// A flag that was renamed: giving it fails naming the new one (hidden from --help).
+inline void renamed_flag(CLI::App& cmd, const std::string& old_flag, const std::string& now) {
+  cmd.add_option(old_flag)->group("")->each([old_flag, now](const std::string&) {
+    throw Error(old_flag + " is now " + now);
+  });
+}
 
 void add_hand_commands(CLI::App& app);
 void add_objects_commands(CLI::App& app);

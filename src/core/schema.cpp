@@ -35,6 +35,32 @@ std::string join(const std::vector<std::string>& keys) {
   return out;
 }
 
+namespace {
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() > suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+}  // namespace
+
+std::pair<std::string, double> alias_of(const std::string& key, Unit u) {
+  const std::string symbol = u.symbol;
+  if (symbol == "deg" || symbol == "mm") {
+    const std::string suffix = "_" + symbol;
+    if (!ends_with(key, suffix)) throw Error("schema: key '" + key + "' is in " + symbol + ": it must end in " + suffix);
+    return {key.substr(0, key.size() - suffix.size()), 1.0};
+  }
+  if (symbol == "rad") return {key + "_deg", unit::deg.to_si};
+  if (symbol == "m") return {key + "_mm", unit::mm.to_si};
+  return {"", 1.0};
+}
+
+std::string other_unit(const std::string& symbol) {
+  if (symbol == "deg") return "rad";
+  if (symbol == "rad") return "deg";
+  if (symbol == "mm") return "m";
+  if (symbol == "m") return "mm";
+  return "";
+}
+
 std::string markdown_row(const std::string& key, const std::string& type, const std::string& unit,
                          const nlohmann::json* default_value, const std::string& doc) {
   std::string row = "| `";

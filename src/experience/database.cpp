@@ -20,8 +20,11 @@ ExperienceData load_experience(const std::string& path) {
   ExperienceData d;
   d.metadata = store.metadata();
   if (!d.metadata.count("spec")) throw Error(path + ": no 'spec' in the metadata (an unfinished or foreign file)");
+  const auto version = d.metadata.find("schema_version");
   try {
-    d.spec = spec_from_json(json::parse(d.metadata.at("spec")));
+    const json spec = json::parse(d.metadata.at("spec"));
+    d.spec = version != d.metadata.end() && version->second == "1" ? spec_from_version1_json(spec)
+                                                                   : spec_from_json(spec, path + " (metadata 'spec')");
   } catch (const json::exception& e) {
     throw Error(path + ": malformed metadata 'spec': " + e.what());
   }

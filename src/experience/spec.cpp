@@ -5,6 +5,7 @@
 
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/units.hpp"
+#include "tactigrasp/core/schema.hpp"
 #include "tactigrasp/core/yaml.hpp"
 #include "tactigrasp/experience/database.hpp"
 #include "experience/spec_json.hpp"
@@ -90,7 +91,7 @@ void ExperienceSpec::validate() const {
     throw Error("experience::ExperienceSpec.planner.approach_dir: expected a finite non-zero direction");
   if (!std::isfinite(roll)) throw Error("experience::ExperienceSpec.planner.roll_deg: expected a finite angle");
   if (algorithm.empty()) throw Error("experience::ExperienceSpec.planner.algorithm: expected a planner name");
-  if (evaluations < 1) throw Error("experience::ExperienceSpec.planner.evaluations: expected >= 1");
+  if (max_evaluations < 1) throw Error("experience::ExperienceSpec.planner.max_evaluations: expected >= 1");
   if (starts < 1) throw Error("experience::ExperienceSpec.planner.starts: expected >= 1");
   if (candidates < stable_grasps_per_object)
     throw Error("experience::ExperienceSpec.planner.candidates: expected >= stable_grasps_per_object (" +
@@ -103,29 +104,131 @@ void ExperienceSpec::validate() const {
   if (batch < 1) throw Error("experience::ExperienceSpec.batch: expected >= 1");
 }
 
-nlohmann::json spec_json(const ExperienceSpec& s) {
-  nlohmann::json space;
-  for (const auto& a : kAxes) {
-    const SpaceAxis& ax = s.space.*a.axis;
-    space[a.name] = {ax.min, ax.max, ax.step};
-  }
-  return {{"seed", s.seed},
-          {"objects", s.objects},
-          {"stable_grasps_per_object", s.stable_grasps_per_object},
-          {"planner",
-           {{"approach_dir", {s.approach_dir.x(), s.approach_dir.y(), s.approach_dir.z()}},
-            {"roll", s.roll},
-            {"algorithm", s.algorithm},
-            {"evaluations", s.evaluations},
-            {"starts", s.starts},
-            {"candidates", s.candidates},
-            {"min_pads", s.min_pads}}},
-          {"space", space},
-          {"quality", {{"mu", s.mu}, {"gws", quality::to_string(s.gws)}, {"cone_edges", s.cone_edges}}},
-          {"distance", {{"alpha", s.distance.alpha}, {"empty_distance", s.distance.empty_distance}}}};
+namespace {
+
+
+// `[min, max, step]` in the key's unit.
+template <SpaceAxis UncertaintySpace::*axis>
+void axis_field(Schema<UncertaintySpace>& d, const char* key, Unit u, const char* doc) {
+  d.custom(
+      key, "[min, max, step]", u,
+      [key](UncertaintySpace& s, const YamlNode& n, double k) {
+        const auto v = n.as_numbers(3);
+        const SpaceAxis a{v[0] * k, v[1] * k, v[2] * k};
+        try {
+          validate_axis(a, key);
+        } catch (const Error&) {
+          n.fail("expected [min, max, step] with min <= max, step >= 0 (0 only when min == max)");
+        }
+        s.*axis = a;
+      },
+      [](const UncertaintySpace& s, double k) {
+        const SpaceAxis& a = s.*axis;
+        return std::vector<nlohmann::json>{schema_detail::person_unit_json(a.min / k),
+                                           schema_detail::person_unit_json(a.max / k),
+                                           schema_detail::person_unit_json(a.step / k)};
+      },
+      doc);
 }
 
-ExperienceSpec spec_from_json(const nlohmann::json& j) {
+const Schema<UncertaintySpace>& space_schema() {
+  static const Schema<UncertaintySpace> schema = [] {
+    using U = UncertaintySpace;
+    Schema<U> d("space", "The uncertainty space of Algorithm 2: a grid of pose errors and spread changes.");
+    axis_field<&U::x>(d, "x_mm", unit::mm, "object displacement along the table's x");
+    axis_field<&U::y>(d, "y_mm", unit::mm, "object displacement along the table's y");
+    axis_field<&U::z>(d, "z_mm", unit::mm, "object displacement along the table normal");
+    axis_field<&U::roll>(d, "roll_deg", unit::deg, "object rotation about x");
+    axis_field<&U::pitch>(d, "pitch_deg", unit::deg, "object rotation about y");
+    axis_field<&U::theta>(d, "theta_deg", unit::deg, "object rotation about the table normal");
+    axis_field<&U::spread>(d, "spread_deg", unit::deg, "change of every selected DOF (Barrett: the spread)");
+    return d;
+  }();
+  return schema;
+}
+
+const Schema<ExperienceSpec>& planner_block_schema() {
+  static const Schema<ExperienceSpec> schema = [] {
+    using S = ExperienceSpec;
+    Schema<S> d("planner", "Planning the stable grasps (Algorithm 2 line 2).");
+    d.field("approach_dir", &S::approach_dir, "object frame: the palm starts on this side");
+    d.field("roll_deg", &S::roll, unit::deg, "palm roll about the approach");
+    d.field("algorithm", &S::algorithm, "a planner of planning::PlannerRegistry");
+    d.field("max_evaluations", &S::max_evaluations, "quality evaluations per start");
+    d.renamed("evaluations", "max_evaluations");
+    d.field("starts", &S::starts, "planner restarts");
+    d.field("candidates", &S::candidates, "distinct planned grasps re-executed on the table");
+    d.field("min_pads", &S::min_pads, "pads a kept stable grasp touches (fewer: a warning, the best kept)");
+    return d;
+  }();
+  return schema;
+}
+
+const Schema<ExperienceSpec>& quality_block_schema() {
+  static const Schema<ExperienceSpec> schema = [] {
+    using S = ExperienceSpec;
+    Schema<S> d("quality", "The stable grasps' quality (point contacts, Eq. 12).");
+    d.field("mu", &S::mu, unit::none, "Coulomb friction coefficient");
+    d.choice("gws", &S::gws, {{"l1", quality::GwsType::l1}, {"linf", quality::GwsType::linf}},
+             "grasp wrench space: sum (l1) or max (linf) of contact forces");
+    d.field("cone_edges", &S::cone_edges, "edges of the linearised friction cone");
+    return d;
+  }();
+  return schema;
+}
+
+const Schema<DistanceOptions>& distance_schema() {
+  static const Schema<DistanceOptions> schema = [] {
+    using D = DistanceOptions;
+    Schema<D> d("distance", "Eq. 6.");
+    d.field("alpha", &D::alpha, Unit{"m/rad"}, "weight of the selected DOFs (the paper's 100 mm/rad)");
+    d.field("empty_distance", &D::empty_distance, unit::m, "the distance when either contact set is empty");
+    return d;
+  }();
+  return schema;
+}
+
+}  // namespace
+
+const Schema<ExperienceSpec>& experience_spec_schema() {
+  static const Schema<ExperienceSpec> schema = [] {
+    using S = ExperienceSpec;
+    Schema<S> d("Experience spec",
+                "The spec of a tactile-experience database (`experience::ExperienceSpec`, Sec. 4.1 and 5.2.2): "
+                "the objects, how their stable grasps are planned, the uncertainty space of Algorithm 2 and the "
+                "distance of Eq. 6. `tactigrasp experience build --spec FILE`; `tactigrasp run` builds it from "
+                "the problem's `experience_spec`. Every key is optional.");
+    d.field("seed", &S::seed, "planner and perturbation seeds derive from it");
+    d.path("hand", &S::hand, "hand directory (relative to the spec); empty: the caller's default");
+    d.path("catalog", &S::catalog, "object catalog (relative to the spec); empty: the caller's default");
+    d.field("objects", &S::objects, "catalog objects, each on the table");
+    d.field("stable_grasps_per_object", &S::stable_grasps_per_object, "stable grasps kept per object");
+    d.block("planner", same_struct, planner_block_schema(), "planning the stable grasps");
+    d.block("space", &S::space, space_schema(), "the uncertainty space ([min, max, step]; a single value when min == max)");
+    d.block("quality", same_struct, quality_block_schema(), "the stable grasps' quality");
+    d.block("distance", &S::distance, distance_schema(), "Eq. 6");
+    d.field("batch", &S::batch, "perturbed grasps per database transaction");
+    return d;
+  }();
+  return schema;
+}
+
+// The settings a database records: every key but where the hand and catalog were found
+// and the transaction size, which do not change what is built.
+std::string ExperienceSpec::to_json() const {
+  nlohmann::json j = experience_spec_schema().to_json(*this);
+  j.erase("hand"), j.erase("catalog"), j.erase("batch");
+  return j.dump();
+}
+
+ExperienceSpec spec_from_json(const nlohmann::json& j, const std::string& name) {
+  ExperienceSpec s;
+  experience_spec_schema().from_json(j, s, name);
+  return s;
+}
+
+// Databases of schema version 1 stored the spec in SI units with other keys.
+ExperienceSpec spec_from_version1_json(const nlohmann::json& j) {
   ExperienceSpec s;
   s.seed = j.at("seed").get<std::uint64_t>();
   s.objects = j.at("objects").get<std::vector<std::string>>();
@@ -135,9 +238,8 @@ ExperienceSpec spec_from_json(const nlohmann::json& j) {
   s.approach_dir = Vec3(d.at(0), d.at(1), d.at(2));
   s.roll = p.at("roll").get<double>();
   s.algorithm = p.at("algorithm").get<std::string>();
-  s.evaluations = p.at("evaluations").get<int>();
+  s.max_evaluations = p.at("evaluations").get<int>();
   s.starts = p.at("starts").get<int>();
-  // Databases written before these two fields planned exactly the grasps they kept.
   s.candidates = p.value("candidates", s.stable_grasps_per_object);
   s.min_pads = p.value("min_pads", 0);
   for (const auto& a : kAxes) {
@@ -153,82 +255,9 @@ ExperienceSpec spec_from_json(const nlohmann::json& j) {
   return s;
 }
 
-std::string ExperienceSpec::to_json() const { return spec_json(*this).dump(); }
-
 ExperienceSpec load_experience_spec(const std::string& path) {
-  const YamlNode root = load_yaml_file(path);
-  if (!root.is_map()) root.fail("expected a map of settings");
-  root.check_keys({"seed", "hand", "catalog", "objects", "stable_grasps_per_object", "planner", "space", "quality",
-                   "distance", "batch"});
   ExperienceSpec s;
-  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  auto resolve = [&](const std::string& p) {
-    return std::filesystem::path(p).is_absolute() ? p : (dir / p).lexically_normal().string();
-  };
-  s.seed = root.get<std::uint64_t>("seed", s.seed);
-  if (root.has("hand")) s.hand = resolve(root["hand"].as<std::string>());
-  if (root.has("catalog")) s.catalog = resolve(root["catalog"].as<std::string>());
-  if (root.has("objects")) {
-    s.objects.clear();
-    const YamlNode o = root["objects"];
-    if (!o.is_sequence()) o.fail("expected a list of object names");
-    for (std::size_t i = 0; i < o.size(); ++i) s.objects.push_back(o[i].as<std::string>());
-  }
-  s.stable_grasps_per_object = root.get<int>("stable_grasps_per_object", s.stable_grasps_per_object);
-  if (root.has("planner")) {
-    const YamlNode p = root["planner"];
-    p.check_keys({"approach_dir", "roll_deg", "algorithm", "evaluations", "starts", "candidates", "min_pads"});
-    if (p.has("approach_dir")) {
-      const auto v = p["approach_dir"].as_numbers(3);
-      s.approach_dir = Vec3(v[0], v[1], v[2]);
-    }
-    if (p.has("roll_deg")) s.roll = deg_to_rad(p["roll_deg"].as_finite());
-    s.algorithm = p.get<std::string>("algorithm", s.algorithm);
-    s.evaluations = p.get<int>("evaluations", s.evaluations);
-    s.starts = p.get<int>("starts", s.starts);
-    s.candidates = p.get<int>("candidates", s.candidates);
-    s.min_pads = p.get<int>("min_pads", s.min_pads);
-  }
-  if (root.has("space")) {
-    const YamlNode sp = root["space"];
-    sp.check_keys({"x_mm", "y_mm", "z_mm", "roll_deg", "pitch_deg", "theta_deg", "spread_deg"});
-    auto axis = [&](const char* key, SpaceAxis& a, double unit) {
-      if (!sp.has(key)) return;
-      const auto v = sp[key].as_numbers(3);
-      a = {v[0] * unit, v[1] * unit, v[2] * unit};
-      try {
-        validate_axis(a, key);
-      } catch (const Error&) {
-        sp[key].fail("expected [min, max, step] with min <= max, step >= 0 (0 only when min == max)");
-      }
-    };
-    const double deg = deg_to_rad(1.0);
-    axis("x_mm", s.space.x, 1e-3);
-    axis("y_mm", s.space.y, 1e-3);
-    axis("z_mm", s.space.z, 1e-3);
-    axis("roll_deg", s.space.roll, deg);
-    axis("pitch_deg", s.space.pitch, deg);
-    axis("theta_deg", s.space.theta, deg);
-    axis("spread_deg", s.space.spread, deg);
-  }
-  if (root.has("quality")) {
-    const YamlNode q = root["quality"];
-    q.check_keys({"mu", "gws", "cone_edges"});
-    if (q.has("mu")) s.mu = q["mu"].as_finite();
-    if (q.has("gws")) {
-      const std::string g = q["gws"].as<std::string>();
-      if (g == "l1") s.gws = quality::GwsType::l1;
-      else if (g == "linf") s.gws = quality::GwsType::linf;
-      else q["gws"].fail("expected l1 or linf");
-    }
-    s.cone_edges = q.get<int>("cone_edges", s.cone_edges);
-  }
-  if (root.has("distance")) {
-    const YamlNode d = root["distance"];
-    d.check_keys({"alpha"});
-    if (d.has("alpha")) s.distance.alpha = d["alpha"].as_finite();
-  }
-  s.batch = root.get<int>("batch", s.batch);
+  experience_spec_schema().read(load_yaml_file(path), s);
   try {
     s.validate();
   } catch (const Error& e) {

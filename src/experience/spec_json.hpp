@@ -1,13 +1,16 @@
 #pragma once
-// The spec as JSON (the database's metadata) and back.
+// The spec a database records (its metadata 'spec') and back.
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "tactigrasp/experience/database.hpp"
 
 namespace tg::experience {
 
-nlohmann::json spec_json(const ExperienceSpec& spec);
-/// Inverse of spec_json (hand, catalog and batch are not stored: defaults).
-ExperienceSpec spec_from_json(const nlohmann::json& j);
+/// Inverse of ExperienceSpec::to_json (hand, catalog and batch are not stored: defaults);
+/// `name` stands for the document in errors.
+ExperienceSpec spec_from_json(const nlohmann::json& j, const std::string& name);
+/// The spec of a database of schema version 1 (SI values, `planner.roll`, `evaluations`).
+ExperienceSpec spec_from_version1_json(const nlohmann::json& j);
 
 }  // namespace tg::experience

@@ -32,27 +32,36 @@ void AdjustExperimentSpec::validate() const {
   execution.validate();
 }
 
+const Schema<AdjustExperimentSpec>& adjust_experiment_spec_schema() {
+  static const Schema<AdjustExperimentSpec> schema = [] {
+    using S = AdjustExperimentSpec;
+    Schema<S> d("Adjustment experiment spec",
+                "The spec of `tactigrasp experiment adjust` (`experiments::AdjustExperimentSpec`, Sec. 5.2.3, "
+                "Figs. 13 and 14): per object, pose errors over the database's uncertainty space, the stable "
+                "grasp executed, then consecutive adjustments (Algorithm 1, executed as in Sec. 4.6). Every key "
+                "is optional.");
+    d.path("experience_spec", &S::experience_spec, "the experience database's spec (relative to this file)");
+    d.field("seed", &S::seed, "pose errors are drawn from it per object and trial");
+    d.field("trials", &S::trials, "pose errors per object");
+    d.field("steps", &S::steps, "adjustments after the initial grasp");
+    d.choice("scope", &S::all_objects, {{"object", false}, {"all", true}},
+             "query the object's own stable grasps, or those of all objects");
+    d.field("stable_epsilon", &S::stable_epsilon, unit::none, "Fig. 14: a grasp counts as stable above this");
+    d.field("stop_when_close", &S::stop_when_close, "decision close_enough: keep the grasp");
+    d.field("stop_when_stable", &S::stop_when_stable,
+            "an oracle for the stability estimator (Fig. 2): keep a grasp with epsilon > stable_epsilon");
+    d.field("spread_errors", &S::spread_errors,
+            "also draw a spread error over the database's spread axis (the paper's errors are <x, y, theta>)");
+    d.block("adjust", &S::adjust, adjust_block_schema(), "Algorithm 1's settings");
+    d.block("execution", &S::execution, execution_block_schema(), "executing an adjustment (Sec. 4.6)");
+    return d;
+  }();
+  return schema;
+}
+
 AdjustExperimentSpec load_adjust_experiment_spec(const std::string& path) {
-  const YamlNode root = load_yaml_file(path);
-  if (!root.is_map()) root.fail("expected a map of settings");
-  root.check_keys({"experience_spec", "seed", "trials", "steps", "scope", "stable_epsilon", "stop_when_close",
-                   "stop_when_stable", "spread_errors", "adjust", "execution"});
   AdjustExperimentSpec s;
-  if (root.has("experience_spec")) s.experience_spec = spec_relative_path(root["experience_spec"], path);
-  s.seed = root.get<std::uint64_t>("seed", s.seed);
-  s.trials = root.get<int>("trials", s.trials);
-  s.steps = root.get<int>("steps", s.steps);
-  if (root.has("scope")) {
-    const std::string scope = root["scope"].as<std::string>();
-    if (scope != "object" && scope != "all") root["scope"].fail("expected object or all");
-    s.all_objects = scope == "all";
-  }
-  if (root.has("stable_epsilon")) s.stable_epsilon = root["stable_epsilon"].as_finite();
-  s.stop_when_close = root.get<bool>("stop_when_close", s.stop_when_close);
-  s.spread_errors = root.get<bool>("spread_errors", s.spread_errors);
-  s.stop_when_stable = root.get<bool>("stop_when_stable", s.stop_when_stable);
-  if (root.has("adjust")) adjust_block_schema().read(root["adjust"], s.adjust);
-  if (root.has("execution")) execution_block_schema().read(root["execution"], s.execution);
+  adjust_experiment_spec_schema().read(load_yaml_file(path), s);
   try {
     s.validate();
   } catch (const Error& e) {

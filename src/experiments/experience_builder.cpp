@@ -62,7 +62,7 @@ std::vector<StableGrasp> plan_stable_grasps(const ExperienceSpec& spec, const si
   const planning::SearchSpace space = planning::make_search_space(hand, T_side, dofs, obj.mass.center_of_mass);
   planning::PlannerOptions po;
   po.algorithm = spec.algorithm;
-  po.max_evaluations = spec.evaluations;
+  po.max_evaluations = spec.max_evaluations;
   po.starts = spec.starts;
   po.seed = spec.seed + static_cast<std::uint64_t>(object_id);
   po.num_best = spec.candidates;
@@ -178,7 +178,7 @@ BuildSummary build_experience(const ExperienceSpec& spec, const hand::HandModel&
     throw Error(out + ": built for hand '" + meta.at("hand") + "', not '" + hand.name + "'");
   const auto sel = selected_dofs(hand);
   if (!meta.count("spec")) {
-    store.set_metadata("schema_version", "1");
+    store.set_metadata("schema_version", "2");
     store.set_metadata("spec", spec_text);
     store.set_metadata("hand", hand.name);
     json names = json::array();

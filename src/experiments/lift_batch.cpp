@@ -3,11 +3,11 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 
-#include "experiments/spec_yaml.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/json.hpp"
 #include "tactigrasp/core/progress.hpp"
@@ -19,54 +19,111 @@ namespace tg::experiments {
 
 using json = nlohmann::json;
 
+namespace {
+
+// A run's own lift options: these keys of the lift options, as the lift options read them.
+constexpr const char* kRunLiftKeys[] = {"mu", "squeeze_torque", "squeeze_force", "lift_height", "shake_deg"};
+
+const Schema<LiftBatchRun>& run_schema() {
+  static const Schema<LiftBatchRun> schema = [] {
+    using R = LiftBatchRun;
+    Schema<R> d("run", "One lift test.");
+    d.field("object", [](auto& r) -> auto& { return r.grasp.object; }, "a catalog name or a mesh file (required)");
+    d.path("grasp", [](auto& r) -> auto& { return r.grasp.grasp; }, "a grasp file (relative to the spec)");
+    d.custom(
+        "approach_dir", "3 numbers", unit::none,
+        [](R& r, const YamlNode& n, double) {
+          const auto v = n.as_numbers(3);
+          r.grasp.approach_dir = Vec3(v[0], v[1], v[2]);
+        },
+        [](const R& r, double) {
+          const Vec3 v = r.grasp.approach_dir.value_or(Vec3::UnitX());
+          return std::vector<double>{v.x(), v.y(), v.z()};
+        },
+        "object frame: the palm on the ray from the centre of mass (default +x)");
+    d.field("roll", [](auto& r) -> auto& { return r.grasp.roll; }, unit::rad, "palm roll about the approach");
+    d.custom(
+        "spread", "number", unit::rad, [](R& r, const YamlNode& n, double k) { r.grasp.spread = n.as_finite() * k; },
+        [](const R& r, double k) {
+          return r.grasp.spread ? nlohmann::json(*r.grasp.spread / k) : nlohmann::json(nullptr);
+        },
+        "the spread DOF's value (default: the hand's)");
+    d.field("scale_to", [](auto& r) -> auto& { return r.grasp.scale_to; }, unit::m,
+            "> 0: the largest bounding-box side scaled to this");
+    d.custom(
+        "no_approach", "bool", unit::none, [](R& r, const YamlNode& n, double) { r.grasp.approach = !n.as<bool>(); },
+        [](const R& r, double) { return !r.grasp.approach; }, "close from the start pose without approaching");
+    d.field("seed", [](auto& r) -> auto& { return r.options.seed; }, "ODE's seed (default: the spec's seed + index)");
+    for (const char* key : kRunLiftKeys) {
+      const auto& lift = physics::lift_options_schema();
+      const auto& field = *std::find_if(lift.fields().begin(), lift.fields().end(),
+                                        [&](const auto& f) { return f.key == key; });
+      // The spelling read is the one whose unit `k` is (a length's or angle's two differ).
+      d.custom(
+          key, field.type, Unit{field.unit.c_str(), field.to_si},
+          [key, alias = field.alias, to_si = field.to_si](R& r, const YamlNode& n, double k) {
+            physics::lift_options_schema().read_key(k == to_si ? key : alias, n, r.options);
+            if (std::string(key) == "mu") r.mu_given = true;
+          },
+          [key](const R& r, double) { return physics::lift_options_schema().to_json(r.options).at(key); }, field.doc);
+    }
+    return d;
+  }();
+  return schema;
+}
+
+}  // namespace
+
+const Schema<LiftBatchSpec>& lift_batch_spec_schema() {
+  static const Schema<LiftBatchSpec> schema = [] {
+    using S = LiftBatchSpec;
+    Schema<S> d("Lift-batch spec",
+                "The spec of `tactigrasp lift-batch` (`experiments::LiftBatchSpec`): many ODE lift-and-shake tests, "
+                "each run's grasp executed on the table. `hand` and `runs` are required; paths are relative to the "
+                "spec. Without `mu` (in `options` or the run), a run uses its object's catalog friction.");
+    d.path("hand", &S::hand, "the hand directory");
+    d.path("catalog", &S::catalog, "the object catalog; empty: the caller's default");
+    d.field("seed", &S::seed, "run i's ODE seed is seed + i unless the run gives one");
+    d.custom(
+        "options", "block", unit::none,
+        [](S& s, const YamlNode& n, double) {
+          physics::lift_options_schema().read(n, s.options);
+          s.mu_given = s.mu_given || n.has("mu");
+        },
+        [](const S& s, double) { return physics::lift_options_schema().to_json(s.options); },
+        "every run's lift options: any key of docs/reference/lift-options.md");
+    d.list("runs", &S::runs, run_schema(), "one block per lift test", [](const S& s, std::size_t i) {
+      LiftBatchRun r;
+      r.grasp.on_table = true;
+      r.grasp.catalog = s.catalog;
+      r.options = s.options;
+      r.options.seed = s.seed + i;
+      r.mu_given = s.mu_given;
+      return r;
+    });
+    return d;
+  }();
+  return schema;
+}
+
 LiftBatchSpec load_lift_batch_spec(const std::string& path, const std::string& default_catalog) {
-  const YamlNode spec = load_yaml_file(path);
-  spec.check_keys({"hand", "catalog", "seed", "options", "runs"});
   LiftBatchSpec s;
-  s.hand = spec_relative_path(spec["hand"], path);
-  s.catalog = spec.has("catalog") ? spec_relative_path(spec["catalog"], path) : default_catalog;
-  physics::LiftOptions base;
-  bool base_mu = false;
-  if (spec.has("options")) {
-    const YamlNode opts = spec["options"];
-    physics::lift_options_schema().read(opts, base);
-    base_mu = opts.has("mu");
-  }
-  s.seed = spec.get<std::uint64_t>("seed", 1);
-  const YamlNode runs = spec["runs"];
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const YamlNode r = runs[i];
-    LiftBatchRun b;
-    r.check_keys({"object", "grasp", "approach_dir", "roll", "spread", "scale_to", "no_approach", "seed", "mu",
-                  "squeeze_torque", "squeeze_force", "lift_height", "shake_deg"});
-    b.grasp.on_table = true;
-    b.grasp.catalog = s.catalog;
-    b.grasp.object = r["object"].as<std::string>("a catalog name or mesh file");
-    if (r.has("grasp")) b.grasp.grasp = spec_relative_path(r["grasp"], path);
-    if (r.has("approach_dir")) {
-      const auto d = r["approach_dir"].as_numbers(3);
-      b.grasp.approach_dir = Vec3(d[0], d[1], d[2]);
-    }
-    if (r.has("roll")) b.grasp.roll = r["roll"].as_finite();
-    if (r.has("spread")) b.grasp.spread = r["spread"].as_finite();
-    if (r.has("scale_to")) b.grasp.scale_to = r["scale_to"].as_finite();
-    b.grasp.approach = !r.get<bool>("no_approach", false);
-    b.options = base;
-    b.options.seed = r.has("seed") ? r["seed"].as<std::uint64_t>("an integer") : s.seed + i;
-    b.mu_given = base_mu;
-    for (const char* k : {"mu", "squeeze_torque", "squeeze_force", "lift_height", "shake_deg"}) {
-      if (!r.has(k)) continue;
-      physics::lift_options_schema().read_key(k, r[k], b.options);
-      if (std::string(k) == "mu") b.mu_given = true;
-    }
+  lift_batch_spec_schema().read(load_yaml_file(path), s);
+  auto fail = [&](const std::string& what) { throw Error(path + ": " + what); };
+  if (s.hand.empty()) fail("hand: expected the hand directory");
+  if (s.runs.empty()) fail("runs: expected at least one run");
+  for (std::size_t i = 0; i < s.runs.size(); ++i) {
+    LiftBatchRun& r = s.runs[i];
+    if (r.grasp.catalog.empty()) r.grasp.catalog = default_catalog;
     try {
-      b.grasp.validate();
-      b.options.validate();
+      if (r.grasp.object.empty()) throw Error("object: expected a catalog name or mesh file");
+      r.grasp.validate();
+      r.options.validate();
     } catch (const Error& e) {
-      r.fail(e.what());
+      fail("runs[" + std::to_string(i) + "]: " + e.what());
     }
-    s.runs.push_back(std::move(b));
   }
+  if (s.catalog.empty()) s.catalog = default_catalog;
   return s;
 }
 

@@ -27,17 +27,6 @@ using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-InitialApproach read_approach(const YamlNode& g, InitialApproach a) {
-  if (g.has("approach_dir")) {
-    const auto d = g["approach_dir"].as_numbers(3);
-    a.direction = Vec3(d[0], d[1], d[2]);
-    if (!(a.direction.norm() > 0)) g["approach_dir"].fail("expected a non-zero direction");
-  }
-  a.roll = g.get("roll", a.roll);
-  a.spread = g.get("spread", a.spread);
-  return a;
-}
-
 PatchesSummary summarise(const std::vector<PatchesTrial>& trials, const std::string& name, double threshold) {
   PatchesSummary s;
   s.object = name;
@@ -85,79 +74,150 @@ void PatchesExperimentSpec::validate() const {
   if (trials < 1) throw Error("experiments::PatchesExperimentSpec.trials: expected at least 1");
   if (!(error_x >= 0 && error_y >= 0 && error_theta >= 0))
     throw Error("experiments::PatchesExperimentSpec.pose_error: expected half-widths >= 0");
+  auto check = [](const InitialApproach& a, const std::string& where) {
+    if (!(a.direction.norm() > 0) || !a.direction.allFinite())
+      throw Error("experiments::PatchesExperimentSpec.initial_grasp" + where + ".approach_dir: expected a non-zero direction");
+  };
+  check(approach, "");
+  for (const auto& [name, a] : approach_for) check(a, ".objects." + name);
   explore.validate();
   fit.validate();
   plan.validate();
 }
 
+namespace {
+
+using Spec = PatchesExperimentSpec;
+
+const Schema<InitialApproach>& approach_schema() {
+  static const Schema<InitialApproach> schema = [] {
+    Schema<InitialApproach> d("approach", "One object's initial grasp.");
+    d.field("approach_dir", &InitialApproach::direction, "object frame: the palm on the ray from the centre of mass");
+    d.field("roll", &InitialApproach::roll, unit::rad, "palm roll about the approach");
+    d.field("spread", &InitialApproach::spread, unit::rad, "the DOF of role spread");
+    return d;
+  }();
+  return schema;
+}
+
+const Schema<Spec>& initial_grasp_schema() {
+  static const Schema<Spec> schema = [] {
+    Schema<Spec> d("initial_grasp", "The initial grasp, planned for the nominal pose.");
+    d.field("approach_dir", [](auto& s) -> auto& { return s.approach.direction; },
+            "object frame: the palm on the ray from the centre of mass");
+    d.field("roll", [](auto& s) -> auto& { return s.approach.roll; }, unit::rad, "palm roll about the approach");
+    d.field("spread", [](auto& s) -> auto& { return s.approach.spread; }, unit::rad, "the DOF of role spread");
+    // After the keys above (fields are read in this order): an override starts from them.
+    d.custom(
+        "objects", "map of name: {approach_dir, roll, spread}", unit::none,
+        [](Spec& s, const YamlNode& n, double) {
+          if (!n.is_map()) n.fail("expected a map of object names to approaches");
+          s.approach_for.clear();
+          for (const std::string& name : n.keys()) {
+            InitialApproach a = s.approach;
+            if (n.has(name)) approach_schema().read(n[name], a);
+            s.approach_for[name] = a;
+          }
+        },
+        [](const Spec& s, double) {
+          nlohmann::json j = nlohmann::json::object();
+          for (const auto& [name, a] : s.approach_for) j[name] = approach_schema().to_json(a);
+          return j;
+        },
+        "per-object overrides");
+    return d;
+  }();
+  return schema;
+}
+
+const Schema<Spec>& pose_error_schema() {
+  static const Schema<Spec> schema = [] {
+    Schema<Spec> d("pose_error", "Half-widths of the uniform pose errors.");
+    d.field("x", &Spec::error_x, unit::m, "along the table's x");
+    d.field("y", &Spec::error_y, unit::m, "along the table's y");
+    d.field("theta_deg", &Spec::error_theta, unit::deg, "about the table normal");
+    return d;
+  }();
+  return schema;
+}
+
+const Schema<planning::ExploreOptions>& exploration_schema() {
+  static const Schema<planning::ExploreOptions> schema = [] {
+    using E = planning::ExploreOptions;
+    Schema<E> d("exploration", "The waypoints of the local exploration (Sec. 4.4), start palm frame.");
+    d.field("x_min", &E::x_min, unit::m, "lateral offsets from");
+    d.field("x_max", &E::x_max, unit::m, "lateral offsets to");
+    d.field("z_min", &E::z_min, unit::m, "approach offsets from (< 0: back)");
+    d.field("z_max", &E::z_max, unit::m, "approach offsets to");
+    d.field("step", &E::step, unit::m, "between waypoints, both axes");
+    return d;
+  }();
+  return schema;
+}
+
+const Schema<planning::PatchFitOptions>& fit_schema() {
+  static const Schema<planning::PatchFitOptions> schema = [] {
+    using F = planning::PatchFitOptions;
+    using planning::RobustLoss;
+    std::vector<std::pair<std::string, RobustLoss>> losses;
+    for (RobustLoss l : {RobustLoss::none, RobustLoss::huber, RobustLoss::cauchy, RobustLoss::soft_l1})
+      losses.emplace_back(planning::to_string(l), l);
+    Schema<F> d("fit", "The quadric patch fits (Eq. 8, Ceres).");
+    d.choice("loss", &F::loss, losses, "robust loss: residuals beyond loss_scale count less");
+    d.field("loss_scale", &F::loss_scale, unit::m, "the robust loss's scale");
+    d.field("outlier_distance", &F::outlier_distance, unit::m, "a residual above this is an outlier");
+    d.field("mesh_margin", &F::mesh_margin, unit::m, "the patch mesh extends this far beyond the points");
+    return d;
+  }();
+  return schema;
+}
+
+const Schema<planning::AdjustmentPlanOptions>& patch_planner_schema() {
+  static const Schema<planning::AdjustmentPlanOptions> schema = [] {
+    using P = planning::AdjustmentPlanOptions;
+    Schema<P> d("planner", "Planning the adjustment on the patches (Sec. 4.5), and on the true mesh.");
+    d.field("algorithm", [](auto& p) -> auto& { return p.planner.algorithm; }, "a planner of the registry");
+    d.field("max_evaluations", [](auto& p) -> auto& { return p.planner.max_evaluations; }, "over all starts");
+    d.field("starts", [](auto& p) -> auto& { return p.planner.starts; }, "planner restarts");
+    d.field("target_epsilon", [](auto& p) -> auto& { return p.planner.target_epsilon; }, unit::none,
+            "a start ends at this epsilon (0: the budget)");
+    d.field("backoff", &P::backoff, unit::m, "the reference start behind the current palm");
+    d.field("position_bound", [](auto& p) -> auto& { return p.bounds.position; }, unit::m,
+            "local search: +- this on x, y, z");
+    d.field("angle_bound_deg", [](auto& p) -> auto& { return p.bounds.angle; }, unit::deg,
+            "local search: +- this on roll, pitch, yaw");
+    d.field("replay_offset", &P::replay_offset, unit::m, "candidates replayed shifted by this on the palm's x and y");
+    d.field("keep_current", &P::keep_current, "the current grasp competes with the candidates");
+    return d;
+  }();
+  return schema;
+}
+
+}  // namespace
+
+const Schema<PatchesExperimentSpec>& patches_experiment_spec_schema() {
+  static const Schema<Spec> schema = [] {
+    Schema<Spec> d("Patches experiment spec",
+                   "The spec of `tactigrasp experiment patches` (`experiments::PatchesExperimentSpec`, Sec. "
+                   "4.4-4.5): per object and trial a pose error, the initial grasp, exploration, patch fits and a "
+                   "plan on them, against a plan on the true mesh. `objects` is required.");
+    d.field("objects", &Spec::objects, "catalog objects");
+    d.field("trials", &Spec::trials, "pose errors per object");
+    d.field("seed", &Spec::seed, "the pose errors are drawn from it");
+    d.block("pose_error", same_struct, pose_error_schema(), "half-widths of the uniform errors");
+    d.block("initial_grasp", same_struct, initial_grasp_schema(), "the initial grasp");
+    d.block("exploration", &Spec::explore, exploration_schema(), "the local exploration");
+    d.block("fit", &Spec::fit, fit_schema(), "the patch fits");
+    d.block("planner", &Spec::plan, patch_planner_schema(), "the adjustment planner");
+    d.field("epsilon_threshold", &Spec::epsilon_threshold, unit::none, "a trial succeeds above this epsilon");
+    return d;
+  }();
+  return schema;
+}
+
 PatchesExperimentSpec load_patches_experiment_spec(const std::string& path) {
-  const YamlNode y = load_yaml_file(path);
-  y.check_keys({"objects", "trials", "seed", "pose_error", "initial_grasp", "exploration", "fit", "planner",
-                "epsilon_threshold"});
   PatchesExperimentSpec s;
-  const YamlNode objs = y["objects"];
-  for (std::size_t i = 0; i < objs.size(); ++i) s.objects.push_back(objs[i].as<std::string>());
-  if (s.objects.empty()) y["objects"].fail("expected at least one object");
-  s.trials = y.get("trials", s.trials);
-  s.seed = y.get("seed", s.seed);
-  s.epsilon_threshold = y.get("epsilon_threshold", s.epsilon_threshold);
-  if (y.has("pose_error")) {
-    const YamlNode e = y["pose_error"];
-    e.check_keys({"x", "y", "theta_deg"});
-    s.error_x = e.get("x", s.error_x);
-    s.error_y = e.get("y", s.error_y);
-    s.error_theta = deg_to_rad(e.get("theta_deg", rad_to_deg(s.error_theta)));
-    if (!(s.error_x >= 0 && s.error_y >= 0 && s.error_theta >= 0)) e.fail("expected half-widths >= 0");
-  }
-  if (y.has("initial_grasp")) {
-    const YamlNode g = y["initial_grasp"];
-    g.check_keys({"approach_dir", "roll", "spread", "objects"});
-    s.approach = read_approach(g, s.approach);
-    if (g.has("objects"))
-      for (const auto& name : g["objects"].keys()) {
-        const YamlNode o = g["objects"][name];
-        o.check_keys({"approach_dir", "roll", "spread"});
-        s.approach_for[name] = read_approach(o, s.approach);
-      }
-  }
-  if (y.has("exploration")) {
-    const YamlNode e = y["exploration"];
-    e.check_keys({"x_min", "x_max", "z_min", "z_max", "step"});
-    auto& o = s.explore;
-    o.x_min = e.get("x_min", o.x_min), o.x_max = e.get("x_max", o.x_max);
-    o.z_min = e.get("z_min", o.z_min), o.z_max = e.get("z_max", o.z_max);
-    o.step = e.get("step", o.step);
-  }
-  if (y.has("fit")) {
-    const YamlNode f = y["fit"];
-    f.check_keys({"loss", "loss_scale", "outlier_distance", "mesh_margin"});
-    if (f.has("loss")) {
-      try {
-        s.fit.loss = planning::robust_loss_from_string(f["loss"].as<std::string>());
-      } catch (const Error& e) {
-        f["loss"].fail(e.what());
-      }
-    }
-    s.fit.loss_scale = f.get("loss_scale", s.fit.loss_scale);
-    s.fit.outlier_distance = f.get("outlier_distance", s.fit.outlier_distance);
-    s.fit.mesh_margin = f.get("mesh_margin", s.fit.mesh_margin);
-  }
-  if (y.has("planner")) {
-    const YamlNode p = y["planner"];
-    p.check_keys({"algorithm", "max_evaluations", "starts", "target_epsilon", "backoff", "position_bound",
-                  "angle_bound_deg", "replay_offset", "keep_current"});
-    auto& o = s.plan.planner;
-    o.algorithm = p.get("algorithm", o.algorithm);
-    o.max_evaluations = p.get("max_evaluations", o.max_evaluations);
-    o.starts = p.get("starts", o.starts);
-    o.target_epsilon = p.get("target_epsilon", o.target_epsilon);
-    s.plan.backoff = p.get("backoff", s.plan.backoff);
-    s.plan.replay_offset = p.get("replay_offset", s.plan.replay_offset);
-    s.plan.keep_current = p.get("keep_current", s.plan.keep_current);
-    s.plan.bounds.position = p.get("position_bound", s.plan.bounds.position);
-    s.plan.bounds.angle = deg_to_rad(p.get("angle_bound_deg", rad_to_deg(s.plan.bounds.angle)));
-  }
-  if (s.trials < 1) y["trials"].fail("expected at least 1");
+  patches_experiment_spec_schema().read(load_yaml_file(path), s);
   try {
     s.validate();
   } catch (const Error& e) {
@@ -277,6 +337,7 @@ json patches_experiment_json(const std::string& spec_path, const PatchesExperime
   for (const auto& s : result.per_object) per_object.push_back(summary_json(s));
   return {{"experiment", "patches"},
           {"spec", spec_path},
+          {"settings", patches_experiment_spec_schema().to_json(spec)},
           {"seed", spec.seed},
           {"trials_per_object", spec.trials},
           {"epsilon_threshold", spec.epsilon_threshold},

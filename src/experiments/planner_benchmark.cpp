@@ -65,72 +65,128 @@ struct LoadedProblem {
 
 }  // namespace
 
+namespace {
+
+using Spec = PlannerBenchmarkSpec;
+
+// A list of registered planner names (`access`: a generic lambda, s -> its list).
+template <class A>
+void algorithms_field(Schema<Spec>& d, const char* key, A access, const char* doc) {
+  d.custom(
+      key, "list of strings", unit::none,
+      [access](Spec& s, const YamlNode& n, double) {
+        if (!n.is_sequence()) n.fail("expected a list of algorithm names");
+        std::vector<std::string> v;
+        for (std::size_t i = 0; i < n.size(); ++i) {
+          v.push_back(n[i].as<std::string>());
+          if (!planning::is_known_algorithm(v.back())) n[i].fail(unknown_algorithm(v.back()));
+        }
+        access(s) = std::move(v);
+      },
+      [access](const Spec& s, double) { return access(s); }, doc);
+}
+
+const Schema<Spec>& cold_schema() {
+  static const Schema<Spec> schema = [] {
+    Schema<Spec> d("cold", "Cold starts: the reference palm moved by a pose error about the centre of mass.");
+    d.field("position", &Spec::cold_position, unit::m, "translation uniform in +- this per axis");
+    d.field("angle_deg", &Spec::cold_angle, unit::deg, "rotation about a uniform axis by up to +- this");
+    return d;
+  }();
+  return schema;
+}
+
+const Schema<Spec>& warm_schema() {
+  static const Schema<Spec> schema = [] {
+    Schema<Spec> d("warm", "Warm starts: the problem's stable grasp moved by a smaller pose error.");
+    algorithms_field(d, "algorithms", [](auto& s) -> auto& { return s.warm_algorithms; },
+                     "planners run warm (empty: none)");
+    d.field("max_evaluations", &Spec::warm_max_evaluations, "evaluations per warm run");
+    d.renamed("budget", "max_evaluations");
+    d.field("position", &Spec::warm_position, unit::m, "translation uniform in +- this per axis");
+    d.field("angle_deg", &Spec::warm_angle, unit::deg, "rotation about a uniform axis by up to +- this");
+    d.field("reference_max_evaluations", &Spec::reference_max_evaluations,
+            "evaluations of the plan of the stable grasp, over its starts");
+    d.renamed("reference_budget", "reference_max_evaluations");
+    d.field("reference_starts", &Spec::reference_starts, "starts of the plan of the stable grasp");
+    d.custom(
+        "reference_algorithm", "string", unit::none,
+        [](Spec& s, const YamlNode& n, double) {
+          s.reference_algorithm = n.as<std::string>();
+          if (!planning::is_known_algorithm(s.reference_algorithm)) n.fail(unknown_algorithm(s.reference_algorithm));
+        },
+        [](const Spec& s, double) { return s.reference_algorithm; }, "the planner of the stable grasp");
+    return d;
+  }();
+  return schema;
+}
+
+const Schema<PlannerBenchmarkProblem>& problem_schema() {
+  static const Schema<PlannerBenchmarkProblem> schema = [] {
+    using P = PlannerBenchmarkProblem;
+    Schema<P> d("problem", "One object and its reference palm.");
+    d.field("name", &P::name, "shown in the tables (required)");
+    d.field("object", &P::object, "a catalog object or mesh file (or cgal_mesh)");
+    d.field("cgal_mesh", &P::cgal_mesh, "a mesh of libcgal-demo's data (or object)");
+    d.field("scale_to", &P::scale_to, unit::m, "> 0: the largest bounding-box side scaled to this");
+    d.field("approach_dir", &P::approach, "object frame: the reference palm's side");
+    d.field("roll", &P::roll, unit::rad, "the reference palm's roll about the approach");
+    d.field("paper", &P::paper, "one of the paper's objects");
+    return d;
+  }();
+  return schema;
+}
+
+}  // namespace
+
+const Schema<PlannerBenchmarkSpec>& planner_benchmark_spec_schema() {
+  static const Schema<Spec> schema = [] {
+    Schema<Spec> d("Planner benchmark spec",
+                   "The spec of `tactigrasp bench planners` (`experiments::PlannerBenchmarkSpec`): per problem and "
+                   "algorithm, seeded cold and warm runs to a target epsilon. `algorithms` and `problems` are "
+                   "required.");
+    d.field("seed", &Spec::seed, "the pose errors and planner seeds derive from it");
+    d.field("repeats", &Spec::repeats, "runs per problem, mode and algorithm");
+    d.field("max_evaluations", &Spec::max_evaluations, "evaluations per cold run");
+    d.renamed("budget", "max_evaluations");
+    d.field("target_epsilon", &Spec::target, unit::none, "a run succeeds when it reaches this epsilon");
+    d.field("stop_at_target", &Spec::stop_at_target, "a run ends at the target");
+    algorithms_field(d, "algorithms", [](auto& s) -> auto& { return s.algorithms; }, "planners run cold");
+    d.block("cold", same_struct, cold_schema(), "cold starts");
+    d.block("warm", same_struct, warm_schema(), "warm starts");
+    d.list("problems", &Spec::problems, problem_schema(), "the objects");
+    return d;
+  }();
+  return schema;
+}
+
+void PlannerBenchmarkSpec::validate() const {
+  auto fail = [](const std::string& what) { throw Error("experiments::PlannerBenchmarkSpec." + what); };
+  if (repeats < 1) fail("repeats: expected at least 1");
+  if (max_evaluations < 1) fail("max_evaluations: expected at least 1");
+  if (!(target > 0)) fail("target_epsilon: expected a value > 0");
+  if (algorithms.empty()) fail("algorithms: expected at least one algorithm");
+  if (warm_max_evaluations < 1) fail("warm.max_evaluations: expected at least 1");
+  if (reference_starts < 1 || reference_max_evaluations < reference_starts)
+    fail("warm.reference_max_evaluations: expected reference_max_evaluations >= reference_starts >= 1");
+  if (problems.empty()) fail("problems: expected a non-empty list of problems");
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    const PlannerBenchmarkProblem& p = problems[i];
+    const std::string at = "problems[" + std::to_string(i) + "].";
+    if (p.name.empty()) fail(at + "name: expected a name");
+    if (p.object.empty() == p.cgal_mesh.empty()) fail(at + "object: give exactly one of 'object' and 'cgal_mesh'");
+    if (!(p.scale_to >= 0)) fail(at + "scale_to: expected a length >= 0");
+    if (!(p.approach.norm() > 0)) fail(at + "approach_dir: expected a non-zero direction");
+  }
+}
+
 PlannerBenchmarkSpec load_planner_benchmark_spec(const std::string& path) {
-  const YamlNode root = load_yaml_file(path);
-  root.check_keys({"seed", "repeats", "budget", "target_epsilon", "stop_at_target", "algorithms", "cold", "warm",
-                   "problems"});
   PlannerBenchmarkSpec s;
-  s.seed = root.get<std::uint64_t>("seed", s.seed);
-  s.repeats = root.get<int>("repeats", s.repeats);
-  s.budget = root.get<int>("budget", s.budget);
-  s.target = root.get<double>("target_epsilon", s.target);
-  s.stop_at_target = root.get<bool>("stop_at_target", s.stop_at_target);
-  if (s.repeats < 1) root["repeats"].fail("expected at least 1");
-  if (s.budget < 1) root["budget"].fail("expected at least 1");
-  if (!(s.target > 0)) root["target_epsilon"].fail("expected a value > 0");
-  auto algorithms = [](const YamlNode& n) {
-    std::vector<std::string> v;
-    if (!n.is_sequence()) n.fail("expected a list of algorithm names");
-    for (std::size_t i = 0; i < n.size(); ++i) {
-      v.push_back(n[i].as<std::string>());
-      if (!planning::is_known_algorithm(v.back())) n[i].fail(unknown_algorithm(v.back()));
-    }
-    return v;
-  };
-  s.algorithms = algorithms(root["algorithms"]);
-  if (root.has("cold")) {
-    const YamlNode c = root["cold"];
-    c.check_keys({"position", "angle_deg"});
-    s.cold_position = c.get<double>("position", s.cold_position);
-    s.cold_angle = deg_to_rad(c.get<double>("angle_deg", rad_to_deg(s.cold_angle)));
-  }
-  if (root.has("warm")) {
-    const YamlNode w = root["warm"];
-    w.check_keys({"algorithms", "budget", "position", "angle_deg", "reference_budget", "reference_starts",
-                  "reference_algorithm"});
-    s.reference_algorithm = w.get<std::string>("reference_algorithm", s.reference_algorithm);
-    if (!planning::is_known_algorithm(s.reference_algorithm))
-      w["reference_algorithm"].fail(unknown_algorithm(s.reference_algorithm));
-    if (w.has("algorithms")) s.warm_algorithms = algorithms(w["algorithms"]);
-    s.warm_budget = w.get<int>("budget", s.warm_budget);
-    s.warm_position = w.get<double>("position", s.warm_position);
-    s.warm_angle = deg_to_rad(w.get<double>("angle_deg", rad_to_deg(s.warm_angle)));
-    s.reference_budget = w.get<int>("reference_budget", s.reference_budget);
-    s.reference_starts = w.get<int>("reference_starts", s.reference_starts);
-    if (s.warm_budget < 1) w["budget"].fail("expected at least 1");
-    if (s.reference_starts < 1 || s.reference_budget < s.reference_starts)
-      w["reference_budget"].fail("expected reference_budget >= reference_starts >= 1");
-  }
-  const YamlNode ps = root["problems"];
-  if (!ps.is_sequence() || ps.size() == 0) ps.fail("expected a non-empty list of problems");
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    const YamlNode n = ps[i];
-    n.check_keys({"name", "object", "cgal_mesh", "scale_to", "approach_dir", "roll", "paper"});
-    PlannerBenchmarkProblem p;
-    p.name = n["name"].as<std::string>();
-    p.object = n.get<std::string>("object", "");
-    p.cgal_mesh = n.get<std::string>("cgal_mesh", "");
-    if (p.object.empty() == p.cgal_mesh.empty()) n.fail("give exactly one of 'object' and 'cgal_mesh'");
-    p.scale_to = n.get<double>("scale_to", 0.0);
-    if (!(p.scale_to >= 0)) n["scale_to"].fail("expected a length >= 0");
-    if (n.has("approach_dir")) {
-      const auto d = n["approach_dir"].as_numbers(3);
-      p.approach = Vec3(d[0], d[1], d[2]);
-      if (p.approach.norm() == 0) n["approach_dir"].fail("expected a non-zero direction");
-    }
-    p.roll = n.get<double>("roll", 0.0);
-    p.paper = n.get<bool>("paper", false);
-    s.problems.push_back(p);
+  planner_benchmark_spec_schema().read(load_yaml_file(path), s);
+  try {
+    s.validate();
+  } catch (const Error& e) {
+    throw Error(path + ": " + e.what());
   }
   return s;
 }
@@ -195,7 +251,7 @@ PlannerBenchmarkResult run_planner_benchmark(const PlannerBenchmarkSpec& spec_in
       const LoadedProblem& lp = problems[i];
       planning::PlannerOptions po;
       po.algorithm = spec.reference_algorithm;
-      po.max_evaluations = spec.reference_budget;
+      po.max_evaluations = spec.reference_max_evaluations;
       po.starts = spec.reference_starts;
       po.seed = spec.seed;
       po.num_best = 1;
@@ -244,7 +300,7 @@ PlannerBenchmarkResult run_planner_benchmark(const PlannerBenchmarkSpec& spec_in
       }
       planning::PlannerOptions po;
       po.algorithm = run.algorithm;
-      po.max_evaluations = run.mode == "cold" ? spec.budget : spec.warm_budget;
+      po.max_evaluations = run.mode == "cold" ? spec.max_evaluations : spec.warm_max_evaluations;
       po.target_epsilon = spec.target;
       po.stop_at_target = spec.stop_at_target;
       po.seed = spec.seed + run.repeat;
@@ -363,10 +419,7 @@ json write_planner_benchmark_files(const std::string& out, const std::string& sp
   const json j = {{"spec", spec_path},
                   {"seed", spec.seed},
                   {"repeats", spec.repeats},
-                  {"budget", spec.budget},
-                  {"warm_budget", spec.warm_budget},
-                  {"target_epsilon", spec.target},
-                  {"stop_at_target", spec.stop_at_target},
+                  {"settings", planner_benchmark_spec_schema().to_json(spec)},
                   {"jobs", res.threads},
                   {"problems", problems_json},
                   {"single_thread_evaluations_per_second", res.single_thread_evaluations_per_second},

@@ -15,6 +15,7 @@
 #include "tactigrasp/core/progress.hpp"
 #include "tactigrasp/core/rng.hpp"
 #include "tactigrasp/core/units.hpp"
+#include "tactigrasp/core/schema.hpp"
 #include "tactigrasp/core/yaml.hpp"
 #include "tactigrasp/geometry/families.hpp"
 #include "tactigrasp/geometry/surface_fit.hpp"
@@ -49,94 +50,110 @@ void DatasetSpec::validate() const {
     throw Error("sampling.elevation_deg: expected [lo, hi] within [-90, 90]");
   if (!(s.roll_min <= s.roll_max)) throw Error("sampling.roll_deg: expected [lo, hi] with lo <= hi");
   if (!(s.spread_min <= s.spread_max)) throw Error("sampling.spread_deg: expected [lo, hi] with lo <= hi");
-  if (!(s.aim_offset >= 0)) throw Error("sampling.aim_offset_m: expected >= 0");
+  if (!(s.aim_offset >= 0)) throw Error("sampling.aim_offset: expected >= 0");
   quality.validate();
   tactile.validate();
 }
 
-std::string DatasetSpec::to_json() const {
-  nlohmann::json j;
-  j["seed"] = seed;
-  j["families"] = families.empty() ? geometry::family_names() : families;
-  j["objects_per_family"] = objects_per_family;
-  j["grasps_per_object"] = grasps_per_object;
-  j["max_attempts_per_object"] = max_attempts_per_object;
-  j["min_pads"] = min_pads;
-  j["sampling"] = {{"elevation_deg", {sampling.elevation_min, sampling.elevation_max}},
-                   {"roll_deg", {sampling.roll_min, sampling.roll_max}},
-                   {"spread_deg", {sampling.spread_min, sampling.spread_max}},
-                   {"aim_offset_m", sampling.aim_offset}};
-  j["quality"] = {{"mu", quality.mu},
-                  {"gws", quality::to_string(quality.gws)},
-                  {"contact_model", "soft"},
-                  {"epsilon_threshold", quality.epsilon_threshold},
-                  {"volume_threshold", quality.volume_threshold}};
-  j["tactile"] = {{"force_model", sim::to_string(tactile.soft.force_model)},
-                  {"grid", tactile.grid},
-                  {"activation_threshold", tactile.activation_threshold}};
-  return j.dump();
-}
-
 namespace {
 
-std::pair<double, double> range(const YamlNode& n) {
-  const auto v = n.as_numbers(2);
-  return {v[0], v[1]};
+// `[lo, hi]` of angles the struct holds in degrees, the unit of the draws (so that a
+// range given in degrees is drawn exactly as written); `_deg` or radians.
+using Range = std::pair<double SamplingRanges::*, double SamplingRanges::*>;
+void degree_range(Schema<SamplingRanges>& d, const char* key, Range r, const char* doc) {
+  auto [lo, hi] = r;
+  d.custom(
+      key, "[lo, hi]", unit::deg,
+      [lo, hi](SamplingRanges& s, const YamlNode& n, double k) {
+        const auto v = n.as_numbers(2);
+        const double f = k == unit::deg.to_si ? 1.0 : k / unit::deg.to_si;  // radians given: to degrees
+        s.*lo = v[0] * f, s.*hi = v[1] * f;
+      },
+      [lo, hi](const SamplingRanges& s, double) { return std::vector<double>{s.*lo, s.*hi}; }, doc);
+}
+
+const Schema<SamplingRanges>& sampling_schema() {
+  static const Schema<SamplingRanges> schema = [] {
+    using R = SamplingRanges;
+    Schema<R> d("sampling", "Where grasps are sampled around each object.");
+    degree_range(d, "elevation_deg", {&R::elevation_min, &R::elevation_max},
+                 "elevation of the direction from the object's centre to the palm");
+    degree_range(d, "roll_deg", {&R::roll_min, &R::roll_max}, "palm roll about the approach");
+    degree_range(d, "spread_deg", {&R::spread_min, &R::spread_max}, "the DOF of role spread, if the hand has one");
+    d.field("aim_offset", &R::aim_offset, unit::m, "the approach aims at the centre of mass +- this on each axis");
+    d.renamed("aim_offset_m", "aim_offset", "metres");
+    return d;
+  }();
+  return schema;
+}
+
+const Schema<QualitySettings>& labels_schema() {
+  static const Schema<QualitySettings> schema = [] {
+    using Q = QualitySettings;
+    Schema<Q> d("quality", "The labels (Eq. 9), from soft-contact quality (Eq. 12).");
+    d.field("mu", &Q::mu, unit::none, "Coulomb friction coefficient (Sec. 5.1: rubber on wood)");
+    d.choice("gws", &Q::gws, {{"l1", quality::GwsType::l1}, {"linf", quality::GwsType::linf}},
+             "grasp wrench space: sum (l1) or max (linf) of contact forces");
+    d.field("epsilon_threshold", &Q::epsilon_threshold, unit::none, "stable iff epsilon exceeds it (Eq. 9)");
+    d.field("volume_threshold", &Q::volume_threshold, unit::none, "and the volume exceeds this (Eq. 9)");
+    return d;
+  }();
+  return schema;
+}
+
+const Schema<sim::TactileOptions>& tactile_schema() {
+  static const Schema<sim::TactileOptions> schema = [] {
+    using T = sim::TactileOptions;
+    std::vector<std::pair<std::string, sim::NormalForceModel>> models;
+    for (auto m : {sim::NormalForceModel::joint_torque, sim::NormalForceModel::fixed})
+      models.emplace_back(sim::to_string(m), m);
+    Schema<T> d("tactile", "The simulated pads' readings (Algorithm 4).");
+    d.choice("force_model", [](auto& t) -> auto& { return t.soft.force_model; }, models,
+             "normal force of each contact: from the joint torques, or fixed");
+    d.field("grid", &T::grid, "sub-regions per ellipse axis (Algorithm 4: 10 x 10)");
+    d.field("activation_threshold", &T::activation_threshold, unit::N, "cells reading at most this are inactive");
+    return d;
+  }();
+  return schema;
 }
 
 }  // namespace
 
+const Schema<DatasetSpec>& dataset_spec_schema() {
+  static const Schema<DatasetSpec> schema = [] {
+    using S = DatasetSpec;
+    Schema<S> d("Stability dataset spec",
+                "The spec of a grasp-stability dataset (`learning::DatasetSpec`, Sec. 5.1): procedural objects, "
+                "grasps sampled around each, executed, read by the pads and labelled by Eq. 9. `tactigrasp "
+                "dataset generate --spec FILE`. Every key is optional.");
+    d.field("seed", &S::seed, "every object's and grasp's draws derive from it");
+    d.custom(
+        "families", "all, or a list of names", unit::none,
+        [](S& s, const YamlNode& n, double) {
+          if (n.is_sequence()) s.families = n.as<std::vector<std::string>>("a list of family names");
+          else if (n.as<std::string>() == "all") s.families.clear();
+          else n.fail("expected 'all' or a list of family names");
+        },
+        // Written out in full, so that a record names the families it holds.
+        [](const S& s, double) { return s.families.empty() ? geometry::family_names() : s.families; },
+        "procedural object families (geometry::family_names())");
+    d.field("objects_per_family", &S::objects_per_family, "objects drawn per family");
+    d.field("grasps_per_object", &S::grasps_per_object, "accepted grasps per object");
+    d.field("max_attempts_per_object", &S::max_attempts_per_object, "sampled grasps per object at most");
+    d.field("min_pads", &S::min_pads, "grasps with fewer pads in contact are rejected (Sec. 5.1.1)");
+    d.block("sampling", &S::sampling, sampling_schema(), "where grasps are sampled");
+    d.block("quality", &S::quality, labels_schema(), "the labels (Eq. 9)");
+    d.block("tactile", &S::tactile, tactile_schema(), "the pads' readings");
+    return d;
+  }();
+  return schema;
+}
+
+std::string DatasetSpec::to_json() const { return dataset_spec_schema().to_json(*this).dump(); }
+
 DatasetSpec load_dataset_spec(const std::string& path) {
-  const YamlNode root = load_yaml_file(path);
-  root.check_keys({"seed", "families", "objects_per_family", "grasps_per_object", "max_attempts_per_object", "min_pads",
-                   "sampling", "quality", "tactile"});
   DatasetSpec s;
-  s.seed = root.get<std::uint64_t>("seed", s.seed);
-  if (root.has("families")) {
-    const YamlNode f = root["families"];
-    if (f.is_sequence()) {
-      for (std::size_t i = 0; i < f.size(); ++i) s.families.push_back(f[i].as<std::string>());
-    } else if (f.as<std::string>() != "all") {
-      f.fail("expected 'all' or a list of family names");
-    }
-  }
-  s.objects_per_family = root.get<int>("objects_per_family", s.objects_per_family);
-  s.grasps_per_object = root.get<int>("grasps_per_object", s.grasps_per_object);
-  s.max_attempts_per_object = root.get<int>("max_attempts_per_object", s.max_attempts_per_object);
-  s.min_pads = root.get<int>("min_pads", s.min_pads);
-  if (root.has("sampling")) {
-    const YamlNode n = root["sampling"];
-    n.check_keys({"elevation_deg", "roll_deg", "spread_deg", "aim_offset_m"});
-    if (n.has("elevation_deg")) std::tie(s.sampling.elevation_min, s.sampling.elevation_max) = range(n["elevation_deg"]);
-    if (n.has("roll_deg")) std::tie(s.sampling.roll_min, s.sampling.roll_max) = range(n["roll_deg"]);
-    if (n.has("spread_deg")) std::tie(s.sampling.spread_min, s.sampling.spread_max) = range(n["spread_deg"]);
-    if (n.has("aim_offset_m")) s.sampling.aim_offset = n["aim_offset_m"].as_finite();
-  }
-  if (root.has("quality")) {
-    const YamlNode n = root["quality"];
-    n.check_keys({"mu", "gws", "epsilon_threshold", "volume_threshold"});
-    if (n.has("mu")) s.quality.mu = n["mu"].as_finite();
-    if (n.has("gws")) {
-      const std::string g = n["gws"].as<std::string>();
-      if (g == "l1") s.quality.gws = quality::GwsType::l1;
-      else if (g == "linf") s.quality.gws = quality::GwsType::linf;
-      else n["gws"].fail("expected l1 or linf");
-    }
-    if (n.has("epsilon_threshold")) s.quality.epsilon_threshold = n["epsilon_threshold"].as_finite();
-    if (n.has("volume_threshold")) s.quality.volume_threshold = n["volume_threshold"].as_finite();
-  }
-  if (root.has("tactile")) {
-    const YamlNode n = root["tactile"];
-    n.check_keys({"force_model", "grid"});
-    if (n.has("force_model")) {
-      try {
-        s.tactile.soft.force_model = sim::normal_force_model_from_string(n["force_model"].as<std::string>());
-      } catch (const Error& e) {
-        n["force_model"].fail(e.what());
-      }
-    }
-    s.tactile.grid = n.get<int>("grid", s.tactile.grid);
-  }
+  dataset_spec_schema().read(load_yaml_file(path), s);
   try {
     s.validate();
   } catch (const Error& e) {

@@ -69,8 +69,10 @@ const Schema<LiftOptions>& lift_options_schema() {
     s.field("shake_cycles", &O::shake_cycles, "full periods of the sine within shake_time");
     s.field("hold_time", &O::hold_time, unit::s, "the palm holds still at the end");
     // Scoring
-    s.field("slip_mm", &O::slip_distance, unit::mm, "moved (score 0.5) beyond this slip after lift-off");
-    s.field("slip_deg", &O::slip_angle, unit::deg, "moved (score 0.5) beyond this rotation after lift-off");
+    s.field("slip_distance_mm", &O::slip_distance, unit::mm, "moved (score 0.5) beyond this slip after lift-off");
+    s.field("slip_angle_deg", &O::slip_angle, unit::deg, "moved (score 0.5) beyond this rotation after lift-off");
+    s.renamed("slip_mm", "slip_distance_mm");
+    s.renamed("slip_deg", "slip_angle_deg");
     s.field("drop_fraction", &O::drop_fraction, unit::none,
             "fell (score 0) if the object rose less than this times lift_height");
     // Safety and output

@@ -115,7 +115,7 @@ TEST(GraspTactile, JsonFrameAndTextPicture) {
 // figures; an unknown algorithm is an input error.
 TEST(Plan, PlannedGraspReplaysToTheSameQuality) {
   const std::string out = std::string(TG_BINARY_DIR) + "/plan_box.yaml";
-  const CliRun p = run_cli("plan --object box --approach-dir 1,0,0 --spread 3.0 --max-evals 300 "
+  const CliRun p = run_cli("plan --object box --approach-dir 1,0,0 --spread 3.0 --max-evaluations 300 "
                            "--target-epsilon 0.1 --seed 3 --out " + out + " --json");
   ASSERT_EQ(p.exit_code, 0) << p.out;
   const auto j = nlohmann::json::parse(p.out);
@@ -129,7 +129,11 @@ TEST(Plan, PlannedGraspReplaysToTheSameQuality) {
   EXPECT_EQ(k["epsilon"].get<double>(), best["epsilon"].get<double>());
   EXPECT_EQ(k["volume"].get<double>(), best["volume"].get<double>());
   EXPECT_EQ(run_cli("plan --object box --algorithm LN_FOO").exit_code, 2);
-  EXPECT_EQ(run_cli("plan --object box --max-evals 0").exit_code, 2);
+  EXPECT_EQ(run_cli("plan --object box --max-evaluations 0").exit_code, 2);
+  // A renamed flag names its new name.
+  const CliRun old = tg::test::run_command(std::string(TG_BINARY_DIR) + "/bin/tactigrasp plan --object box --max-evals 5 2>&1");
+  EXPECT_EQ(old.exit_code, 2);
+  EXPECT_NE(old.out.find("error: --max-evals is now --max-evaluations"), std::string::npos) << old.out;
 }
 
 // The stability commands end to end on a tiny dataset: generate, train on every grasp,

@@ -39,7 +39,7 @@ TEST(LoopCli, ShippedClassifierPredictsByDefault) {
 TEST(LoopCli, ExperienceBuildInfoQuery) {
   const fs::path d = scratch("experience");
   std::ofstream(d / "spec.yaml") << "seed: 2\nobjects: [box]\nstable_grasps_per_object: 1\n"
-                                    "planner: {evaluations: 200, starts: 1}\n"
+                                    "planner: {max_evaluations: 200, starts: 1}\n"
                                     "space: {x_mm: [-10, 10, 10], y_mm: [0, 0, 5], theta_deg: [-5, 5, 5], "
                                     "spread_deg: [0, 0, 5]}\n";
   const std::string db = (d / "e.sqlite").string();
@@ -68,7 +68,7 @@ TEST(LoopCli, ExploreThenPlanOnThePatches) {
   const json p = json::parse(f);
   ASSERT_FALSE(p["patches"].empty());
   EXPECT_TRUE(fs::exists(d / "p.obj"));
-  const auto pl = run_cli("plan --patches " + patches + " --max-evals 60 --json");
+  const auto pl = run_cli("plan --patches " + patches + " --max-evaluations 60 --json");
   ASSERT_EQ(pl.exit_code, 0) << pl.out;
   EXPECT_FALSE(json::parse(pl.out).empty());
   std::ofstream(d / "bad.json") << R"({"format": "tactigrasp-patches"})";
@@ -102,7 +102,7 @@ TEST(LoopCli, RunRejectsABadProblemFile) {
 TEST(LoopCli, RunRebuildsItsDatabaseWhenTheSpecChanges) {
   const fs::path d = scratch("run_db");
   auto experience = [&](int evaluations) {
-    std::ofstream(d / "e.yaml") << "objects: [box]\nplanner: {evaluations: " << evaluations
+    std::ofstream(d / "e.yaml") << "objects: [box]\nplanner: {max_evaluations: " << evaluations
                                 << ", starts: 1}\nspace: {x_mm: [0, 0, 0], y_mm: [0, 0, 0], theta_deg: [0, 0, 0], "
                                    "spread_deg: [0, 0, 0]}\n";
   };

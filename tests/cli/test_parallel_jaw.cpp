@@ -62,7 +62,7 @@ TEST(ParallelJaw, PinchesTheCylinderFromAbove) {
 
 TEST(ParallelJaw, PlannedGraspReplaysAndLiftHolds) {
   const std::string out = std::string(TG_BINARY_DIR) + "/plan_gripper_cup.yaml";
-  const CliRun p = run_cli("plan --object cup --roll 1.5708 --max-evals 300 --out " + out + " --json");
+  const CliRun p = run_cli("plan --object cup --roll 1.5708 --max-evaluations 300 --out " + out + " --json");
   ASSERT_EQ(p.exit_code, 0) << p.out;
   const auto j = nlohmann::json::parse(p.out);
   ASSERT_EQ(j["status"], "ok") << j["message"];

@@ -34,7 +34,10 @@ struct Toy {
   Colour colour = Colour::red;
   std::vector<std::string> tags;
   Eigen::VectorXd limits;
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();
   Inner inner;
+  std::vector<Inner> parts;
+  std::pair<double, double> range{0.0, 1.0};  // m
 };
 
 const Schema<Inner>& inner_schema() {
@@ -59,7 +62,19 @@ const Schema<Toy>& toy_schema() {
     d.choice("colour", &Toy::colour, {{"red", Colour::red}, {"green", Colour::green}}, "a colour");
     d.field("tags", &Toy::tags, "labels");
     d.field("limits", &Toy::limits, "numbers");
+    d.field("axis", &Toy::axis, "a direction");
     d.block("inner", &Toy::inner, inner_schema(), "nested");
+    d.list("parts", &Toy::parts, inner_schema(), "nested, many");
+    d.custom(
+        "range", "[lo, hi]", unit::m,
+        [](Toy& t, const YamlNode& n, double k) {
+          const auto v = n.as_numbers(2);
+          if (v[0] > v[1]) n.fail("expected lo <= hi");
+          t.range = {v[0] * k, v[1] * k};
+        },
+        [](const Toy& t, double k) { return std::vector<double>{t.range.first / k, t.range.second / k}; }, "an interval");
+    d.renamed("title", "name");
+    d.renamed("gap_in", "gap_mm", "millimetres, not inches");
     return d;
   }();
   return s;
@@ -117,6 +132,65 @@ TEST(Schema, ReadsYamlInItsUnitsAndRoundTripsThroughJson) {
   EXPECT_EQ(back.gap, t.gap);
   EXPECT_EQ(back.file, t.file);
   EXPECT_EQ(back.seed, t.seed);
+}
+
+TEST(Schema, LengthsAndAnglesTakeEitherSpelling) {
+  Toy t;
+  toy_schema().read(load("si.yaml", "angle: 0.25\ngap: 0.004\ninner: {length_mm: 120}\nrange_mm: [10, 20]\n"), t);
+  EXPECT_EQ(t.angle, 0.25);
+  EXPECT_EQ(t.gap, 0.004);
+  EXPECT_DOUBLE_EQ(t.inner.length, 0.12);
+  EXPECT_DOUBLE_EQ(t.range.first, 0.01);
+  EXPECT_DOUBLE_EQ(t.range.second, 0.02);
+  const nlohmann::json j = toy_schema().to_json(t);  // written in the declared spelling
+  EXPECT_DOUBLE_EQ(j.at("gap_mm").get<double>(), 4.0);
+  EXPECT_FALSE(j.contains("gap"));
+  EXPECT_EQ(j.at("range"), nlohmann::json({0.01, 0.02}));
+  toy_schema().set(t, "inner.length_mm=5");
+  toy_schema().set(t, "angle=1");
+  EXPECT_DOUBLE_EQ(t.inner.length, 0.005);
+  EXPECT_EQ(t.angle, 1.0);
+  const std::string both = error_of([&] { toy_schema().read(load("both.yaml", "gap_mm: 1\ngap: 0.001\n"), t); });
+  EXPECT_NE(both.find("both.yaml:2: field 'gap': give 'gap_mm' or 'gap', not both"), std::string::npos) << both;
+  const std::string bad = error_of([&] { toy_schema().read(load("range.yaml", "range: [2, 1]\n"), t); });
+  EXPECT_NE(bad.find("range.yaml:1: field 'range': expected lo <= hi"), std::string::npos) << bad;
+  // A unit's suffix is part of its key.
+  EXPECT_NE(error_of([] {
+              Schema<Toy> d("bad", "");
+              d.field("angle", &Toy::angle, unit::deg, "");
+            }).find("must end in _deg"),
+            std::string::npos);
+}
+
+TEST(Schema, RenamedKeysNameTheirNewKey) {
+  Toy t;
+  const std::string e = error_of([&] { toy_schema().read(load("old.yaml", "flag: true\ntitle: box\n"), t); });
+  EXPECT_NE(e.find("old.yaml:2: field 'title': 'title' is now 'name'"), std::string::npos) << e;
+  const std::string how = error_of([&] { toy_schema().read(load("old2.yaml", "gap_in: 1\n"), t); });
+  EXPECT_NE(how.find("'gap_in' is now 'gap_mm' (millimetres, not inches)"), std::string::npos) << how;
+  EXPECT_FALSE(t.flag);  // nothing read from a file that fails
+}
+
+TEST(Schema, ListsOfBlocksAndDirections) {
+  Toy t;
+  t.parts.resize(5);
+  toy_schema().read(load("list.yaml", "axis: [0, 0, 1]\nparts:\n  - {count: 1}\n  - {length: 2}\n"), t);
+  EXPECT_EQ(t.axis, Eigen::Vector3d::UnitZ());
+  ASSERT_EQ(t.parts.size(), 2u);  // the file's list replaces the default one
+  EXPECT_EQ(t.parts[0].count, 1);
+  EXPECT_EQ(t.parts[0].length, 0.25);  // each element starts from its defaults
+  EXPECT_EQ(t.parts[1].count, 3);
+  EXPECT_EQ(t.parts[1].length, 2.0);
+  const nlohmann::json j = toy_schema().to_json(t);
+  EXPECT_EQ(j.at("parts").size(), 2u);
+  EXPECT_EQ(j.at("axis"), nlohmann::json({0.0, 0.0, 1.0}));
+  Toy back;
+  toy_schema().from_json(j, back);
+  EXPECT_EQ(toy_schema().to_json(back), j);
+  for (const char* text : {"parts: {count: 1}\n", "parts: [{cnt: 1}]\n", "axis: [1, 0]\n"}) {
+    const std::string e = error_of([&] { toy_schema().read(load("badlist.yaml", text), t); });
+    EXPECT_NE(e.find("badlist.yaml:1:"), std::string::npos) << text << " -> " << e;
+  }
 }
 
 TEST(Schema, UnknownKeysAreRejectedWithTheValidOnes) {
@@ -207,24 +281,31 @@ void flatten(const nlohmann::json& j, const std::string& prefix, std::map<std::s
 TEST(Schema, ReferencePageShowsTheStructDefaults) {
   const std::string page = toy_schema().markdown();
   EXPECT_EQ(page.rfind("# Toy options\n\nEvery kind of field.\n", 0), 0u) << page;
-  EXPECT_NE(page.find("| `angle_deg` | number | deg | `28.6478897565412` | an angle |"), std::string::npos) << page;
+  EXPECT_NE(page.find("| `angle_deg` | number | deg (`angle`: rad) | `28.6478897565412` | an angle |"), std::string::npos)
+      << page;
+  EXPECT_NE(page.find("| `parts[].length` | number | m (`length_mm`: mm) | `0.25` | how long |"), std::string::npos)
+      << page;
   EXPECT_NE(page.find("a gap \\| with a bar"), std::string::npos) << page;
   std::map<std::string, nlohmann::json> expected;
   flatten(toy_schema().to_json(Toy{}), "", expected);
-  EXPECT_EQ(markdown_defaults(page), expected);
+  std::map<std::string, nlohmann::json> shown = markdown_defaults(page);
+  // A list's element rows show the element's defaults.
+  EXPECT_EQ(shown.at("parts[].count"), 3);
+  shown.erase("parts[].count"), shown.erase("parts[].length");
+  EXPECT_EQ(shown, expected);
 
   std::map<std::string, nlohmann::json> lift;
   flatten(physics::lift_options_schema().to_json(physics::LiftOptions{}), "", lift);
   EXPECT_EQ(markdown_defaults(physics::lift_options_schema().markdown()), lift);
   EXPECT_EQ(lift.at("shake_deg"), 60.0);
-  EXPECT_EQ(lift.at("slip_mm"), 2.0);
-  EXPECT_EQ(lift.at("slip_deg"), 2.0);
+  EXPECT_EQ(lift.at("slip_distance_mm"), 2.0);
+  EXPECT_EQ(lift.at("slip_angle_deg"), 2.0);
 }
 
 TEST(Schema, LiftOptionsRoundTripAndKeepTheirDefaults) {
   physics::LiftOptions o;
   physics::lift_options_schema().read(
-      load("lift.yaml", "{shake_deg: 45, slip_mm: 1.5, worm_lock: true, link_contacts: 3, seed: 12, "
+      load("lift.yaml", "{shake_deg: 45, slip_distance_mm: 1.5, worm_lock: true, link_contacts: 3, seed: 12, "
                         "squeeze_limits: [0.5, 2], record_interval: 0.01}\n"),
       o);
   EXPECT_DOUBLE_EQ(o.shake_angle, M_PI / 4);

@@ -295,6 +295,62 @@ TEST(ExperienceBuild, KeepsTheBestCandidateTheTactilePadsSee) {
   EXPECT_LT(pads_touched(dp.stable.at(0)), small_spec().min_pads);
 }
 
+TEST(ExperienceBuild, TheRecordedSpecReadsBackAsItself) {
+  const ExperienceData d = load_experience(built());
+  EXPECT_EQ(d.spec.to_json(), small_spec().to_json());
+  EXPECT_EQ(d.metadata.at("schema_version"), "2");
+  // A database of schema version 1 recorded the spec in SI values under other keys.
+  const std::string old = temp_file("version1.sqlite");
+  std::filesystem::copy_file(built(), old, std::filesystem::copy_options::overwrite_existing);
+  {
+    ExperienceStore store(old, true);
+    const ExperienceSpec& s = small_spec();
+    auto axis = [](const SpaceAxis& a) { return nlohmann::json({a.min, a.max, a.step}); };
+    const nlohmann::json v1 = {
+        {"seed", s.seed},
+        {"objects", s.objects},
+        {"stable_grasps_per_object", s.stable_grasps_per_object},
+        {"planner",
+         {{"approach_dir", {s.approach_dir.x(), s.approach_dir.y(), s.approach_dir.z()}},
+          {"roll", s.roll},
+          {"algorithm", s.algorithm},
+          {"evaluations", s.max_evaluations},
+          {"starts", s.starts},
+          {"candidates", s.candidates},
+          {"min_pads", s.min_pads}}},
+        {"space",
+         {{"x", axis(s.space.x)}, {"y", axis(s.space.y)}, {"z", axis(s.space.z)}, {"roll", axis(s.space.roll)},
+          {"pitch", axis(s.space.pitch)}, {"theta", axis(s.space.theta)}, {"spread", axis(s.space.spread)}}},
+        {"quality", {{"mu", s.mu}, {"gws", "l1"}, {"cone_edges", s.cone_edges}}},
+        {"distance", {{"alpha", s.distance.alpha}, {"empty_distance", s.distance.empty_distance}}}};
+    store.set_metadata("schema_version", "1");
+    store.set_metadata("spec", v1.dump());
+  }
+  EXPECT_EQ(load_experience(old).spec.to_json(), small_spec().to_json());
+}
+
+TEST(ExperienceSpecFile, LengthsAndAnglesInEitherUnitAndRenamedKeys) {
+  const std::string mm = temp_file("mm.yaml"), si = temp_file("si.yaml"), old = temp_file("old.yaml");
+  std::ofstream(mm) << "space: {x_mm: [-10, 10, 5], theta_deg: [-20, 20, 10]}\nplanner: {roll_deg: 90}\n";
+  std::ofstream(si) << "space: {x: [-0.01, 0.01, 0.005], theta: [-0.3490658503988659, 0.3490658503988659, "
+                       "0.17453292519943295]}\nplanner: {roll: 1.5707963267948966}\n";
+  const ExperienceSpec a = load_experience_spec(mm), b = load_experience_spec(si);
+  EXPECT_EQ(a.space.size(), 5u * 13 * 5 * 3);  // x, y (default), theta, spread (default)
+  EXPECT_EQ(b.space.size(), a.space.size());
+  EXPECT_NEAR(b.space.x.min, a.space.x.min, 1e-15);
+  EXPECT_NEAR(b.space.theta.step, a.space.theta.step, 1e-15);
+  EXPECT_NEAR(b.roll, a.roll, 1e-15);
+  std::ofstream(old) << "planner:\n  evaluations: 50\n";
+  try {
+    load_experience_spec(old);
+    ADD_FAILURE() << "an old key was read";
+  } catch (const tg::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("old.yaml:2: field 'planner.evaluations': 'evaluations' is now 'max_evaluations'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(AdjustExperiment, SameResultsWhateverTheThreadCount) {
   const ExperienceData d = load_experience(built());
   AdjustExperimentSpec spec;

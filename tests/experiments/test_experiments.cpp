@@ -128,11 +128,11 @@ TEST(LiftVsQuality, SameNumbersAtOneAndTwoProcessesAndTheConfusionCountsTheGrasp
 TEST(PlannerBenchmark, SameRunsAtOneAndTwoThreadsAndSummaryCountsThem) {
   PlannerBenchmarkSpec spec;
   spec.repeats = 2;
-  spec.budget = 80;
+  spec.max_evaluations = 80;
   spec.algorithms = {"LN_BOBYQA", "RANDOM"};
   spec.warm_algorithms = {"LN_BOBYQA"};
-  spec.warm_budget = 40;
-  spec.reference_budget = 120;
+  spec.warm_max_evaluations = 40;
+  spec.reference_max_evaluations = 120;
   spec.reference_starts = 2;
   spec.problems = {{"cylinder", "cylinder", "", 0, Vec3::UnitX(), 0, false}};
   const std::string meshes = temp_file("meshes");
@@ -144,7 +144,7 @@ TEST(PlannerBenchmark, SameRunsAtOneAndTwoThreadsAndSummaryCountsThem) {
     EXPECT_EQ(a.runs[i].algorithm, b.runs[i].algorithm);
     EXPECT_EQ(a.runs[i].start.evaluations, b.runs[i].start.evaluations);
     EXPECT_EQ(a.runs[i].best_epsilon, b.runs[i].best_epsilon);
-    EXPECT_LE(a.runs[i].start.evaluations, a.runs[i].mode == "cold" ? spec.budget : spec.warm_budget);
+    EXPECT_LE(a.runs[i].start.evaluations, a.runs[i].mode == "cold" ? spec.max_evaluations : spec.warm_max_evaluations);
   }
   ASSERT_EQ(a.summary.size(), 3u);
   for (const auto& s : a.summary) {

@@ -121,6 +121,24 @@ TEST(DatasetSpec, ShippedSpecLoadsAndErrorsNameTheField) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("rol_deg"), std::string::npos) << e.what();
   }
+  // Angles in either unit (drawn in degrees); renamed keys name their new key; the record
+  // reads back as itself.
+  std::ofstream(bad) << "sampling: {roll: [-1.5707963267948966, 0], elevation_deg: [-30, 30], aim_offset_mm: 5}\n";
+  const DatasetSpec r = load_dataset_spec(bad);
+  EXPECT_NEAR(r.sampling.roll_min, -90, 1e-12);
+  EXPECT_EQ(r.sampling.elevation_min, -30);
+  EXPECT_DOUBLE_EQ(r.sampling.aim_offset, 0.005);
+  DatasetSpec back;
+  dataset_spec_schema().from_json(nlohmann::json::parse(r.to_json()), back);
+  EXPECT_EQ(back.to_json(), r.to_json());
+  EXPECT_EQ(back.sampling.elevation_min, -30);
+  std::ofstream(bad) << "sampling:\n  aim_offset_m: 0.02\n";
+  try {
+    load_dataset_spec(bad);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'aim_offset_m' is now 'aim_offset' (metres)"), std::string::npos) << e.what();
+  }
   std::ofstream(bad) << "families: [bottle, teapot]\n";
   try {
     load_dataset_spec(bad);

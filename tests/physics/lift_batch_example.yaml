@@ -6,7 +6,7 @@ hand: ../../models/hands/barrett_bh8_280
 seed: 1
 options:            # any of: mu, table_mu, squeeze_torque, squeeze_force, squeeze_speed,
   squeeze_torque: 1.0   # settle_time, squeeze_time, lift_height, lift_time, shake_deg,
-  lift_height: 0.15     # shake_time, hold_time, slip_mm, slip_deg, time_step, iterations,
+  lift_height: 0.15     # shake_time, hold_time, slip_distance_mm, slip_angle_deg, time_step, iterations,
                         # link_contacts, link_contact_buffer, contact_stiffness, contact_damping
 runs:
   - {object: cylinder, approach_dir: [1, 0, 0]}

@@ -23,7 +23,7 @@ void read_lift_options(const YamlNode& n, LiftOptions& o) { lift_options_schema(
 
 TEST(LiftYaml, SetsFieldsInTheirUnits) {
   LiftOptions o;
-  read_lift_options(write_and_load("ok.yaml", "{shake_deg: 30, slip_mm: 3, slip_deg: 4, link_contacts: 3, "
+  read_lift_options(write_and_load("ok.yaml", "{shake_deg: 30, slip_distance_mm: 3, slip_angle_deg: 4, link_contacts: 3, "
                                               "worm_lock: true, exact_solver: true, mu: 0.7}\n"),
                     o);
   EXPECT_NEAR(o.shake_angle, M_PI / 6, 1e-12);
@@ -65,7 +65,7 @@ TEST(LiftYaml, JsonHasEveryKeyAndTheSiCopies) {
   EXPECT_NEAR(j.at("shake_angle_deg").get<double>(), 0.5 * 180 / M_PI, 1e-12);
   EXPECT_NEAR(j.at("shake_deg").get<double>(), 0.5 * 180 / M_PI, 1e-12);
   EXPECT_DOUBLE_EQ(j.at("slip_distance").get<double>(), o.slip_distance);
-  EXPECT_DOUBLE_EQ(j.at("slip_mm").get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(j.at("slip_distance_mm").get<double>(), 2.0);
   EXPECT_DOUBLE_EQ(j.at("slip_angle").get<double>(), o.slip_angle);
   EXPECT_EQ(j.size(), lift_options_schema().keys().size() + 4);
 }

@@ -3,35 +3,13 @@
 // its SQLite store, and loading it for queries (Eq. 6 distance, Algorithms 1 and 3 in
 // adjustment.hpp). Building it (Algorithm 2) is experiments/experience_builder.hpp.
 //
-// Spec YAML (problems/paper/experience.yaml; every field optional, defaults shown):
-//   seed: 1
-//   hand: <path>                    # hand directory, relative to the spec; default Barrett
-//   catalog: <path>                 # object catalog YAML, relative to the spec; default models/objects
-//   objects: [snapple_bottle, box, detergent_bottle, cup, rock]
-//   stable_grasps_per_object: 1
-//   planner:
-//     approach_dir: [1, 0, 0]       # object frame: the palm starts on this side
-//     roll_deg: 0
-//     algorithm: LN_BOBYQA
-//     evaluations: 600
-//     starts: 2
-//     candidates: 8                 # distinct planned grasps re-executed on the table
-//     min_pads: 2                   # the stable grasps kept must touch this many pads
-//   space:                          # [min, max, step]; a single value when min == max
-//     x_mm: [-30, 30, 5]
-//     y_mm: [-30, 30, 5]
-//     z_mm: [0, 0, 0]
-//     roll_deg: [0, 0, 0]
-//     pitch_deg: [0, 0, 0]
-//     theta_deg: [-20, 20, 5]
-//     spread_deg: [-5, 5, 5]        # change of every selected DOF (Barrett: spread)
-//   quality: {mu: 1.0, gws: l1, cone_edges: 8}
-//   distance: {alpha: 0.1}          # m/rad
-//   batch: 512                      # perturbed grasps per transaction
+// Spec YAML: problems/paper/experience.yaml; every key, its unit and default in
+// docs/reference/experience-spec.md (experience_spec_schema()).
 //
-// SQLite schema (version 1; JSON text columns, readable with the sqlite3 shell):
+// SQLite schema (version 2; JSON text columns, readable with the sqlite3 shell):
 //   metadata(key TEXT PRIMARY KEY, value TEXT)
-//       schema_version, spec (ExperienceSpec::to_json), hand, selected_dofs (JSON names),
+//       schema_version ("2"; "1": the spec in SI values, still read), spec
+//       (ExperienceSpec::to_json), hand, selected_dofs (JSON names),
 //       space_size, created_utc
 //   objects(id INTEGER PRIMARY KEY, name TEXT UNIQUE, source TEXT,
 //           world_object TEXT,   -- JSON [x, y, z, qx, qy, qz, qw]: T_world_object on the table
@@ -59,6 +37,7 @@
 #include <vector>
 
 #include "tactigrasp/core/rng.hpp"
+#include "tactigrasp/core/schema.hpp"
 #include "tactigrasp/core/units.hpp"
 #include "tactigrasp/experience/adjustment.hpp"
 #include "tactigrasp/geometry/objects.hpp"
@@ -104,7 +83,7 @@ struct ExperienceSpec {
   Vec3 approach_dir = Vec3::UnitX();
   double roll = 0;
   std::string algorithm = "LN_BOBYQA";
-  int evaluations = 600;
+  int max_evaluations = 600;  ///< per start
   int starts = 2;
   int candidates = 8;   ///< distinct plans re-executed (>= stable_grasps_per_object)
   int min_pads = 2;     ///< pads in contact a kept stable grasp needs (fewer: a warning, best kept)
@@ -118,6 +97,8 @@ struct ExperienceSpec {
   std::string to_json() const;  ///< canonical settings (metadata; a rerun must match)
 };
 
+/// The spec file's keys (docs/reference/experience-spec.md is generated from it).
+const Schema<ExperienceSpec>& experience_spec_schema();
 /// Reads a spec; errors name the file, field and line. Relative hand/catalog paths are
 /// made absolute against the spec's directory.
 ExperienceSpec load_experience_spec(const std::string& path);

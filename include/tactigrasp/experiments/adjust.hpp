@@ -5,26 +5,15 @@
 // consecutive adjustments (Algorithm 1, applied as in Sec. 4.6) follow. After each step:
 // the Eq. 6 distance to the nearest stable grasp and the grasp quality.
 //
-// Spec YAML (problems/paper/simulation.yaml; all optional, defaults shown):
-//   experience_spec: experience.yaml   # the database's spec (relative to this file)
-//   seed: 1
-//   trials: 110                        # pose errors per object
-//   steps: 5                           # adjustments after the initial grasp
-//   scope: object                      # query the object's own stable grasps, or: all
-//   stable_epsilon: 0.1                # Fig. 14: a grasp counts as stable above this
-//   stop_when_close: true              # decision close_enough: keep the grasp
-//   stop_when_stable: false            # true: an oracle for the pipeline's stability estimator
-//                                      # (Fig. 2): a grasp with epsilon > stable_epsilon is kept
-//   spread_errors: false               # also draw a spread error (the paper's pose errors
-//                                      # are <x, y, theta> only; the database's spread axis)
-//   adjust: {k: 20, local: 5, t1: 0.010, t2: 0.030}
-//   execution: {standoff: 0.05, max_backoff: 0.25}
+// Spec YAML: problems/paper/simulation.yaml; every key, its unit and default in
+// docs/reference/adjust-spec.md (adjust_experiment_spec_schema()).
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "tactigrasp/experience/database.hpp"
+#include "tactigrasp/core/schema.hpp"
 #include "tactigrasp/experiments/options.hpp"
 #include "tactigrasp/sim/adjustment.hpp"
 
@@ -45,6 +34,8 @@ struct AdjustExperimentSpec {
   void validate() const;  ///< throws tg::Error naming the field
 };
 
+/// The spec file's keys (docs/reference/adjust-spec.md is generated from it).
+const Schema<AdjustExperimentSpec>& adjust_experiment_spec_schema();
 /// Reads a simulation spec; errors name the file, field and line.
 AdjustExperimentSpec load_adjust_experiment_spec(const std::string& path);
 

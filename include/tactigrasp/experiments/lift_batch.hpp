@@ -3,22 +3,14 @@
 // (serially), then the lift tests run in forked children, `threads` at a time. Run i's ODE
 // seed is seed + i unless the run gives one, so results do not depend on the thread count.
 //
-// Spec YAML (paths relative to the spec; example in tests/physics/lift_batch_example.yaml):
-//   hand: ../../models/hands/barrett_bh8_280     # required
-//   catalog: ../../models/objects/objects.yaml   # optional (default: the caller's default)
-//   seed: 1
-//   options: {...}             # any physics::LiftOptions field by name (physics/lift_yaml.hpp)
-//   runs:
-//     - {object: cylinder, approach_dir: [1, 0, 0]}
-//     - {object: box, grasp: box_grasp.yaml, squeeze_torque: 2.0, seed: 7}
-// Per run: `object` (required), the sim::GraspRequest fields (grasp, approach_dir, roll,
-// spread, scale_to, no_approach) and overrides mu, squeeze_torque, squeeze_force,
-// lift_height, shake_deg, seed. Without mu, a run uses its object's catalog friction.
+// Spec YAML (example: tests/physics/lift_batch_example.yaml): every key, its unit and
+// default in docs/reference/lift-batch-spec.md (lift_batch_spec_schema()).
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "tactigrasp/core/schema.hpp"
 #include "tactigrasp/experiments/options.hpp"
 #include "tactigrasp/hand/hand_model.hpp"
 #include "tactigrasp/physics/lift_test.hpp"
@@ -36,8 +28,13 @@ struct LiftBatchSpec {
   std::string hand;     ///< absolute after loading
   std::string catalog;  ///< absolute after loading
   std::uint64_t seed = 1;
+  physics::LiftOptions options;  ///< every run's, before its own keys
+  bool mu_given = false;         ///< options set mu (false: each object's friction)
   std::vector<LiftBatchRun> runs;
 };
+
+/// The spec file's keys (docs/reference/lift-batch-spec.md is generated from it).
+const Schema<LiftBatchSpec>& lift_batch_spec_schema();
 
 /// Reads a spec; errors name the file, line and field. `default_catalog` serves a spec
 /// without `catalog`.

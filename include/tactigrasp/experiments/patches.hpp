@@ -8,24 +8,15 @@
 // Figures: the fraction of trials with epsilon > epsilon_threshold on the true object for
 // each of the three, patch accuracy, and time.
 //
-// Spec YAML (problems/paper/patches.yaml; defaults shown):
-//   objects: [snapple_bottle, box, ...]      # required
-//   trials: 10
-//   seed: 1
-//   pose_error: {x: 0.03, y: 0.03, theta_deg: 20}       # half-widths of the uniform errors
-//   initial_grasp: {approach_dir: [1, 0, 0], roll: 0, spread: 0,
-//                   objects: {rock: {approach_dir: [1, 0, 1]}}}   # per-object overrides
-//   exploration: {x_min: -0.025, x_max: 0.025, z_min: -0.05, z_max: 0, step: 0.005}
-//   fit: {loss: huber, loss_scale, outlier_distance, mesh_margin}
-//   planner: {algorithm, max_evaluations, starts, target_epsilon, backoff, position_bound,
-//             angle_bound_deg, replay_offset, keep_current}
-//   epsilon_threshold: 0.1
+// Spec YAML: problems/paper/patches.yaml; every key, its unit and default in
+// docs/reference/patches-spec.md (patches_experiment_spec_schema()).
 #include <cstdint>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "tactigrasp/core/schema.hpp"
 #include "tactigrasp/experiments/options.hpp"
 #include "tactigrasp/hand/hand_model.hpp"
 #include "tactigrasp/planning/patch_planning.hpp"
@@ -55,6 +46,8 @@ struct PatchesExperimentSpec {
   void validate() const;  ///< throws tg::Error naming the field
 };
 
+/// The spec file's keys (docs/reference/patches-spec.md is generated from it).
+const Schema<PatchesExperimentSpec>& patches_experiment_spec_schema();
 /// Reads a spec; errors name the file, line and field.
 PatchesExperimentSpec load_patches_experiment_spec(const std::string& path);
 

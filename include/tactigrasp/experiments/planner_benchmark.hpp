@@ -11,25 +11,15 @@
 // The pose error of repeat r is the same for every algorithm. Runs are spread over the
 // threads (one plan() per thread), so results do not depend on their number.
 //
-// Spec YAML (problems/planning/convergence.yaml; defaults shown):
-//   seed: 1
-//   repeats: 10
-//   budget: 2000                # evaluations per cold run
-//   target_epsilon: 0.1
-//   stop_at_target: true
-//   algorithms: [LN_BOBYQA, SA, RANDOM, ...]     # required
-//   cold: {position: 0.02, angle_deg: 10}
-//   warm: {algorithms: [], budget: 300, position: 0.005, angle_deg: 3,
-//          reference_budget: 1000, reference_starts: 4, reference_algorithm: LN_SBPLX}
-//   problems:                   # required; each one of object / cgal_mesh
-//     - {name: cup, object: cup, approach_dir: [1, 0, 0], roll: 0, paper: true}
-//     - {name: bunny, cgal_mesh: bunny00.off, scale_to: 0.15}
+// Spec YAML: problems/planning/convergence.yaml; every key, its unit and default in
+// docs/reference/planner-benchmark-spec.md (planner_benchmark_spec_schema()).
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "tactigrasp/core/schema.hpp"
 #include "tactigrasp/experiments/options.hpp"
 #include "tactigrasp/hand/hand_model.hpp"
 #include "tactigrasp/planning/planner.hpp"
@@ -47,19 +37,22 @@ struct PlannerBenchmarkProblem {
 struct PlannerBenchmarkSpec {
   std::uint64_t seed = 1;
   int repeats = 10;
-  int budget = 2000;
+  int max_evaluations = 2000;  ///< per cold run
   double target = 0.1;
   bool stop_at_target = true;
   std::vector<std::string> algorithms;
   double cold_position = 0.02, cold_angle = 0.174532925199433;  ///< m, rad (10 degrees)
   std::vector<std::string> warm_algorithms;
-  int warm_budget = 300;
+  int warm_max_evaluations = 300;
   double warm_position = 0.005, warm_angle = 0.0523598775598299;  ///< m, rad (3 degrees)
-  int reference_budget = 1000, reference_starts = 4;
+  int reference_max_evaluations = 1000, reference_starts = 4;
   std::string reference_algorithm = "LN_SBPLX";
   std::vector<PlannerBenchmarkProblem> problems;
+  void validate() const;  ///< throws tg::Error naming the field
 };
 
+/// The spec file's keys (docs/reference/planner-benchmark-spec.md is generated from it).
+const Schema<PlannerBenchmarkSpec>& planner_benchmark_spec_schema();
 /// Reads a spec; errors name the file, line and field (unknown algorithms included).
 PlannerBenchmarkSpec load_planner_benchmark_spec(const std::string& path);
 

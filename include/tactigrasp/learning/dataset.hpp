@@ -3,30 +3,13 @@
 // each, executed by sim::autograsp, read by the simulated pads, labelled by Eq. 9, and
 // stored in SQLite (learning/store.hpp).
 //
-// Spec YAML (problems/stability/dataset.yaml):
-//   seed: 1
-//   families: all                 # or a list of geometry::family_names()
-//   objects_per_family: 18
-//   grasps_per_object: 100        # accepted grasps per object
-//   max_attempts_per_object: 400  # sampled grasps per object at most
-//   min_pads: 2                   # Sec. 5.1.1: fewer pads in contact -> rejected
-//   sampling:
-//     elevation_deg: [-60, 90]    # approach from the object: elevation of centre->palm
-//     roll_deg: [-180, 180]       # palm roll about the approach
-//     spread_deg: [0, 180]        # the DOF of role spread, if the hand has one
-//     aim_offset_m: 0.02          # aim point = centre of mass + uniform cube of this half-side
-//   quality:
-//     mu: 1.0
-//     gws: l1                     # or linf
-//     epsilon_threshold: 0.07     # Eq. 9
-//     volume_threshold: 0.1
-//   tactile:
-//     force_model: joint_torque   # or fixed
-//     grid: 10
+// Spec YAML: problems/stability/dataset.yaml; every key, its unit and default in
+// docs/reference/dataset-spec.md (dataset_spec_schema()).
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "tactigrasp/core/schema.hpp"
 #include "tactigrasp/hand/hand_model.hpp"
 #include "tactigrasp/quality/wrench_set.hpp"
 #include "tactigrasp/sim/tactile.hpp"
@@ -67,6 +50,8 @@ struct DatasetSpec {
   std::string to_json() const;
 };
 
+/// The spec file's keys (docs/reference/dataset-spec.md is generated from it).
+const Schema<DatasetSpec>& dataset_spec_schema();
 /// Reads a spec file; errors name the file, the field and its line.
 DatasetSpec load_dataset_spec(const std::string& path);
 

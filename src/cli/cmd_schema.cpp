@@ -13,7 +13,7 @@
 #include "tactigrasp/experiments/lift_batch.hpp"
 #include "tactigrasp/experiments/patches.hpp"
 #include "tactigrasp/experiments/planner_benchmark.hpp"
-#include "tactigrasp/learning/dataset.hpp"
+#include "tactigrasp/experiments/dataset.hpp"
 #include "tactigrasp/physics/lift_yaml.hpp"
 
 namespace tg::cli {
@@ -26,7 +26,7 @@ const std::map<std::string, Page>& pages() {
   static const std::map<std::string, Page> p = {
       {"adjust-spec", [] { return experiments::adjust_experiment_spec_schema().markdown(); }},
       {"closed-loop-problem", [] { return experiments::closed_loop_spec_schema().markdown(); }},
-      {"dataset-spec", [] { return learning::dataset_spec_schema().markdown(); }},
+      {"dataset-spec", [] { return experiments::dataset_spec_schema().markdown(); }},
       {"experience-spec", [] { return experience::experience_spec_schema().markdown(); }},
       {"patches-spec", [] { return experiments::patches_experiment_spec_schema().markdown(); }},
       {"planner-benchmark-spec", [] { return experiments::planner_benchmark_spec_schema().markdown(); }},

@@ -14,7 +14,7 @@
 #include "tactigrasp/core/data_dir.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/geometry/surface_fit.hpp"
-#include "tactigrasp/learning/dataset.hpp"
+#include "tactigrasp/experiments/dataset.hpp"
 #include "tactigrasp/learning/stability.hpp"
 #include "tactigrasp/learning/store.hpp"
 #include "tactigrasp/sim/grasp_quality.hpp"
@@ -55,19 +55,19 @@ struct GenerateArgs {
 };
 
 void run_generate(const GenerateArgs& a) {
-  learning::DatasetSpec spec = learning::load_dataset_spec(a.spec);
+  experiments::DatasetSpec spec = experiments::load_dataset_spec(a.spec);
   if (a.seed) spec.seed = *a.seed;
   for (const auto& f : a.objects)
     if (!fs::is_regular_file(f)) throw Error("--objects: " + f + ": no such mesh file");
   const hand::HandModel hand = hand::HandModel::load(a.hand);
   if (!a.out.empty() && fs::path(a.out).has_parent_path()) fs::create_directories(fs::path(a.out).parent_path());
-  learning::GenerateOptions o;
+  experiments::GenerateOptions o;
   o.out = a.out;
   o.extra_files = a.objects;
   o.hand_name = hand.name;
   o.threads = a.threads;
   o.progress = !a.quiet;
-  const learning::GenerateSummary s = learning::generate_dataset(spec, hand, o);
+  const experiments::GenerateSummary s = experiments::generate_dataset(spec, hand, o);
   json j = {{"file", a.out},
             {"objects", s.objects},
             {"objects_resumed", s.objects_resumed},

@@ -4,11 +4,18 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <set>
+#include <map>
+#include <functional>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "experience_fixtures.hpp"
 #include "tactigrasp/core/error.hpp"
+#include "tactigrasp/experience/database.hpp"
+#include "tactigrasp/experiments/adjust.hpp"
+#include "tactigrasp/experiments/closed_loop.hpp"
+#include "tactigrasp/experiments/dataset.hpp"
 #include "tactigrasp/experiments/lift_batch.hpp"
 #include "tactigrasp/experiments/lift_vs_quality.hpp"
 #include "tactigrasp/experiments/patches.hpp"
@@ -217,6 +224,38 @@ TEST(LiftBatch, SpecRunsAreSeededPerRunAndGiveTheSameScoresAtOneAndTwoProcesses)
   const json j = lift_batch_json(a, test::barrett().name, p, 1);
   EXPECT_EQ(j["runs"].size(), 2u);
   EXPECT_EQ(j["runs"][1]["options"]["seed"], 11);
+}
+
+}  // namespace
+}  // namespace tg::experiments
+
+namespace tg::experiments {
+namespace {
+
+// Every problem file shipped under problems/ loads with its reader (a new file must be
+// added here, so that none goes stale when a format changes).
+TEST(ShippedProblems, EveryFileLoads) {
+  const std::filesystem::path root = std::filesystem::path(TG_SOURCE_DIR) / "problems";
+  const std::string catalog = std::string(TG_SOURCE_DIR) + "/models/objects/objects.yaml";
+  const std::map<std::string, std::function<void(const std::string&)>> readers = {
+      {"paper/experience.yaml", [](const std::string& p) { experience::load_experience_spec(p); }},
+      {"paper/patches.yaml", [](const std::string& p) { load_patches_experiment_spec(p); }},
+      {"paper/pipeline.yaml", [](const std::string& p) { load_closed_loop_spec(p); }},
+      {"paper/simulation.yaml", [](const std::string& p) { load_adjust_experiment_spec(p); }},
+      {"physics/lift_fidelity.yaml", [&](const std::string& p) { load_lift_batch_spec(p, catalog); }},
+      {"planning/convergence.yaml", [](const std::string& p) { load_planner_benchmark_spec(p); }},
+      {"planning/convergence_eps03.yaml", [](const std::string& p) { load_planner_benchmark_spec(p); }},
+      {"planning/convergence_hard.yaml", [](const std::string& p) { load_planner_benchmark_spec(p); }},
+      {"stability/dataset.yaml", [](const std::string& p) { load_dataset_spec(p); }},
+  };
+  std::set<std::string> found;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(root))
+    if (e.path().extension() == ".yaml") found.insert(std::filesystem::relative(e.path(), root).string());
+  std::set<std::string> known;
+  for (const auto& [name, read] : readers) known.insert(name);
+  EXPECT_EQ(found, known);
+  for (const auto& [name, read] : readers) EXPECT_NO_THROW(read((root / name).string())) << name;
+  EXPECT_NO_THROW(load_lift_batch_spec(std::string(TG_SOURCE_DIR) + "/tests/physics/lift_batch_example.yaml", catalog));
 }
 
 }  // namespace

@@ -7,22 +7,19 @@
 
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/hand/hand_model.hpp"
-#include "tactigrasp/learning/dataset.hpp"
+#include "tactigrasp/experiments/dataset.hpp"
 #include "tactigrasp/learning/store.hpp"
+#include "test_files.hpp"
 #include "test_models.hpp"
 
 using namespace tg;
 using namespace tg::learning;
+using namespace tg::experiments;
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string temp_file(const std::string& name) {
-  const fs::path d = fs::path(TG_BINARY_DIR) / "test_tmp";
-  fs::create_directories(d);
-  fs::remove(d / name);
-  return (d / name).string();
-}
+std::string temp_file(const std::string& name) { return test::temp_file("dataset", name); }
 
 DatasetSpec tiny_spec() {
   DatasetSpec s;

@@ -21,6 +21,7 @@
 #include "tactigrasp/core/yaml.hpp"
 #include "tactigrasp/planning/patch_planning.hpp"
 #include "tactigrasp/planning/planner.hpp"
+#include "tactigrasp/planning/scene_plan.hpp"
 #include "tactigrasp/quality/measure.hpp"
 
 namespace tg::cli {
@@ -153,25 +154,22 @@ void run_plan(PlanArgs a) {
   const hand::HandModel hand = hand::HandModel::load(a.grasp.hand);
   const sim::Scene scene = grasp_scene(a.grasp, hand, /*on_table=*/false);
   const auto& obj = scene.object();
-  const sim::GraspSpec ref = start_grasp(a.grasp, scene);
 
-  planning::ObjectiveOptions oo;
-  oo.measure = a.measure;
-  oo.mu = obj.info.friction;
-  oo.autograsp.approach = !a.grasp.no_approach;
-  const planning::Objective objective(hand, obj.mesh, obj.mass.center_of_mass, oo);
-
-  const bool warm = !a.warm_file.empty() && !a.local;
-  const planning::SearchBounds bounds = bounds_from(a, warm ? planning::warm_bounds() : planning::SearchBounds{});
-  std::vector<planning::SearchSpace> spaces;
-  if (a.global)
-    spaces = planning::global_search_spaces(hand, obj.mesh, obj.mass.center_of_mass, ref.dofs, a.directions, a.rolls,
-                                            bounds);
-  else
-    spaces.push_back(planning::make_search_space(hand, ref.T_object_palm, ref.dofs, obj.mass.center_of_mass, bounds));
-  planning::PlannerOptions po = a.planner;
-  po.starts = a.starts.value_or(static_cast<int>(spaces.size()));
-  const planning::PlanResult r = planning::plan(objective, spaces, po);
+  planning::ScenePlanOptions so;
+  so.mode = a.global ? planning::PlanMode::global
+            : !a.warm_file.empty() && !a.local ? planning::PlanMode::warm
+                                               : planning::PlanMode::local;
+  so.measure = a.measure;
+  so.approach = !a.grasp.no_approach;
+  so.bounds = bounds_from(a, planning::default_bounds(so.mode));
+  so.directions = a.directions;
+  so.rolls = a.rolls;
+  so.starts = a.starts.value_or(0);
+  so.planner = a.planner;
+  const planning::ScenePlan sp = planning::plan_in_scene(scene, start_grasp(a.grasp, scene), so);
+  const planning::PlanResult& r = sp.result;
+  const std::vector<planning::SearchSpace>& spaces = sp.spaces;
+  const planning::PlannerOptions& po = so.planner;
 
   if (!a.out.empty()) {
     if (r.best.empty()) {
@@ -196,9 +194,9 @@ void run_plan(PlanArgs a) {
   j["algorithm"] = po.algorithm;
   if (po.algorithm.rfind("GN_MLSL", 0) == 0) j["local_algorithm"] = po.local_algorithm;
   j["measure"] = a.measure;
-  j["mode"] = a.global ? "global" : warm ? "warm" : "local";
+  j["mode"] = planning::to_string(so.mode);
   j["spaces"] = spaces.size();
-  j["starts"] = po.starts;
+  j["starts"] = sp.starts;
   j["seed"] = po.seed;
   j["max_evaluations"] = po.max_evaluations;
   j["evaluations"] = r.evaluations;

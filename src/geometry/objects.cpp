@@ -474,12 +474,14 @@ ResolvedObject resolve_object(const std::string& name_or_file, const ResolveOpti
   return out;
 }
 
-ResolvedObject object_from_mesh(TriMesh mesh, const std::string& name, double density, double friction) {
+ResolvedObject object_from_mesh(TriMesh mesh, const std::string& name, double density, double friction,
+                                double mass) {
   ResolvedObject out;
   out.info.name = name;
   out.info.friction = friction;
   MassOptions mo;
   mo.density = density;
+  mo.mass = mass;
   out.mass = compute_mass_properties(mesh, mo);
   if (out.mass.status == MassStatus::kFailed) throw Error(name + ": no mass properties: " + out.mass.message);
   out.info.mass_kg = out.mass.mass;

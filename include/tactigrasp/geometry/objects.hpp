@@ -90,9 +90,9 @@ struct ResolvedObject {
 ResolvedObject resolve_object(const std::string& name_or_file, const ResolveOptions& options);
 
 /// An in-memory mesh (object frame) as an object named `name`: mass properties at
-/// `density` (kg/m^3), friction `friction`. Throws tg::Error for a mesh without mass
-/// properties.
+/// `density` (kg/m^3), or with `mass` (kg) > 0 that mass (the density follows), friction
+/// `friction`. Throws tg::Error for a mesh without mass properties.
 ResolvedObject object_from_mesh(TriMesh mesh, const std::string& name = "mesh", double density = 1000,
-                                double friction = 1.0);
+                                double friction = 1.0, double mass = 0);
 
 }  // namespace tg::geometry

@@ -33,6 +33,12 @@ Progress::~Progress() { finish(); }
 void Progress::advance(std::uint64_t n) {
   done_.fetch_add(n, std::memory_order_relaxed);
   if (!options_.enabled) return;
+  if (options_.sink) {
+    // Read under the lock, so the counts a sink sees never go back.
+    std::lock_guard lock(mutex_);
+    options_.sink(label_, done_.load(std::memory_order_relaxed), total_);
+    return;
+  }
   const auto now = std::chrono::steady_clock::now();
   const double period = tty_ ? 0.1 : options_.interval_seconds;
   std::unique_lock lock(mutex_, std::try_to_lock);
@@ -46,7 +52,11 @@ void Progress::finish() {
   std::lock_guard lock(mutex_);
   if (finished_) return;
   finished_ = true;
-  if (options_.enabled) print(true);
+  if (!options_.enabled) return;
+  if (options_.sink)
+    options_.sink(label_, done_.load(std::memory_order_relaxed), total_);
+  else
+    print(true);
 }
 
 void Progress::print(bool final_line) {

@@ -308,9 +308,7 @@ ClosedLoopResult run_closed_loop(const ClosedLoopSpec& spec_in, const experience
     if (!checkpoint) throw Error(checkpoint_path + ": cannot write");
     if (fresh) checkpoint << json{{"settings", settings}}.dump() << "\n" << std::flush;
   }
-  ProgressOptions popt;
-  popt.enabled = options.progress;
-  Progress progress("run", 2 * res.trials.size(), popt);
+  Progress progress("run", 2 * res.trials.size(), options.progress_options());
 #pragma omp parallel num_threads(threads)
   {
     std::vector<std::optional<sim::Scene>> own(scenes.size());  // this thread's copies

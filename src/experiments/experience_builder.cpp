@@ -219,9 +219,8 @@ BuildSummary build_experience(const ExperienceSpec& spec, const hand::HandModel&
   }
   const auto te = std::chrono::steady_clock::now();
   {
-    ProgressOptions popt;
-    popt.enabled = options.progress;
-    Progress progress("experience", todo.size(), popt);
+    Progress progress("experience", todo.size(), {options.progress, ProgressOptions{}.interval_seconds,
+                                                   options.progress_sink});
     std::vector<ExperienceRecord> batch;
     for (std::size_t b0 = 0; b0 < todo.size(); b0 += static_cast<std::size_t>(spec.batch)) {
       const std::size_t b1 = std::min(todo.size(), b0 + static_cast<std::size_t>(spec.batch));
@@ -252,8 +251,8 @@ BuildSummary build_experience(const ExperienceSpec& spec, const hand::HandModel&
   return sum;
 }
 
-std::string ensure_experience_db(const DatabaseRequest& r, const ExperienceSpec& spec,
-                                 const hand::HandModel& hand) {
+std::string ensure_experience_db(const DatabaseRequest& r, const ExperienceSpec& spec, const hand::HandModel& hand,
+                                 const ProgressSink& progress_sink) {
   const bool given = !r.db.empty();
   const std::string db = given ? r.db : (fs::path(r.out) / "experience.sqlite").string();
   const char* what = "does not exist";
@@ -274,6 +273,7 @@ std::string ensure_experience_db(const DatabaseRequest& r, const ExperienceSpec&
   BuildOptions bo;
   bo.threads = r.jobs;
   bo.progress = !r.quiet;
+  bo.progress_sink = progress_sink;
   const auto s = build_experience(spec, hand, r.catalog, db, bo);
   std::fprintf(stderr, "%s: database built in %.1f s (%zu perturbed grasps)\n", r.command.c_str(), s.seconds, s.perturbed);
   return db;

@@ -20,6 +20,8 @@
 #include <map>
 #include <string>
 
+#include "tactigrasp/core/progress.hpp"
+
 #include "tactigrasp/experience/database.hpp"
 #include "tactigrasp/hand/hand_model.hpp"
 
@@ -28,6 +30,7 @@ namespace tg::experiments {
 struct BuildOptions {
   int threads = 0;       ///< OpenMP threads; 0: default
   bool progress = true;  ///< tg::Progress on stderr
+  ProgressSink progress_sink;  ///< set (with progress): the counts go here instead of stderr
 };
 
 struct BuildSummary {
@@ -61,8 +64,8 @@ struct DatabaseRequest {
 };
 
 /// Returns the path of a complete database, building what is missing with `hand` (the
-/// spec's; progress on stderr).
+/// spec's; progress on stderr, or to `progress_sink` when set).
 std::string ensure_experience_db(const DatabaseRequest& request, const experience::ExperienceSpec& spec,
-                                 const hand::HandModel& hand);
+                                 const hand::HandModel& hand, const ProgressSink& progress_sink = {});
 
 }  // namespace tg::experiments

@@ -3,6 +3,8 @@
 // line's overrides of the spec's trials and seed.
 #include <cstdint>
 
+#include "tactigrasp/core/progress.hpp"
+
 namespace tg::experiments {
 
 struct ExperimentOptions {
@@ -10,6 +12,8 @@ struct ExperimentOptions {
   bool progress = true;             ///< tg::Progress on stderr
   int trials_override = 0;          ///< > 0 replaces the spec's trials
   std::uint64_t seed_override = 0;  ///< > 0 replaces the spec's seed
+  ProgressSink progress_sink;       ///< set (with progress): the counts go here instead of stderr
+  ProgressOptions progress_options() const { return {progress, ProgressOptions{}.interval_seconds, progress_sink}; }
 };
 
 }  // namespace tg::experiments

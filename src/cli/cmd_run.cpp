@@ -15,18 +15,13 @@
 #include "cli/grasp_options.hpp"
 #include "tactigrasp/core/data_dir.hpp"
 #include "tactigrasp/core/error.hpp"
-#include "tactigrasp/experiments/closed_loop.hpp"
-#include "tactigrasp/experiments/experience_builder.hpp"
+#include "tactigrasp/experiments/closed_loop_run.hpp"
 
 namespace tg::cli {
 
 namespace {
 
-namespace fs = std::filesystem;
-namespace ex = tg::experience;
-namespace pl = tg::pipeline;
 namespace xp = tg::experiments;
-using json = nlohmann::json;
 
 // A fingerprint of this executable (FNV-1a over /proc/self/exe): checkpointed runs are
 // only reused by the build that computed them, so a rebuilt tactigrasp never mixes its
@@ -56,57 +51,30 @@ struct RunArgs {
 void run(const RunArgs& a) {
   if (a.jobs < 0) throw Error("--jobs: expected >= 0");
   if (a.trials < 0) throw Error("--trials: expected >= 1");
-  xp::ClosedLoopSpec spec = xp::load_closed_loop_spec(a.problem, a.sets);
-  const ex::ExperienceSpec espec =
-      spec.experience_spec.empty() ? ex::ExperienceSpec{} : ex::load_experience_spec(spec.experience_spec);
-  const hand::HandModel hand = hand::HandModel::load(hand_of(espec));
-  const std::string catalog = catalog_of(espec);
-  fs::create_directories(a.out);
-  const std::string db =
-      xp::ensure_experience_db({"run", a.db, a.out, spec.experience_spec, catalog, a.jobs, a.quiet}, espec, hand);
-  const ex::ExperienceData data = ex::load_experience(db);
-
-  const std::string model_dir =
-      !a.model.empty() ? a.model : !spec.stability_model.empty() ? spec.stability_model : kDefaultStabilityModel.path();
-  auto needs = [](pl::Mode m) { return m != pl::Mode::conventional && m != pl::Mode::ground_truth; };
-  std::unique_ptr<learning::StabilityModel> model;
-  if (needs(spec.options.mode) || needs(spec.baseline)) {
-    if (!fs::exists(model_dir))
-      throw Error(model_dir + ": no stability classifier (make stability-model builds it; --model DIR uses another)");
-    model = std::make_unique<learning::StabilityModel>(learning::StabilityModel::load(model_dir));
-  }
-  if (a.trials > 0) spec.trials = a.trials;
-  if (a.seed > 0) spec.seed = a.seed;
-  xp::ExperimentOptions eo;
-  eo.threads = a.jobs;
-  eo.progress = !a.quiet;
-  // Per-run checkpoint: an interrupted run resumes where it stopped.
-  const std::string checkpoint = (fs::path(a.out) / "checkpoint.jsonl").string();
-  const std::string build_file = (fs::path(a.out) / "checkpoint.build").string(), build = build_fingerprint();
-  std::string stored_build;
-  std::ifstream(build_file) >> stored_build;
-  if (!a.fresh && fs::exists(checkpoint) && stored_build != build)
-    std::fprintf(stderr, "%s: written by another build of tactigrasp; starting afresh\n", checkpoint.c_str());
-  if (a.fresh || stored_build != build) fs::remove(checkpoint);
-  std::ofstream(build_file) << build << "\n";
-  const xp::ClosedLoopResult r = xp::run_closed_loop(spec, data, hand, catalog, model.get(), eo, checkpoint);
-
-  const xp::ClosedLoopProvenance provenance{a.problem, db, model ? model_dir : std::string()};
-  json j = xp::write_closed_loop_files(a.out, spec, r, provenance);
-  bool plots = false;
-  if (!a.no_plot) {
-    const ScriptRun plot = run_plot_script("plot_pipeline.py", {j["files"]["results"].get<std::string>(), a.out});
-    plots = plot.ok;
-    if (!plots) std::fprintf(stderr, "warning: the plots failed (%s)\n", plot.command.c_str());
-  }
-  const std::string report = j["files"]["report"].get<std::string>();
-  xp::write_closed_loop_report(report, spec, r, provenance, plots);
+  xp::ClosedLoopRunRequest request;
+  request.problem = a.problem;
+  request.sets = a.sets;
+  request.out = a.out;
+  request.db = a.db;
+  request.model = a.model;
+  request.default_hand = kDefaultHand.path();
+  request.default_catalog = kDefaultCatalog.path();
+  request.default_model = kDefaultStabilityModel.path();
+  request.options.threads = a.jobs;
+  request.options.progress = !a.quiet;
+  request.options.trials_override = a.trials;
+  request.options.seed_override = a.seed;
+  request.build_id = build_fingerprint();
+  request.fresh = a.fresh;
+  request.plots = !a.no_plot;
+  const xp::ClosedLoopRun r = xp::run_closed_loop_problem(request);
+  if (!a.no_plot && !r.plots) std::fprintf(stderr, "warning: the plots failed (%s)\n", r.plot_command.c_str());
   if (a.json_out) {
-    std::cout << j.dump(2) << "\n";
+    std::cout << r.results.dump(2) << "\n";
     return;
   }
   std::cout << "Stable grasping under pose uncertainty (paper Table 4 / Fig. 18; paper values in parentheses)\n\n"
-            << xp::closed_loop_table(r) << "\nReport: " << report << "\n";
+            << xp::closed_loop_table(r.result) << "\nReport: " << r.report << "\n";
 }
 
 }  // namespace

@@ -1,0 +1,75 @@
+#include "tactigrasp/experiments/closed_loop_run.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include "tactigrasp/core/data_dir.hpp"
+#include "tactigrasp/core/error.hpp"
+#include "tactigrasp/experience/database.hpp"
+#include "tactigrasp/experiments/experience_builder.hpp"
+#include "tactigrasp/learning/stability.hpp"
+
+namespace tg::experiments {
+
+namespace fs = std::filesystem;
+
+void ClosedLoopRunRequest::validate() const {
+  if (problem.empty()) throw Error("problem: expected a problem file");
+  if (out.empty()) throw Error("out: expected an output folder");
+  if (options.threads < 0) throw Error("threads: expected >= 0 (0: the OpenMP default)");
+  if (options.trials_override < 0) throw Error("trials: expected >= 1");
+}
+
+ClosedLoopRun run_closed_loop_problem(const ClosedLoopRunRequest& r) {
+  r.validate();
+  ClosedLoopRun run;
+  ClosedLoopSpec& spec = run.spec;
+  spec = load_closed_loop_spec(r.problem, r.sets);
+  const experience::ExperienceSpec espec =
+      spec.experience_spec.empty() ? experience::ExperienceSpec{} : experience::load_experience_spec(spec.experience_spec);
+  const hand::HandModel hand = hand::HandModel::load(espec.hand.empty() ? r.default_hand : espec.hand);
+  const std::string catalog = espec.catalog.empty() ? r.default_catalog : espec.catalog;
+  fs::create_directories(r.out);
+  const std::string db = ensure_experience_db(
+      {r.command, r.db, r.out, spec.experience_spec, catalog, r.options.threads, !r.options.progress}, espec, hand,
+      r.options.progress_sink);
+  const experience::ExperienceData data = experience::load_experience(db);
+
+  const std::string model_dir = !r.model.empty()                 ? r.model
+                                : !spec.stability_model.empty() ? spec.stability_model
+                                                                : r.default_model;
+  auto needs = [](pipeline::Mode m) { return m != pipeline::Mode::conventional && m != pipeline::Mode::ground_truth; };
+  std::unique_ptr<learning::StabilityModel> model;
+  if (needs(spec.options.mode) || needs(spec.baseline)) {
+    if (!fs::exists(model_dir))
+      throw Error(model_dir + ": no stability classifier (make stability-model builds it; --model DIR uses another)");
+    model = std::make_unique<learning::StabilityModel>(learning::StabilityModel::load(model_dir));
+  }
+  if (r.options.trials_override > 0) spec.trials = r.options.trials_override;
+  if (r.options.seed_override > 0) spec.seed = r.options.seed_override;
+  // Per-run checkpoint: an interrupted run resumes where it stopped, in the same build only.
+  const std::string checkpoint = (fs::path(r.out) / "checkpoint.jsonl").string();
+  const std::string build_file = (fs::path(r.out) / "checkpoint.build").string();
+  std::string stored_build;
+  std::ifstream(build_file) >> stored_build;
+  if (!r.fresh && fs::exists(checkpoint) && stored_build != r.build_id)
+    std::fprintf(stderr, "%s: written by another build of tactigrasp; starting afresh\n", checkpoint.c_str());
+  if (r.fresh || stored_build != r.build_id) fs::remove(checkpoint);
+  std::ofstream(build_file) << r.build_id << "\n";
+  run.result = run_closed_loop(spec, data, hand, catalog, model.get(), r.options, checkpoint);
+
+  const ClosedLoopProvenance provenance{r.problem, db, model ? model_dir : std::string()};
+  run.results = write_closed_loop_files(r.out, spec, run.result, provenance);
+  if (r.plots) {
+    const ScriptRun plot = run_plot_script("plot_pipeline.py", {run.results["files"]["results"].get<std::string>(), r.out});
+    run.plots = plot.ok;
+    run.plot_command = plot.command;
+  }
+  run.report = run.results["files"]["report"].get<std::string>();
+  write_closed_loop_report(run.report, spec, run.result, provenance, run.plots);
+  return run;
+}
+
+}  // namespace tg::experiments

@@ -84,6 +84,14 @@ target_link_libraries(tactigrasp_cli PRIVATE tactigrasp::tactigrasp CLI11::CLI11
 target_include_directories(tactigrasp_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(tactigrasp_cli PRIVATE ${TG_WARNINGS})
 
+# ---- the Python package (python/): pybind11 for Debian's /usr/bin/python3, whatever python3
+# comes first on PATH (its numpy and pytest are the ones the package is built and tested with).
+set(TG_PYTHON /usr/bin/python3 CACHE FILEPATH "Python interpreter the bindings are built for and tested with")
+set(Python_EXECUTABLE ${TG_PYTHON})
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG QUIET)
+option(TG_BUILD_PYTHON "Build the Python package (needs pybind11-dev, python3-dev)" ${pybind11_FOUND})
+
 if(TG_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
@@ -97,3 +105,6 @@ endif()
 
 # The data directory in the build tree, the install and the exported package.
 include(cmake/package.cmake)
+if(TG_BUILD_PYTHON)
+  add_subdirectory(python)  # after package.cmake: the package finds the data directory
+endif()

@@ -21,6 +21,8 @@ packages=(
   libqhull-dev           # bench-only baseline; the library never links it
   libcgal-demo           # real meshes (bunny, elephant, ...) for tests and benchmarks
   python3-matplotlib     # plots in bench/
+  pybind11-dev python3-pybind11 python3-dev  # the Python package (python/), for /usr/bin/python3
+  python3-numpy python3-pytest               # its arrays and its tests
 )
 
 missing=()

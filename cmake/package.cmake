@@ -9,6 +9,7 @@
 #                                      the dependency list and Findlibsvm.cmake
 #   share/tactigrasp/                  the data directory: models/{hands,objects,stability},
 #                                      scripts/ (plot scripts), problems/
+#   lib/python3/dist-packages/tactigrasp/  the Python package (python/CMakeLists.txt)
 # tg::data_dir() (tactigrasp/core/data_dir.hpp) finds share/tactigrasp from bin/, so the
 # two destinations are fixed relative to each other.
 include(CMakePackageConfigHelpers)

@@ -69,6 +69,7 @@ struct Object {
 /// `mutex` serialises calls that move the scene's collision world.
 struct Scene {
   std::shared_ptr<const hand::HandModel> hand;
+  std::string hand_directory;
   std::shared_ptr<sim::Scene> scene;
   std::shared_ptr<const sim::TactileSensor> sensor;
   std::shared_ptr<std::mutex> mutex = std::make_shared<std::mutex>();

@@ -294,7 +294,9 @@ void bind_core(py::module_& m) {
           "vertices",
           [](py::object self) {
             const auto& v = self.cast<const Object&>().resolved->mesh.vertices;
-            return view(v.front().data(), {static_cast<py::ssize_t>(v.size()), 3}, self);
+            // Vec3 is three packed doubles: the vertex vector is an (N, 3) C-order array.
+            static_assert(sizeof(Vec3) == 3 * sizeof(double));
+            return view(v.empty() ? nullptr : v.front().data(), {static_cast<py::ssize_t>(v.size()), 3}, self);
           },
           "(N, 3) read-only view of the mesh vertices (object frame, m), no copy.")
       .def_property_readonly(

@@ -97,6 +97,7 @@ Grasp execute(const Scene& s, sim::Scene& scene, const sim::GraspSpec& start, bo
 Scene make_scene(const Hand& hand, const Object& obj, bool table) {
   Scene s;
   s.hand = hand.model;
+  s.hand_directory = hand.directory;
   s.scene = std::make_shared<sim::Scene>(table ? sim::Scene::on_table(*hand.model, obj.resolved)
                                                : sim::Scene::free_space(*hand.model, obj.resolved));
   s.sensor = std::make_shared<const sim::TactileSensor>(*hand.model);
@@ -143,15 +144,26 @@ std::vector<Grasp> grasp_batch(const Scene& s, const Array& dirs, const std::opt
                               spreads ? std::optional(spreads->data()[i]) : std::nullopt, py::none()));
   }
   std::vector<Grasp> out(static_cast<std::size_t>(n));
-  py::gil_scoped_release release;
-  std::lock_guard lock(*s.mutex);
-  const sim::Scene& base = *s.scene;
-#pragma omp parallel num_threads(threads > 0 ? threads : omp_get_max_threads())
+  std::exception_ptr error;  // an exception must not leave the parallel region
   {
-    sim::Scene scene = base;  // this thread's collision world
+    py::gil_scoped_release release;
+    std::lock_guard lock(*s.mutex);
+    const sim::Scene& base = *s.scene;
+#pragma omp parallel num_threads(threads > 0 ? threads : omp_get_max_threads())
+    {
+      sim::Scene scene = base;  // this thread's collision world
 #pragma omp for schedule(dynamic)
-    for (py::ssize_t i = 0; i < n; ++i) out[i] = execute(s, scene, starts[i], approach);
+      for (py::ssize_t i = 0; i < n; ++i) {
+        try {
+          out[i] = execute(s, scene, starts[i], approach);
+        } catch (...) {
+#pragma omp critical(tactigrasp_batch_error)
+          if (!error) error = std::current_exception();
+        }
+      }
+    }
   }
+  if (error) std::rethrow_exception(error);
   return out;
 }
 
@@ -374,7 +386,7 @@ void bind_scene(py::module_& m) {
       .def(py::init(&make_scene), py::arg("hand"), py::arg("obj"), py::arg("table") = false,
            "table=False: the world is the object frame; table=True: the object stands on z = 0 and the table blocks "
            "the hand.")
-      .def_property_readonly("hand", [](const Scene& s) { return Hand{s.hand, ""}; })
+      .def_property_readonly("hand", [](const Scene& s) { return Hand{s.hand, s.hand_directory}; })
       .def_property_readonly("object", [](const Scene& s) { return Object{s.scene->object_ptr()}; })
       .def_property_readonly("table", [](const Scene& s) { return s.scene->table().has_value(); })
       .def_property_readonly("object_pose", [](const Scene& s) { return matrix(s.scene->nominal_object_pose()); },

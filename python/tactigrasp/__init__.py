@@ -15,6 +15,7 @@ See docs/python.md for a tour.
 from __future__ import annotations
 
 import hashlib as _hashlib
+import json as _json
 import os as _os
 import shutil as _shutil
 import tempfile as _tempfile
@@ -94,6 +95,7 @@ def run(
     fresh: bool = False,
     plots: bool = False,
     quiet: bool = False,
+    **problem_options: Any,
 ) -> dict:
     """The closed loop of the paper's Fig. 2, as ``tactigrasp run PROBLEM``; returns results.json.
 
@@ -102,19 +104,23 @@ def run(
     database OUT/experience.sqlite, built when missing). With out=None the files go to a
     temporary folder removed afterwards (the summary is returned; give db= to avoid
     rebuilding the database every call). jobs: threads (0: all). sets: "key=value"
-    overrides of the problem (``tactigrasp schema closed-loop-problem``). fresh ignores
-    an earlier run's checkpoint; plots writes the PNG plots; quiet reports no progress.
+    overrides of the problem (``tactigrasp schema closed-loop-problem``), applied first;
+    problem_options the same by keyword, a block as a dict (``max_adjustments=3,
+    lift={"worm_lock": False}``); an unknown key raises ValueError. fresh ignores an
+    earlier run's checkpoint; plots writes the PNG plots; quiet reports no progress.
     """
     for name, value in (("trials", trials), ("seed", seed)):
         if value is not None and (not isinstance(value, int) or value < 1):
             raise ValueError(f"{name}: expected an integer >= 1, got {value!r}")
     if not isinstance(jobs, int) or jobs < 0:
         raise ValueError(f"jobs: expected an integer >= 0 (0: all), got {jobs!r}")
+    # JSON is YAML: each keyword becomes the `--set key=value` the problem file's schema reads.
+    overrides = list(sets) + [f"{key}={_json.dumps(value)}" for key, value in problem_options.items()]
     folder = out if out is not None else _tempfile.mkdtemp(prefix="tactigrasp-run-")
     try:
         results = _run(_os.fspath(problem_path), _os.fspath(folder), trials, seed, jobs,
                        None if db is None else _os.fspath(db), None if model is None else _os.fspath(model),
-                       list(sets), fresh, plots, quiet, _build_id(), _progress)
+                       overrides, fresh, plots, quiet, _build_id(), _progress)
     finally:
         if out is None:
             _shutil.rmtree(folder, ignore_errors=True)

@@ -297,4 +297,5 @@ def run(
     fresh: bool = False,
     plots: bool = False,
     quiet: bool = False,
+    **problem_options: Any,
 ) -> dict[str, Any]: ...

@@ -11,7 +11,7 @@ import pytest
 import tactigrasp as tg
 
 # build/bin/tactigrasp: given by ctest (TG_CLI), else next to build/python/tactigrasp.
-CLI = os.environ.get("TG_CLI") or str(pathlib.Path(tg.__file__).resolve().parents[2] / "bin" / "tactigrasp")
+CLI = os.environ.get("TG_CLI") or str(pathlib.Path(os.path.abspath(tg.__file__)).parents[2] / "bin" / "tactigrasp")
 SOURCE = pathlib.Path(os.environ.get("TG_SOURCE_DIR") or pathlib.Path(__file__).resolve().parents[2])
 
 

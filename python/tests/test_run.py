@@ -59,8 +59,10 @@ def test_run_without_out_and_a_failing_callback(problem, small_experience):
             tg.run(str(problem), db=str(db), seed=5)
     finally:
         tg.set_progress(None)
-    r = tg.run(str(problem), db=str(db), seed=5, quiet=True)
+    r = tg.run(str(problem), db=str(db), seed=5, quiet=True, max_adjustments=1, lift={"shake_deg": 30})
     assert "files" not in r
+    assert r["settings"]["max_adjustments"] == 1
+    assert r["settings"]["lift"]["shake_deg"] == 30
 
 
 def test_run_errors(problem, tmp_path):
@@ -70,5 +72,7 @@ def test_run_errors(problem, tmp_path):
         tg.run(str(problem), trials=0)
     with pytest.raises(ValueError, match="no_such_key"):
         tg.run(str(problem), sets=["no_such_key=1"], out=str(tmp_path / "x"))
+    with pytest.raises(ValueError, match="worm_locks"):
+        tg.run(str(problem), lift={"worm_locks": True}, out=str(tmp_path / "y"))
     with pytest.raises(ValueError, match="callable"):
         tg.set_progress(3)

@@ -1,9 +1,9 @@
 #!/bin/bash
 # The installed package: installs BUILD into a temporary prefix, builds and runs the
 # standalone example examples/grasp_quality against it (find_package(tactigrasp)), then
-# moves the prefix and runs the installed command line from its new place with the source
-# tree hidden (a private mount namespace with an empty tmpfs over SOURCE; needs root,
-# otherwise only the move is checked).
+# moves the prefix and runs the installed command line and Python package from their new
+# place with the source tree hidden (a private mount namespace with an empty tmpfs over
+# SOURCE; needs root, otherwise only the move is checked).
 #   test_install.sh BUILD SOURCE CXX_COMPILER [CMAKE]
 set -euo pipefail
 build=$(realpath "$1") source=$(realpath "$2") cxx=$3 cmake=${4:-cmake}
@@ -77,6 +77,19 @@ assert abs(q - e) <= 1e-5 * abs(q) + 1e-12, (q, e)' "$eps" <<< "$out" || bad "qu
   grep -q "no tactigrasp data directory: tried .*$moved/share/tactigrasp" <<< "$out" || bad "unclear error: $out"
   TACTIGRASP_DATA_DIR=$moved/share.away/tactigrasp "$tg" objects info > /dev/null || bad "TACTIGRASP_DATA_DIR ignored"
   mv "$moved/share.away" "$moved/share"
+  # The Python package (when built): it finds the moved data directory and scores the
+  # example's grasp as the example did.
+  local py=$moved/lib/python3/dist-packages
+  if [[ -d $py/tactigrasp ]]; then
+    PYTHONPATH=$py /usr/bin/python3 -c 'import sys, tactigrasp as tg
+assert tg.data_dir() == sys.argv[1], (tg.data_dir(), sys.argv[1])
+assert tg.__file__.startswith(sys.argv[2]), tg.__file__
+s = tg.Scene(tg.load_hand("barrett_bh8_280"), tg.load_object("cylinder"))
+q = s.quality(s.grasp()).epsilon
+e = float(sys.argv[3])
+assert abs(q - e) <= 1e-5 * abs(q) + 1e-12, (q, e)' "$moved/share/tactigrasp" "$py" "$eps" ||
+      bad "the installed Python package does not reproduce the example's quality"
+  fi
 }
 
 checks="$(declare -f relocated_checks); relocated_checks '$moved' '$source' '$eps'"

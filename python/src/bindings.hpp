@@ -12,6 +12,7 @@
 #include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "tactigrasp/core/pose.hpp"
 #include "tactigrasp/geometry/objects.hpp"
@@ -66,13 +67,17 @@ struct Object {
 };
 
 /// A scene and the hand it points to; the sensor is read-only and shared by copies.
-/// `mutex` serialises calls that move the scene's collision world.
+/// `mutex` serialises calls that move the scene's collision world (or its copies).
+/// `copies` are the extra threads' scenes of grasp_batch, kept between calls: copying a
+/// scene builds a new collision world (about as long as 20 grasps on a 3,200-triangle mesh).
 struct Scene {
   std::shared_ptr<const hand::HandModel> hand;
   std::string hand_directory;
   std::shared_ptr<sim::Scene> scene;
   std::shared_ptr<const sim::TactileSensor> sensor;
   std::shared_ptr<std::mutex> mutex = std::make_shared<std::mutex>();
+  std::shared_ptr<std::vector<std::unique_ptr<sim::Scene>>> copies =
+      std::make_shared<std::vector<std::unique_ptr<sim::Scene>>>();
 };
 
 /// An executed grasp: where it started (object frame), the autograsp result (world frame),

@@ -148,10 +148,17 @@ std::vector<Grasp> grasp_batch(const Scene& s, const Array& dirs, const std::opt
   {
     py::gil_scoped_release release;
     std::lock_guard lock(*s.mutex);
-    const sim::Scene& base = *s.scene;
-#pragma omp parallel num_threads(threads > 0 ? threads : omp_get_max_threads())
+    const int team = threads > 0 ? threads : omp_get_max_threads();
+    auto& copies = *s.copies;
+    if (copies.size() + 1 < static_cast<std::size_t>(team)) copies.resize(team - 1);
+#pragma omp parallel num_threads(team)
     {
-      sim::Scene scene = base;  // this thread's collision world
+      // Thread 0 grasps in the scene itself, the others each in their own copy (its own
+      // collision world), made once and kept for later calls.
+      const int t = omp_get_thread_num();
+      if (t > 0 && !copies[t - 1]) copies[t - 1] = std::make_unique<sim::Scene>(*s.scene);
+      sim::Scene& scene = t == 0 ? *s.scene : *copies[t - 1];
+#pragma omp barrier  // the copies read the scene's world before thread 0 moves it
 #pragma omp for schedule(dynamic)
       for (py::ssize_t i = 0; i < n; ++i) {
         try {

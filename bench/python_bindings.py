@@ -6,12 +6,15 @@
    request, sim::execute_grasp, sim::read_tactile, in a C++ loop): the ratio of the mean
    seconds per grasp, measured in alternating rounds; the best round of each is compared,
    so the other load on the machine counts least.
-2. Scene.grasp_batch on 2 threads against 1 thread (the same grasps): the speed-up.
+2. Scene.grasp_batch on 2 threads against 1 thread (the same grasps, alternating rounds,
+   the best of each): the speed-up, and the CPU seconds per wall second of the 2-thread
+   batches (near 2 when nothing else competes for the cores).
 Prints one JSON object.
 """
 import argparse
 import json
 import os
+import resource
 import time
 
 import numpy as np
@@ -41,11 +44,14 @@ def main() -> None:
     rng = np.random.default_rng(1)
     dirs = rng.normal(size=(args.batch, 3))
     dirs[:, 2] = 0.3 * np.abs(dirs[:, 2])
-    batch = {}
-    for threads in (1, 2, 1, 2):
-        t0 = time.perf_counter()
+    batch, cpu = {}, {}
+    scene.grasp_batch(dirs[:2], threads=2)  # the second thread's scene copy, kept between calls
+    for threads in (1, 2) * args.rounds:
+        r0, t0 = resource.getrusage(resource.RUSAGE_SELF), time.perf_counter()
         scene.grasp_batch(dirs, threads=threads)
-        batch.setdefault(threads, []).append(time.perf_counter() - t0)
+        wall, r1 = time.perf_counter() - t0, resource.getrusage(resource.RUSAGE_SELF)
+        batch.setdefault(threads, []).append(wall)
+        cpu.setdefault(threads, []).append((r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime) / wall)
 
     py, cpp = min(py_rounds), min(cpp_rounds)
     print(json.dumps({
@@ -57,6 +63,8 @@ def main() -> None:
         "batch_seconds_1_thread": min(batch[1]),
         "batch_seconds_2_threads": min(batch[2]),
         "batch_speedup_2_threads": min(batch[1]) / min(batch[2]),
+        # CPU seconds per wall second of the 2-thread batches: near 2 when both threads ran.
+        "batch_cpu_per_wall_2_threads": max(cpu[2]),
         "cores": os.cpu_count(),
         "load_average": os.getloadavg()[0],
     }, indent=2))

@@ -69,7 +69,7 @@ struct Object {
 /// A scene and the hand it points to; the sensor is read-only and shared by copies.
 /// `mutex` serialises calls that move the scene's collision world (or its copies).
 /// `copies` are the extra threads' scenes of grasp_batch, kept between calls: copying a
-/// scene builds a new collision world (about as long as 20 grasps on a 3,200-triangle mesh).
+/// scene builds a new collision world (docs/results/python-bindings.md).
 struct Scene {
   std::shared_ptr<const hand::HandModel> hand;
   std::string hand_directory;

@@ -1,5 +1,6 @@
 // The _tactigrasp extension module: errors, wrench-space quality, hands and objects.
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "bindings.hpp"
@@ -311,8 +312,10 @@ void bind_core(py::module_& m) {
       .def_property_readonly("warnings", [](const Object& o) { return o.resolved->warnings; },
                              "Repairs and notices from loading.")
       .def("__repr__", [](const Object& o) {
+        char mass[32];
+        std::snprintf(mass, sizeof mass, "%.4g", o.resolved->mass.mass);
         return "<tactigrasp.Object " + o.resolved->info.name + ": " + std::to_string(o.resolved->mesh.num_faces()) +
-               " triangles, " + std::to_string(o.resolved->mass.mass) + " kg>";
+               " triangles, " + mass + " kg>";
       });
 
   m.def("load_hand", &load_hand, py::arg("name_or_dir"),

@@ -121,3 +121,25 @@ def test_plan_finds_force_closure(scene_of):
     assert r.evaluations <= 150
     # Replayed from its grasp-file text, the planned grasp has the planned quality.
     assert s.quality(s.grasp(grasp_file=best)).epsilon == best.epsilon
+
+
+def test_python_threads_share_a_scene(scene_of):
+    """Scene.grasp releases the GIL; calls from several Python threads on one scene are
+    serialised on its collision world and give the results of one thread."""
+    import threading
+
+    s = scene_of("mug")
+    dirs = [(1, 0, 0), (0, 1, 0), (-1, 0.2, 0), (1, 1, 0.3)] * 3
+    expected = [s.grasp(approach_dir=d).tactile.copy() for d in dirs]
+    got = [None] * len(dirs)
+
+    def work(i):
+        got[i] = s.grasp(approach_dir=dirs[i]).tactile
+
+    threads = [threading.Thread(target=work, args=(i,)) for i in range(len(dirs))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for a, b in zip(expected, got):
+        np.testing.assert_array_equal(a, b)

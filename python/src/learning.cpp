@@ -164,6 +164,7 @@ void bind_learning(py::module_& m) {
           "predict",
           [](const Model& m, const py::object& grasp) {
             const Grasp& g = as_grasp(grasp);
+            m.model->check_hand(*g.hand);
             py::gil_scoped_release release;
             const learning::StabilityPrediction p = m.model->predict(g.tactile.contacts, g.result.joints);
             return std::make_tuple(p.stable, p.decision_value);

@@ -141,7 +141,9 @@ void run_train(const TrainArgs& a) {
   if (grasps.empty()) throw Error(a.data + ": the dataset holds no grasps");
   std::fprintf(stderr, "training on %s: %zu grasps\n", a.data.c_str(), grasps.size());
   learning::TrainReport r;
-  const learning::StabilityModel m = learning::train_stability_model(grasps, o, r);
+  learning::StabilityModel m = learning::train_stability_model(grasps, o, r);
+  const auto meta = store.metadata();
+  if (meta.count("hand")) m.hand = meta.at("hand");
   m.save(a.out);
   const json j = report_json(r, o, a.data);
   const std::string path = (fs::path(a.out) / "report.json").string();
@@ -236,6 +238,7 @@ void run_predict(const PredictArgs& a) {
   const learning::StabilityModel m = learning::StabilityModel::load(a.model);
   const GraspRun e = execute_grasp(a.grasp);
   const auto& h = e.scene.hand();
+  m.check_hand(h);
   const auto& obj = e.scene.object();
   const sim::TactileOptions topt;
   const sim::TactileSensor sensor(h, topt);

@@ -254,6 +254,7 @@ ClosedLoopResult run_closed_loop(const ClosedLoopSpec& spec_in, const experience
   if (options.threads < 0) throw Error("experiments::ExperimentOptions.threads: expected >= 0");
   if (!data.stable.empty() && static_cast<std::size_t>(data.stable[0].dofs.size()) != hand.dofs.size())
     throw Error("pipeline run: the experience database was built for another hand (DOF count differs)");
+  if (model) model->check_hand(hand);
   const auto t0 = std::chrono::steady_clock::now();
   const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
 

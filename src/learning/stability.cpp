@@ -43,6 +43,7 @@ void StabilityModel::save(const std::string& dir) const {
   f << j.dump(1) << "\n";
   if (!f) throw Error(path + ": cannot write");
   nlohmann::json fj;
+  if (!hand.empty()) fj["hand"] = hand;
   fj["kind"] = to_string(layout.kind);
   fj["joints"] = layout.joints;
   fj["pads"] = layout.pads;
@@ -54,6 +55,15 @@ void StabilityModel::save(const std::string& dir) const {
   ff << fj.dump(1) << "\n";
   if (!ff) throw Error(fpath + ": cannot write");
   svm.save((fs::path(dir) / "svm_model.txt").string());
+}
+
+void StabilityModel::check_hand(const hand::HandModel& h) const {
+  if (!hand.empty() && hand != h.name)
+    throw Error("the stability model was trained for hand '" + hand + "', not '" + h.name +
+                "' (train one on a dataset of this hand: dataset generate, stability train)");
+  if (layout.kind == FeatureKind::bag_of_words_hand && layout.joints != h.num_joints())
+    throw Error("the stability model's features hold " + std::to_string(layout.joints) + " joint values; hand '" +
+                h.name + "' has " + std::to_string(h.num_joints()));
 }
 
 StabilityModel StabilityModel::load(const std::string& dir) {
@@ -79,6 +89,7 @@ StabilityModel StabilityModel::load(const std::string& dir) {
   if (!ff) throw Error(fpath + ": cannot read the feature layout");
   try {
     const nlohmann::json j = nlohmann::json::parse(ff);
+    m.hand = j.value("hand", std::string());
     m.layout.kind = feature_kind_from_string(j.at("kind").get<std::string>());
     m.layout.joints = j.at("joints").get<int>();
     m.layout.pads = j.at("pads").get<int>();

@@ -84,3 +84,13 @@ TEST(ParallelJaw, SpreadIsRefusedNamingTheMissingRole) {
   EXPECT_NE(r.out.find("hand 'parallel_jaw' has no DOF with role 'spread' (its DOFs: grip: close)"), std::string::npos)
       << r.out;
 }
+
+// The shipped classifier was trained on the Barrett hand's pads: the gripper is refused by
+// name rather than classified with another hand's contact frames.
+TEST(ParallelJaw, TheBarrettClassifierIsRefusedNamingBothHands) {
+  const CliRun r = run_cli("stability predict --object cylinder --approach-dir 0,0,1", true);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("the stability model was trained for hand 'barrett_bh8_280', not 'parallel_jaw'"),
+            std::string::npos)
+      << r.out;
+}

@@ -229,8 +229,10 @@ TEST(StabilityModel, SaveLoadRoundTripGivesSameDecisions) {
   p.gamma = 0.25;
   m.svm = SvmClassifier::train(X, y, p);
   const std::string dir = temp_dir("model_roundtrip");
+  m.hand = "two_finger_test_hand";
   m.save(dir);
   const StabilityModel l = StabilityModel::load(dir);
+  EXPECT_EQ(l.hand, "two_finger_test_hand");  // recorded, so that another hand is refused
   ASSERT_EQ(l.dictionary.size(), 16);
   EXPECT_EQ(l.dictionary.sigma, d.sigma);
   for (int j = 0; j < 16; ++j) EXPECT_LT((l.dictionary.centres[j] - d.centres[j]).norm(), 1e-15);

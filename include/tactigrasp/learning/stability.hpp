@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "tactigrasp/hand/hand_model.hpp"
 #include "tactigrasp/learning/dataset.hpp"
 #include "tactigrasp/learning/features.hpp"
 #include "tactigrasp/learning/metrics.hpp"
@@ -31,6 +32,13 @@ class StabilityModel {
   /// Standardisation of the raw feature, one value per dimension (scale > 0); empty: none.
   Eigen::VectorXd feature_mean, feature_scale;
   SvmClassifier svm;
+  /// The hand the model was trained for (its pads' contacts and joints are the features);
+  /// empty: not recorded.
+  std::string hand;
+
+  /// Throws tg::Error when the model was trained for another hand than `hand` (a model
+  /// of one hand reads another's contacts in the wrong frame: no error, wrong answers).
+  void check_hand(const hand::HandModel& hand) const;
 
   /// `joints`: the grasp's joint values (used by FeatureKind::bag_of_words_hand). The
   /// returned feature is the raw one, before standardisation. Never throws once trained or

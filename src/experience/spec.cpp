@@ -255,15 +255,6 @@ ExperienceSpec spec_from_version1_json(const nlohmann::json& j) {
   return s;
 }
 
-ExperienceSpec load_experience_spec(const std::string& path) {
-  ExperienceSpec s;
-  experience_spec_schema().read(load_yaml_file(path), s);
-  try {
-    s.validate();
-  } catch (const Error& e) {
-    throw Error(path + ": " + e.what());
-  }
-  return s;
-}
+ExperienceSpec load_experience_spec(const std::string& path) { return load_problem_file(experience_spec_schema(), path); }
 
 }  // namespace tg::experience

@@ -59,16 +59,7 @@ const Schema<AdjustExperimentSpec>& adjust_experiment_spec_schema() {
   return schema;
 }
 
-AdjustExperimentSpec load_adjust_experiment_spec(const std::string& path) {
-  AdjustExperimentSpec s;
-  adjust_experiment_spec_schema().read(load_yaml_file(path), s);
-  try {
-    s.validate();
-  } catch (const Error& e) {
-    throw Error(path + ": " + e.what());
-  }
-  return s;
-}
+AdjustExperimentSpec load_adjust_experiment_spec(const std::string& path) { return load_problem_file(adjust_experiment_spec_schema(), path); }
 
 AdjustSummary summarise_adjust(const std::vector<const AdjustTrial*>& trials, int steps, double stable_epsilon,
                       double empty_distance) {

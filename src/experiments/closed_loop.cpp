@@ -74,15 +74,7 @@ const Schema<ClosedLoopSpec>& closed_loop_spec_schema() {
 }
 
 ClosedLoopSpec load_closed_loop_spec(const std::string& path, const std::vector<std::string>& overrides) {
-  ClosedLoopSpec s;
-  closed_loop_spec_schema().read(load_yaml_file(path), s);
-  for (const std::string& o : overrides) closed_loop_spec_schema().set(s, o);
-  try {
-    s.validate();
-  } catch (const Error& e) {
-    throw Error(path + ": " + e.what());
-  }
-  return s;
+  return load_problem_file(closed_loop_spec_schema(), path, overrides);
 }
 
 namespace {

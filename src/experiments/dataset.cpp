@@ -144,16 +144,7 @@ const Schema<DatasetSpec>& dataset_spec_schema() {
 
 std::string DatasetSpec::to_json() const { return dataset_spec_schema().to_json(*this).dump(); }
 
-DatasetSpec load_dataset_spec(const std::string& path) {
-  DatasetSpec s;
-  dataset_spec_schema().read(load_yaml_file(path), s);
-  try {
-    s.validate();
-  } catch (const Error& e) {
-    throw Error(path + ": " + e.what());
-  }
-  return s;
-}
+DatasetSpec load_dataset_spec(const std::string& path) { return load_problem_file(dataset_spec_schema(), path); }
 
 std::vector<DatasetObject> dataset_objects(const DatasetSpec& spec, const std::vector<std::string>& extra_files) {
   std::vector<DatasetObject> out;

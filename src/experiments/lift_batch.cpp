@@ -107,8 +107,7 @@ const Schema<LiftBatchSpec>& lift_batch_spec_schema() {
 }
 
 LiftBatchSpec load_lift_batch_spec(const std::string& path, const std::string& default_catalog) {
-  LiftBatchSpec s;
-  lift_batch_spec_schema().read(load_yaml_file(path), s);
+  LiftBatchSpec s = load_problem_file(lift_batch_spec_schema(), path);
   auto fail = [&](const std::string& what) { throw Error(path + ": " + what); };
   if (s.hand.empty()) fail("hand: expected the hand directory");
   if (s.runs.empty()) fail("runs: expected at least one run");

@@ -215,16 +215,7 @@ const Schema<PatchesExperimentSpec>& patches_experiment_spec_schema() {
   return schema;
 }
 
-PatchesExperimentSpec load_patches_experiment_spec(const std::string& path) {
-  PatchesExperimentSpec s;
-  patches_experiment_spec_schema().read(load_yaml_file(path), s);
-  try {
-    s.validate();
-  } catch (const Error& e) {
-    throw Error(path + ": " + e.what());
-  }
-  return s;
-}
+PatchesExperimentSpec load_patches_experiment_spec(const std::string& path) { return load_problem_file(patches_experiment_spec_schema(), path); }
 
 PatchesExperimentResult run_patches_experiment(const PatchesExperimentSpec& spec, const hand::HandModel& hand,
                                                const std::string& catalog, const ExperimentOptions& options) {

@@ -180,16 +180,7 @@ void PlannerBenchmarkSpec::validate() const {
   }
 }
 
-PlannerBenchmarkSpec load_planner_benchmark_spec(const std::string& path) {
-  PlannerBenchmarkSpec s;
-  planner_benchmark_spec_schema().read(load_yaml_file(path), s);
-  try {
-    s.validate();
-  } catch (const Error& e) {
-    throw Error(path + ": " + e.what());
-  }
-  return s;
-}
+PlannerBenchmarkSpec load_planner_benchmark_spec(const std::string& path) { return load_problem_file(planner_benchmark_spec_schema(), path); }
 
 PlannerBenchmarkResult run_planner_benchmark(const PlannerBenchmarkSpec& spec_in, const hand::HandModel& hand,
                                              const std::string& catalog, const std::string& mesh_dir,

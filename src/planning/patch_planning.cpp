@@ -137,15 +137,12 @@ ExecutedGrasp evaluate_on_object(sim::AutograspResult grasp, const geometry::Tri
                                  const Pose& T_world_object, double mu) {
   ExecutedGrasp e;
   e.grasp = std::move(grasp);
-  quality::Contact prototype;
-  prototype.mu = mu;
-  prototype.model = quality::ContactModel::point;
-  const auto contacts = sim::quality_contacts(e.grasp.contacts, T_world_object, prototype);
-  e.contacts = static_cast<int>(contacts.size());
-  if (!contacts.empty()) {
-    quality::QualityOptions qo;
-    qo.epsilon_only = true;
-    e.quality = quality::evaluate(contacts, sim::object_wrench_options(mesh, center_of_mass), qo);
+  e.contacts = static_cast<int>(std::count_if(e.grasp.contacts.begin(), e.grasp.contacts.end(),
+                                              [](const sim::Contact& c) { return c.body == collision::Body::object; }));
+  if (e.contacts > 0) {  // none: the default result (not evaluated), as the pipeline reports it
+    const quality::WrenchOptions defaults;
+    e.quality = sim::GraspQuality(mesh, center_of_mass, mu, defaults.type, defaults.cone_edges)(e.grasp.contacts,
+                                                                                                T_world_object, true);
   }
   return e;
 }

@@ -417,4 +417,22 @@ class Schema {
   std::vector<std::pair<std::string, std::string>> renamed_;  ///< old key, message
 };
 
+/// Reads the problem file `path` into a default S, applies `overrides` ("key=value",
+/// Schema::set) and then S::validate() when S has one, its errors prefixed by the file: the
+/// loader of every problem-file format.
+template <class S>
+S load_problem_file(const Schema<S>& schema, const std::string& path, const std::vector<std::string>& overrides = {}) {
+  S s;
+  schema.read(load_yaml_file(path), s);
+  for (const std::string& o : overrides) schema.set(s, o);
+  if constexpr (requires { s.validate(); }) {
+    try {
+      s.validate();
+    } catch (const Error& e) {
+      throw Error(path + ": " + e.what());
+    }
+  }
+  return s;
+}
+
 }  // namespace tg

@@ -19,7 +19,6 @@
 #include "tactigrasp/core/rng.hpp"
 #include "tactigrasp/core/units.hpp"
 #include "tactigrasp/core/yaml.hpp"
-#include "tactigrasp/physics/lift_json.hpp"
 #include "tactigrasp/physics/lift_yaml.hpp"
 #include "tactigrasp/sim/scene.hpp"
 #include "experiments/spec_yaml.hpp"
@@ -138,22 +137,14 @@ TrialResult trial_from_json(const json& j) {
   return r;
 }
 
-// Every lift option but the seed (the trial sets it).
-json lift_settings(const physics::LiftOptions& lift) {
-  json j = physics::to_json(lift);
-  j.erase("seed");
-  return j;
-}
-
-// What a checkpoint's runs depend on (the trial count does not matter: trials are keyed).
+// What a checkpoint's runs depend on: every key of the problem but the trial count and the
+// objects (trials are keyed by object and index), the files it names (what matters of them
+// is checked on load) and the lift's seed (each trial sets it).
 json settings_json(const ClosedLoopSpec& s) {
-  const PipelineOptions& o = s.options;
-  return {{"seed", s.seed}, {"mode", to_string(o.mode)}, {"baseline", to_string(s.baseline)},
-          {"max_adjustments", o.max_adjustments}, {"stall", {o.stall_adjustments, o.stall_distance}},
-          {"lift_on_give_up", o.lift_on_give_up},
-          {"adjust", {o.adjust.k, o.adjust.local, o.adjust.t1, o.adjust.t2}},
-          {"execution", {o.execution.standoff, o.execution.max_backoff}},
-          {"lift", lift_settings(o.lift)}};
+  json j = closed_loop_spec_schema().to_json(s);
+  for (const char* key : {"trials", "objects", "experience_spec", "stability_model"}) j.erase(key);
+  j["lift"].erase("seed");
+  return j;
 }
 
 // Runs already in the checkpoint, by (object name, trial, run 0 with / 1 without).

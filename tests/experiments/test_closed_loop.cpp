@@ -82,6 +82,13 @@ TEST(ClosedLoop, ShortEndToEndIsDeterministicWhateverTheThreadsAndResumes) {
   ExperimentOptions other = ro;
   other.seed_override = 7;  // another seed: the checkpoint is of other settings
   EXPECT_THROW(run_closed_loop(s, data(), test::barrett(), test::catalog(), nullptr, other, checkpoint), Error);
+  ClosedLoopSpec lift = s;  // any key of the problem counts, the lift's included
+  lift.options.lift.worm_lock = !lift.options.lift.worm_lock;
+  EXPECT_THROW(run_closed_loop(lift, data(), test::barrett(), test::catalog(), nullptr, ro, checkpoint), Error);
+  ClosedLoopSpec more = s;  // but not the trial count: trials are keyed, the first two reused
+  more.trials = 1;
+  EXPECT_EQ(run_closed_loop(more, data(), test::barrett(), test::catalog(), nullptr, ro, checkpoint).trials.at(0).with.score,
+            a.trials.at(0).with.score);
   ASSERT_EQ(a.trials.size(), 2u);
   ASSERT_EQ(a.objects, std::vector<std::string>{"box"});
   for (std::size_t i = 0; i < a.trials.size(); ++i) {

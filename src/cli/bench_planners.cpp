@@ -19,13 +19,14 @@ namespace xp = tg::experiments;
 
 struct BenchArgs {
   std::string spec, out, hand = kDefaultHand.path(), catalog = kDefaultCatalog.path();
+  std::vector<std::string> sets;
   int jobs = 0;
   std::optional<int> repeats;
   bool quiet = false;
 };
 
 void run_bench(const BenchArgs& a) {
-  xp::PlannerBenchmarkSpec spec = xp::load_planner_benchmark_spec(a.spec);
+  xp::PlannerBenchmarkSpec spec = xp::load_planner_benchmark_spec(a.spec, a.sets);
   if (a.repeats) {
     if (*a.repeats < 1) throw Error("--repeats: expected at least 1");
     spec.repeats = *a.repeats;
@@ -56,6 +57,7 @@ void add_bench_planners_command(CLI::App& app) {
   cmd->add_option("--spec", a->spec, "Benchmark spec YAML (problems/planning/convergence.yaml)")
       ->required()
       ->check(CLI::ExistingFile);
+  add_set_option(*cmd, a->sets, "planner-benchmark-spec");
   cmd->add_option("--out", a->out, "Output directory")->required();
   cmd->add_option("--hand", a->hand, "Hand directory")->default_str(kDefaultHand.shown());
   cmd->add_option("--catalog", a->catalog, "Object catalog YAML")->default_str(kDefaultCatalog.shown());

@@ -47,13 +47,14 @@ json summary_json(const xp::BuildSummary& s, const std::string& out) {
 
 struct BuildArgs {
   std::string spec, out;
+  std::vector<std::string> sets;
   int jobs = 0;
   bool quiet = false;
 };
 
 void run_build(const BuildArgs& a) {
   if (a.jobs < 0) throw Error("--jobs: expected >= 0");
-  const ex::ExperienceSpec spec = ex::load_experience_spec(a.spec);
+  const ex::ExperienceSpec spec = ex::load_experience_spec(a.spec, a.sets);
   const hand::HandModel hand = hand::HandModel::load(hand_of(spec));
   xp::BuildOptions bo;
   bo.threads = a.jobs;
@@ -199,6 +200,7 @@ void run_query(const QueryArgs& a) {
 
 struct AdjustArgs {
   std::string spec, out = "adjust-results", db;
+  std::vector<std::string> sets;
   std::uint64_t seed = 0;
   int trials = 0;
   int jobs = 0;
@@ -210,7 +212,7 @@ struct AdjustArgs {
 void run_adjust(const AdjustArgs& a) {
   if (a.jobs < 0) throw Error("--jobs: expected >= 0");
   if (a.trials < 0) throw Error("--trials: expected >= 1");
-  const xp::AdjustExperimentSpec spec = xp::load_adjust_experiment_spec(a.spec);
+  const xp::AdjustExperimentSpec spec = xp::load_adjust_experiment_spec(a.spec, a.sets);
   if (spec.experience_spec.empty() && a.db.empty())
     throw Error(a.spec + ": no experience_spec and no --db: nothing says which database to use");
   const ex::ExperienceSpec espec = spec.experience_spec.empty() ? ex::ExperienceSpec{} : ex::load_experience_spec(spec.experience_spec);
@@ -265,6 +267,7 @@ void add_experience_commands(CLI::App& app) {
   auto ba = std::make_shared<BuildArgs>();
   auto* build = exp->add_subcommand("build", "Build (or resume) the experience database (Algorithm 2)");
   build->add_option("--spec", ba->spec, "Experience spec YAML (problems/paper/experience.yaml)")->required();
+  add_set_option(*build, ba->sets, "experience-spec");
   build->add_option("--out", ba->out, "SQLite file; an existing one of the same spec is resumed")->required();
   build->add_option("--jobs", ba->jobs, "OpenMP threads (0: all)")->capture_default_str();
   build->add_flag("--quiet", ba->quiet, "No progress on stderr");
@@ -292,6 +295,7 @@ void add_experience_commands(CLI::App& app) {
   auto* adj = experiment->add_subcommand(
       "adjust", "Hand adjustment in simulation (Sec. 5.2.3, Figs. 13 and 14): pose errors, then 5 adjustments");
   adj->add_option("--spec", aa->spec, "Simulation spec YAML (problems/paper/simulation.yaml)")->required();
+  add_set_option(*adj, aa->sets, "adjust-spec");
   adj->add_option("--seed", aa->seed, "Override the spec's seed (> 0)");
   adj->add_option("--trials", aa->trials, "Override the pose errors per object");
   adj->add_option("--out", aa->out, "Output folder: adjust.json, adjust_summary.csv, adjust_trials.csv, PNG plots")

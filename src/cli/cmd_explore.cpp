@@ -257,6 +257,7 @@ void run_explore_and_plan(ExploreArgs a) {
 
 struct PatchesArgs {
   std::string spec;
+  std::vector<std::string> sets;
   std::string hand = kDefaultHand.path();
   std::string catalog = kDefaultCatalog.path();
   std::optional<std::uint64_t> seed;
@@ -266,7 +267,7 @@ struct PatchesArgs {
 };
 
 void run_patches_experiment(const PatchesArgs& a) {
-  xp::PatchesExperimentSpec s = xp::load_patches_experiment_spec(a.spec);
+  xp::PatchesExperimentSpec s = xp::load_patches_experiment_spec(a.spec, a.sets);
   if (a.seed) s.seed = *a.seed;
   if (a.trials) s.trials = *a.trials;
   if (s.trials < 1) throw Error("--trials: expected at least 1");
@@ -314,6 +315,7 @@ void add_explore_commands(CLI::App& app) {
       "Planning on explored patches on the paper's objects with pose errors, against planning on the true mesh "
       "and no adjustment; writes OUT/patches.csv and OUT/patches.json");
   patches_cmd->add_option("--spec", xa->spec, "Experiment spec YAML (problems/paper/patches.yaml)")->required();
+  add_set_option(*patches_cmd, xa->sets, "patches-spec");
   patches_cmd->add_option_function<std::uint64_t>("--seed", [xa](std::uint64_t v) { xa->seed = v; }, "Override the spec's seed");
   patches_cmd->add_option_function<int>("--trials", [xa](int v) { xa->trials = v; }, "Override the trials per object");
   patches_cmd->add_option("--out", xa->out, "Output folder (CSV, JSON, the first trial's patches and meshes)");

@@ -109,8 +109,8 @@ void run_lift(const LiftArgs& a) {
               r.simulated_time, r.wall_time);
 }
 
-void run_batch(const std::string& spec_path, int jobs, const std::string& csv_path) {
-  const xp::LiftBatchSpec spec = xp::load_lift_batch_spec(spec_path, kDefaultCatalog.path());
+void run_batch(const std::string& spec_path, const std::vector<std::string>& sets, int jobs, const std::string& csv_path) {
+  const xp::LiftBatchSpec spec = xp::load_lift_batch_spec(spec_path, kDefaultCatalog.path(), sets);
   const hand::HandModel hand = hand::HandModel::load(spec.hand);
   xp::ExperimentOptions eo;
   eo.threads = jobs;
@@ -217,11 +217,13 @@ void add_lift_commands(CLI::App& app) {
   auto spec = std::make_shared<std::string>();
   auto jobs = std::make_shared<int>(std::max(1, omp_get_num_procs()));
   auto csv = std::make_shared<std::string>();
+  auto sets = std::make_shared<std::vector<std::string>>();
   auto* batch = app.add_subcommand("lift-batch", "Run many lift tests from a YAML spec, in parallel processes");
-  batch->add_option("--spec", *spec, "Batch spec YAML (docs/formats.md, \"Lift batch spec\")")->required()->check(CLI::ExistingFile);
+  batch->add_option("--spec", *spec, "Batch spec YAML (docs/reference/lift-batch-spec.md)")->required()->check(CLI::ExistingFile);
+  add_set_option(*batch, *sets, "lift-batch-spec");
   batch->add_option("--jobs", *jobs, "Tests run at once (default: the cores)")->capture_default_str()->check(CLI::PositiveNumber);
   batch->add_option("--csv", *csv, "Also write one summary line per run (CSV)");
-  batch->callback([=] { run_batch(*spec, *jobs, *csv); });
+  batch->callback([=] { run_batch(*spec, *sets, *jobs, *csv); });
 }
 
 }  // namespace tg::cli

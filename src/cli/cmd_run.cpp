@@ -85,10 +85,7 @@ void add_run_commands(CLI::App& app) {
                                  "The closed loop of Fig. 2: pose errors, tactile stability estimate, adjustment from "
                                  "experience or exploration, ODE lift-and-shake; against no adjustment");
   cmd->add_option("problem", a->problem, "Problem YAML (problems/paper/pipeline.yaml)")->required();
-  cmd->add_option("--set", a->sets,
-                  "Override a problem key, e.g. --set trials=3 --set lift.worm_lock=false (repeatable; "
-                  "keys: tactigrasp schema closed-loop-problem)")
-      ->allow_extra_args(false);
+  add_set_option(*cmd, a->sets, "closed-loop-problem");
   cmd->add_option("--seed", a->seed, "Override the problem's seed (> 0)");
   cmd->add_option("--trials", a->trials, "Override the pose errors per object");
   cmd->add_option("--out", a->out, "Output folder: REPORT.md, results.json, trials.csv, traces.csv, PNG plots, checkpoint.jsonl")

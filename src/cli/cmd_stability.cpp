@@ -48,6 +48,7 @@ json metrics_json(const learning::Metrics& m) {
 
 struct GenerateArgs {
   std::string spec, out, hand = kDefaultHand.path();
+  std::vector<std::string> sets;
   std::optional<std::uint64_t> seed;
   std::vector<std::string> objects;
   int threads = 0;
@@ -55,7 +56,7 @@ struct GenerateArgs {
 };
 
 void run_generate(const GenerateArgs& a) {
-  experiments::DatasetSpec spec = experiments::load_dataset_spec(a.spec);
+  experiments::DatasetSpec spec = experiments::load_dataset_spec(a.spec, a.sets);
   if (a.seed) spec.seed = *a.seed;
   for (const auto& f : a.objects)
     if (!fs::is_regular_file(f)) throw Error("--objects: " + f + ": no such mesh file");
@@ -280,6 +281,7 @@ void add_stability_commands(CLI::App& app) {
   auto ga = std::make_shared<GenerateArgs>();
   auto* gen = dataset->add_subcommand("generate", "Generate (or resume) a grasp-stability dataset in SQLite");
   gen->add_option("--spec", ga->spec, "Dataset spec YAML (problems/stability/dataset.yaml)")->required();
+  add_set_option(*gen, ga->sets, "dataset-spec");
   gen->add_option("--out", ga->out, "SQLite file; an existing one of the same spec is resumed")->required();
   gen->add_option("--seed", ga->seed, "Override the spec's seed");
   gen->add_option("--objects", ga->objects, "Extra mesh files grasped after the families");

@@ -3,10 +3,20 @@
 // these in order. Handlers print JSON/text on stdout and throw tg::Error for bad input.
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 #include "tactigrasp/core/error.hpp"
 
 namespace tg::cli {
+
+/// `--set KEY=VALUE` (repeatable): any key of the problem-file format `format` (its
+/// reference page: tactigrasp schema FORMAT), applied after the file is read.
+inline void add_set_option(CLI::App& cmd, std::vector<std::string>& sets, const std::string& format) {
+  cmd.add_option("--set", sets,
+                 "Override a key of the problem file, dotted into blocks, e.g. --set seed=2 (repeatable; keys: "
+                 "tactigrasp schema " + format + ")")
+      ->allow_extra_args(false);
+}
 
 /// A flag that was renamed: giving it fails naming the new one (hidden from --help).
 inline void renamed_flag(CLI::App& cmd, const std::string& old_flag, const std::string& now) {

@@ -255,6 +255,8 @@ ExperienceSpec spec_from_version1_json(const nlohmann::json& j) {
   return s;
 }
 
-ExperienceSpec load_experience_spec(const std::string& path) { return load_problem_file(experience_spec_schema(), path); }
+ExperienceSpec load_experience_spec(const std::string& path, const std::vector<std::string>& overrides) {
+  return load_problem_file(experience_spec_schema(), path, overrides);
+}
 
 }  // namespace tg::experience

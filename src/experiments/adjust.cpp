@@ -59,7 +59,9 @@ const Schema<AdjustExperimentSpec>& adjust_experiment_spec_schema() {
   return schema;
 }
 
-AdjustExperimentSpec load_adjust_experiment_spec(const std::string& path) { return load_problem_file(adjust_experiment_spec_schema(), path); }
+AdjustExperimentSpec load_adjust_experiment_spec(const std::string& path, const std::vector<std::string>& overrides) {
+  return load_problem_file(adjust_experiment_spec_schema(), path, overrides);
+}
 
 AdjustSummary summarise_adjust(const std::vector<const AdjustTrial*>& trials, int steps, double stable_epsilon,
                       double empty_distance) {

@@ -144,7 +144,9 @@ const Schema<DatasetSpec>& dataset_spec_schema() {
 
 std::string DatasetSpec::to_json() const { return dataset_spec_schema().to_json(*this).dump(); }
 
-DatasetSpec load_dataset_spec(const std::string& path) { return load_problem_file(dataset_spec_schema(), path); }
+DatasetSpec load_dataset_spec(const std::string& path, const std::vector<std::string>& overrides) {
+  return load_problem_file(dataset_spec_schema(), path, overrides);
+}
 
 std::vector<DatasetObject> dataset_objects(const DatasetSpec& spec, const std::vector<std::string>& extra_files) {
   std::vector<DatasetObject> out;

@@ -106,8 +106,9 @@ const Schema<LiftBatchSpec>& lift_batch_spec_schema() {
   return schema;
 }
 
-LiftBatchSpec load_lift_batch_spec(const std::string& path, const std::string& default_catalog) {
-  LiftBatchSpec s = load_problem_file(lift_batch_spec_schema(), path);
+LiftBatchSpec load_lift_batch_spec(const std::string& path, const std::string& default_catalog,
+                                  const std::vector<std::string>& overrides) {
+  LiftBatchSpec s = load_problem_file(lift_batch_spec_schema(), path, overrides);
   auto fail = [&](const std::string& what) { throw Error(path + ": " + what); };
   if (s.hand.empty()) fail("hand: expected the hand directory");
   if (s.runs.empty()) fail("runs: expected at least one run");

@@ -215,7 +215,9 @@ const Schema<PatchesExperimentSpec>& patches_experiment_spec_schema() {
   return schema;
 }
 
-PatchesExperimentSpec load_patches_experiment_spec(const std::string& path) { return load_problem_file(patches_experiment_spec_schema(), path); }
+PatchesExperimentSpec load_patches_experiment_spec(const std::string& path, const std::vector<std::string>& overrides) {
+  return load_problem_file(patches_experiment_spec_schema(), path, overrides);
+}
 
 PatchesExperimentResult run_patches_experiment(const PatchesExperimentSpec& spec, const hand::HandModel& hand,
                                                const std::string& catalog, const ExperimentOptions& options) {

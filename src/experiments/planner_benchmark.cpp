@@ -180,7 +180,9 @@ void PlannerBenchmarkSpec::validate() const {
   }
 }
 
-PlannerBenchmarkSpec load_planner_benchmark_spec(const std::string& path) { return load_problem_file(planner_benchmark_spec_schema(), path); }
+PlannerBenchmarkSpec load_planner_benchmark_spec(const std::string& path, const std::vector<std::string>& overrides) {
+  return load_problem_file(planner_benchmark_spec_schema(), path, overrides);
+}
 
 PlannerBenchmarkResult run_planner_benchmark(const PlannerBenchmarkSpec& spec_in, const hand::HandModel& hand,
                                              const std::string& catalog, const std::string& mesh_dir,

@@ -74,7 +74,7 @@ class Cli : public ::testing::Test {
     return p;
   }
 
-  RunResult run(std::initializer_list<std::string> args) {
+  RunResult run(const std::vector<std::string>& args) {
     // Appended piece by piece: GCC 12 gives a false -Wrestrict for "literal" + string&&.
     std::string cmd = "cd ";
     cmd += shell_quote(dir_.string());
@@ -337,6 +337,38 @@ TEST_F(Cli, LiftBadInputFailsBeforeSimulating) {
   const std::string typo =
       file("typo.yaml", "hand: " + kBarrett + "\nruns:\n  - {object: cylinder, direction: [1, 0, 0]}\n").string();
   expect_input_error(run({"lift-batch", "--spec", typo, "--jobs", "1"}), {typo + ":3:", "direction"});
+}
+
+// Every command that reads a problem file takes --set on any of its keys, with the file's
+// parsing and checks.
+TEST_F(Cli, EverySpecCommandTakesSetOverrides) {
+  const std::string root = std::string(TG_SOURCE_DIR) + "/problems/";
+  const std::string out = file("out", "").string();
+  struct Case {
+    std::vector<std::string> args;
+    std::string set, message;
+  };
+  for (const Case& c : {
+           Case{{"experience", "build", "--spec", root + "paper/experience.yaml", "--out", out}, "planner.starts=0",
+                "planner.starts"},
+           Case{{"experiment", "adjust", "--spec", root + "paper/simulation.yaml"}, "trials=0", "trials"},
+           Case{{"experiment", "patches", "--spec", root + "paper/patches.yaml"}, "pose_error.x=-1", "pose_error"},
+           Case{{"dataset", "generate", "--spec", root + "stability/dataset.yaml", "--out", out},
+                "sampling.roll_deg=[1, 0]", "sampling.roll_deg"},
+           Case{{"bench", "planners", "--spec", root + "planning/convergence.yaml", "--out", out}, "repeats=0",
+                "repeats"},
+           Case{{"lift-batch", "--spec", root + "physics/lift_fidelity.yaml"}, "runs=[]", "runs"},
+           Case{{"run", root + "paper/pipeline.yaml"}, "trials=0", "trials"}}) {
+    std::vector<std::string> args = c.args;
+    args.insert(args.end(), {"--set", c.set});
+    const RunResult bad = run(args);
+    EXPECT_EQ(bad.exit_code, 2) << c.set << ": " << bad.err;
+    EXPECT_NE(bad.err.find(c.message), std::string::npos) << c.set << ": " << bad.err;
+    args.back() = "no_such_key=1";
+    const RunResult unknown = run(args);
+    EXPECT_EQ(unknown.exit_code, 2);
+    EXPECT_NE(unknown.err.find("unknown key 'no_such_key'"), std::string::npos) << unknown.err;
+  }
 }
 
 // Values outside their range must be rejected like everywhere else, not silently replaced

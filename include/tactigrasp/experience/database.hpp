@@ -101,7 +101,7 @@ struct ExperienceSpec {
 const Schema<ExperienceSpec>& experience_spec_schema();
 /// Reads a spec; errors name the file, field and line. Relative hand/catalog paths are
 /// made absolute against the spec's directory.
-ExperienceSpec load_experience_spec(const std::string& path);
+ExperienceSpec load_experience_spec(const std::string& path, const std::vector<std::string>& overrides = {});
 
 struct ObjectRecord {
   int id = -1;

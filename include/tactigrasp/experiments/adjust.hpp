@@ -37,7 +37,7 @@ struct AdjustExperimentSpec {
 /// The spec file's keys (docs/reference/adjust-spec.md is generated from it).
 const Schema<AdjustExperimentSpec>& adjust_experiment_spec_schema();
 /// Reads a simulation spec; errors name the file, field and line.
-AdjustExperimentSpec load_adjust_experiment_spec(const std::string& path);
+AdjustExperimentSpec load_adjust_experiment_spec(const std::string& path, const std::vector<std::string>& overrides = {});
 
 struct AdjustStep {
   double epsilon = 0;       ///< point contacts, the database's quality settings

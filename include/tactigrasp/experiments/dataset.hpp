@@ -44,7 +44,7 @@ struct DatasetSpec {
 /// The spec file's keys (docs/reference/dataset-spec.md is generated from it).
 const Schema<DatasetSpec>& dataset_spec_schema();
 /// Reads a spec file; errors name the file, the field and its line.
-DatasetSpec load_dataset_spec(const std::string& path);
+DatasetSpec load_dataset_spec(const std::string& path, const std::vector<std::string>& overrides = {});
 
 /// The objects of a spec in work order: families (spec order) x objects_per_family, then
 /// the extra mesh files (family "file").

@@ -38,7 +38,8 @@ const Schema<LiftBatchSpec>& lift_batch_spec_schema();
 
 /// Reads a spec; errors name the file, line and field. `default_catalog` serves a spec
 /// without `catalog`.
-LiftBatchSpec load_lift_batch_spec(const std::string& path, const std::string& default_catalog);
+LiftBatchSpec load_lift_batch_spec(const std::string& path, const std::string& default_catalog,
+                                  const std::vector<std::string>& overrides = {});
 
 /// One executed run.
 struct LiftBatchItem {

@@ -49,7 +49,7 @@ struct PatchesExperimentSpec {
 /// The spec file's keys (docs/reference/patches-spec.md is generated from it).
 const Schema<PatchesExperimentSpec>& patches_experiment_spec_schema();
 /// Reads a spec; errors name the file, line and field.
-PatchesExperimentSpec load_patches_experiment_spec(const std::string& path);
+PatchesExperimentSpec load_patches_experiment_spec(const std::string& path, const std::vector<std::string>& overrides = {});
 
 struct PatchesTrial {
   std::string object;

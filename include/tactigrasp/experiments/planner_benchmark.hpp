@@ -54,7 +54,7 @@ struct PlannerBenchmarkSpec {
 /// The spec file's keys (docs/reference/planner-benchmark-spec.md is generated from it).
 const Schema<PlannerBenchmarkSpec>& planner_benchmark_spec_schema();
 /// Reads a spec; errors name the file, line and field (unknown algorithms included).
-PlannerBenchmarkSpec load_planner_benchmark_spec(const std::string& path);
+PlannerBenchmarkSpec load_planner_benchmark_spec(const std::string& path, const std::vector<std::string>& overrides = {});
 
 struct PlannerBenchmarkRun {
   int problem = 0;

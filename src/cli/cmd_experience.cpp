@@ -120,7 +120,7 @@ struct QueryArgs {
 void run_query(const QueryArgs& a) {
   if (a.scope != "all" && a.scope != "object") throw Error("--scope: expected all or object");
   const ex::ExperienceData data = ex::load_experience(a.db);
-  const GraspRun run = execute_grasp(a.grasp, true);
+  const GraspRun run = execute_grasp(a.grasp);
   const auto& hand = run.scene.hand();
   if (!data.stable.empty() && data.stable[0].dofs.size() != static_cast<Eigen::Index>(hand.dofs.size()))
     throw Error(a.db + ": built for another hand (DOF count differs from " + hand.name + ")");
@@ -277,8 +277,9 @@ void add_experience_commands(CLI::App& app) {
 
   auto qa = std::make_shared<QueryArgs>();
   auto* query = exp->add_subcommand(
-      "query", "Execute a grasp on the table, read the pads, query the database: neighbours, decision, adjustment");
+      "query", "Execute a grasp (on the table by default), read the pads, query the database: neighbours, decision, adjustment");
   query->add_option("--db", qa->db, "Experience database SQLite file")->required();
+  qa->grasp.table = true;  // the database's grasps were executed on the table
   add_grasp_options(*query, qa->grasp);
   query->add_option("--k", qa->k, "Stable neighbours (Algorithm 1)")->capture_default_str();
   query->add_option("--local", qa->local, "Nearest local entries per neighbour")->capture_default_str();

@@ -28,7 +28,6 @@
 #include "tactigrasp/experiments/patches.hpp"
 #include "tactigrasp/planning/patch_planning.hpp"
 #include "tactigrasp/sim/scene.hpp"
-#include "tactigrasp/sim/pose_error.hpp"
 
 namespace tg::cli {
 namespace {
@@ -92,8 +91,6 @@ json plan_json(const hand::HandModel& hand, const planning::AdjustmentPlan& a) {
 
 struct ExploreArgs {
   GraspArgs grasp;
-  bool table = false;
-  std::vector<double> pose_error;  ///< x, y (m), theta (deg)
   planning::ExploreOptions explore;
   planning::PatchFitOptions fit;
   std::string loss = "huber";
@@ -104,11 +101,6 @@ struct ExploreArgs {
 
 void add_explore_options(CLI::App& cmd, ExploreArgs& a) {
   add_grasp_options(cmd, a.grasp);
-  cmd.add_flag("--table", a.table, "Stand the object on a table (z = 0), which also blocks the hand");
-  cmd.add_option("--pose-error", a.pose_error,
-                 "x y theta: move the object by (x, y) metres and turn it theta degrees about the vertical through "
-                 "its centre of mass after the grasp was placed (the paper's pose error)")
-      ->expected(3);
   auto& e = a.explore;
   cmd.add_option("--x-min", e.x_min, "Waypoints: palm x offsets from, metres")->capture_default_str();
   cmd.add_option("--x-max", e.x_max, "... to")->capture_default_str();
@@ -154,15 +146,8 @@ Prepared prepare(ExploreArgs& a) {
   a.fit.validate();
   a.explore.validate();
   auto hand = std::make_unique<const hand::HandModel>(hand::HandModel::load(a.grasp.hand));
-  sim::Scene scene = grasp_scene(a.grasp, *hand, a.table);
+  sim::Scene scene = grasp_scene(a.grasp, *hand);
   const sim::GraspSpec start = start_grasp(a.grasp, scene);
-  sim::PoseError err;
-  if (!a.pose_error.empty()) {
-    err.x = a.pose_error[0];
-    err.y = a.pose_error[1];
-    err.theta = deg_to_rad(a.pose_error[2]);
-  }
-  scene.set_object_pose(sim::apply_pose_error(scene.nominal_object_pose(), err, scene.nominal_com()));
   sim::AutograspOptions ao;
   ao.approach = !a.grasp.no_approach;
   sim::AutograspResult initial = sim::execute_grasp(scene, start, ao);

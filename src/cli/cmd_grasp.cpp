@@ -48,8 +48,12 @@ json result_json(const sim::Scene& s, const sim::AutograspResult& r, const Pose&
   j["object"] = {{"name", object.info.name}, {"file", object.info.file},
                  {"triangles", object.mesh.num_faces()},
                  {"center_of_mass", vec(object.mass.center_of_mass)}};
-  j["frame"] = "object (the mesh after --scale-to; object_transform maps file coordinates to it)";
+  j["frame"] = "world: the object frame (the mesh after --scale-to; object_transform maps file coordinates to it) "
+               "unless --table or --pose-error placed the object at object_pose; start_palm_pose is in the "
+               "object frame";
   j["object_transform"] = matrix(object.T_object_file);
+  j["table"] = s.table().has_value();
+  j["object_pose"] = pose_matrix_json(s.object_pose());
   j["start_palm_pose"] = pose_matrix_json(T_start);
   j["palm_pose"] = pose_matrix_json(r.T_world_palm);
   j["approach_travel"] = r.approach_travel;
@@ -196,7 +200,7 @@ void run_grasp(const GraspCommandArgs& args) {
   topt.soft.force_model = sim::normal_force_model_from_string(args.force_model);
   const sim::TactileSensor sensor(h, topt);
   const geometry::SurfaceIndex index(s.mesh(), topt.soft.fit.radius);
-  const sim::TactileReading tactile = sim::read_tactile(sensor, index, Pose::Identity(), r);
+  const sim::TactileReading tactile = sim::read_tactile(sensor, index, s.object_pose(), r);
   if (args.json) {
     json j = result_json(s, r, e.T_start);
     j["tactile"] = tactile_json(h, tactile, topt);

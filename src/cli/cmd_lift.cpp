@@ -54,11 +54,12 @@ struct LiftArgs {
 
 
 void run_lift(const LiftArgs& a) {
-  const GraspRun e = execute_grasp(a.grasp, /*on_table=*/true);  // the table is part of the protocol
+  const GraspRun e = execute_grasp(a.grasp);
   const hand::HandModel& hand = e.scene.hand();
   const auto& ag = e.result;
 
   physics::LiftOptions lo;
+  lo.table = e.scene.table().has_value();  // ODE's table is the scene's, which blocked the approach
   lo.mu = a.mu >= 0 ? a.mu : e.scene.object().info.friction;
   lo.squeeze_torque = a.squeeze_torque;
   lo.squeeze_force = a.squeeze_force;
@@ -73,6 +74,9 @@ void run_lift(const LiftArgs& a) {
   lo.record_interval = a.record.empty() ? 0.0 : a.record_interval;
   for (const std::string& s : a.sets) physics::lift_options_schema().set(lo, s);
   lo.validate();
+  if (lo.table != e.scene.table().has_value() || lo.table_height != 0.0)
+    throw Error("--set table, table_height: the lift's table is the one the grasp was executed on (z = 0); "
+                "use --table or --no-table");
 
   const auto& obj = e.scene.object();
   xp::LiftBatchItem item{obj.info.name, obj.info.file, obj.mass.mass, obj.info.friction, obj.mesh.num_faces(),
@@ -178,6 +182,7 @@ void add_lift_commands(CLI::App& app) {
 
   auto a = std::make_shared<LiftArgs>();
   auto* cmd = app.add_subcommand("lift", "Execute a grasp and run the ODE lift-and-shake test (paper Sec. 5.2.4)");
+  a->grasp.table = true;  // the paper lifts the object off the table
   add_grasp_options(*cmd, a->grasp);
   cmd->add_option("--squeeze-torque", a->squeeze_torque, "Closing torque per revolute DOF, N m")->capture_default_str();
   cmd->add_option("--squeeze-force", a->squeeze_force, "Closing force per prismatic DOF, N")->capture_default_str();

@@ -152,7 +152,7 @@ void run_plan(PlanArgs a) {
   if (a.global && (!a.grasp.grasp_file.empty() || !a.grasp.approach_dir.empty()))
     throw Error("--global samples approach directions itself; drop --grasp/--from-grasp/--approach-dir");
   const hand::HandModel hand = hand::HandModel::load(a.grasp.hand);
-  const sim::Scene scene = grasp_scene(a.grasp, hand, /*on_table=*/false);
+  const sim::Scene scene = grasp_scene(a.grasp, hand);
   const auto& obj = scene.object();
 
   planning::ScenePlanOptions so;

@@ -244,7 +244,7 @@ void run_predict(const PredictArgs& a) {
   const int n = std::max(1, a.repeat);
   auto t0 = std::chrono::steady_clock::now();
   sim::TactileReading t;
-  for (int i = 0; i < n; ++i) t = sim::read_tactile(sensor, index, Pose::Identity(), e.result);
+  for (int i = 0; i < n; ++i) t = sim::read_tactile(sensor, index, e.scene.object_pose(), e.result);
   const double tactile_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / n;
   t0 = std::chrono::steady_clock::now();
   learning::StabilityPrediction p;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "tactigrasp/core/error.hpp"
+#include "tactigrasp/core/units.hpp"
 #include "tactigrasp/sim/grasp_request.hpp"
 
 namespace tg::cli {
@@ -56,14 +57,27 @@ void add_grasp_options(CLI::App& cmd, GraspArgs& a) {
       "--spread", [&a](double v) { a.spread = v; }, "Value of the hand's DOF of role spread, rad");
   cmd.add_option("--grasp", a.grasp_file, "Grasp YAML: palm pose in the object frame and DOF values");
   cmd.add_flag("--no-approach", a.no_approach, "Close from the given palm pose without approaching");
+  cmd.add_flag("--table,!--no-table", a.table,
+               "Stand the object on a table (z = 0), which also blocks the hand; --no-table: free space, the world "
+               "is the object frame")
+      ->capture_default_str();
+  cmd.add_option("--pose-error", a.pose_error,
+                 "x y theta: move the object by (x, y) metres and turn it theta degrees about the vertical through "
+                 "its centre of mass after the grasp was placed (the paper's pose error)")
+      ->expected(3);
 }
 
-sim::GraspRequest to_request(const GraspArgs& a, bool on_table) {
+sim::GraspRequest to_request(const GraspArgs& a) {
   sim::GraspRequest r;
   r.object = a.object;
   r.catalog = a.catalog;
   r.scale_to = a.scale_to;
-  r.on_table = on_table;
+  r.on_table = a.table;
+  if (!a.pose_error.empty()) {
+    r.pose_error.x = a.pose_error[0];
+    r.pose_error.y = a.pose_error[1];
+    r.pose_error.theta = deg_to_rad(a.pose_error[2]);
+  }
   r.grasp = a.grasp_file;
   if (!a.approach_dir.empty()) r.approach_dir = parse_vec3(a.approach_dir, "--approach-dir");
   r.roll = a.roll;
@@ -73,17 +87,17 @@ sim::GraspRequest to_request(const GraspArgs& a, bool on_table) {
 }
 
 sim::GraspSpec start_grasp(const GraspArgs& a, const sim::Scene& scene) {
-  return sim::request_start(to_request(a, scene.table().has_value()), scene);
+  return sim::request_start(to_request(a), scene);
 }
 
-sim::Scene grasp_scene(const GraspArgs& a, const hand::HandModel& hand, bool on_table) {
-  sim::Scene scene = sim::request_scene(hand, to_request(a, on_table));
+sim::Scene grasp_scene(const GraspArgs& a, const hand::HandModel& hand) {
+  sim::Scene scene = sim::request_scene(hand, to_request(a));
   print_warnings(scene.object());
   return scene;
 }
 
-GraspRun execute_grasp(const GraspArgs& a, bool on_table) {
-  const sim::GraspRequest request = to_request(a, on_table);
+GraspRun execute_grasp(const GraspArgs& a) {
+  const sim::GraspRequest request = to_request(a);
   request.validate();
   auto hand = std::make_unique<const hand::HandModel>(hand::HandModel::load(a.hand));
   sim::Scene scene = sim::request_scene(*hand, request);

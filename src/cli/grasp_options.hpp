@@ -38,22 +38,26 @@ struct GraspArgs {
   std::optional<double> spread;  ///< unset: the hand's default
   std::string grasp_file;
   bool no_approach = false;
+  bool table = false;              ///< the command's default; `lift` and `query` stand the object on the table
+  std::vector<double> pose_error;  ///< x, y (m), theta (deg); empty: none
 };
 
 /// Registers the GraspArgs options (--hand, --object, --catalog, --scale-to, --approach-dir,
-/// --roll, --spread, --grasp, --no-approach) on `cmd`, bound to `args`.
+/// --roll, --spread, --grasp, --no-approach, --table/--no-table, --pose-error) on `cmd`,
+/// bound to `args`; set args.table first to the command's default.
 void add_grasp_options(CLI::App& cmd, GraspArgs& args);
 
 /// The library request the options make (--approach-dir parsed: errors name the flag).
-sim::GraspRequest to_request(const GraspArgs& args, bool on_table);
+sim::GraspRequest to_request(const GraspArgs& args);
 
 /// The palm start pose (object frame) and DOFs the options give, before any motion: the
 /// grasp file, or the palm placed from --approach-dir/--roll; --spread overrides.
 sim::GraspSpec start_grasp(const GraspArgs& args, const sim::Scene& scene);
 
-/// The scene the options name: the world is the object frame, or with `on_table` the
-/// object stands with its lowest point on the table top z = 0. The scene points to `hand`.
-sim::Scene grasp_scene(const GraspArgs& args, const hand::HandModel& hand, bool on_table);
+/// The scene the options name: the world is the object frame, or with --table the object
+/// stands with its lowest point on the table top z = 0; --pose-error moves the true object.
+/// The scene points to `hand`.
+sim::Scene grasp_scene(const GraspArgs& args, const hand::HandModel& hand);
 
 /// An executed grasp, with the hand its scene points to.
 struct GraspRun {
@@ -63,9 +67,9 @@ struct GraspRun {
   sim::AutograspResult result;      ///< world frame
 };
 
-/// Validates the options, places the palm (grasp file or approach direction) and runs
-/// sim::autograsp; `on_table` adds the table, which then also blocks the hand. Throws
-/// tg::Error for bad options or files.
-GraspRun execute_grasp(const GraspArgs& args, bool on_table = false);
+/// Validates the options, places the palm (grasp file or approach direction) on the nominal
+/// object and runs sim::autograsp on the true one (sim::execute_grasp); with --table the
+/// table also blocks the hand. Throws tg::Error for bad options or files.
+GraspRun execute_grasp(const GraspArgs& args);
 
 }  // namespace tg::cli

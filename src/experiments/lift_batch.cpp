@@ -11,6 +11,7 @@
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/json.hpp"
 #include "tactigrasp/core/progress.hpp"
+#include "tactigrasp/core/units.hpp"
 #include "tactigrasp/core/yaml.hpp"
 #include "tactigrasp/physics/lift_json.hpp"
 #include "tactigrasp/physics/lift_yaml.hpp"
@@ -22,7 +23,8 @@ using json = nlohmann::json;
 namespace {
 
 // A run's own lift options: these keys of the lift options, as the lift options read them.
-constexpr const char* kRunLiftKeys[] = {"mu", "squeeze_torque", "squeeze_force", "lift_height", "shake_deg"};
+// `table` also decides the scene the grasp is executed in (the lift's table blocks the approach).
+constexpr const char* kRunLiftKeys[] = {"mu", "squeeze_torque", "squeeze_force", "lift_height", "shake_deg", "table"};
 
 const Schema<LiftBatchRun>& run_schema() {
   static const Schema<LiftBatchRun> schema = [] {
@@ -53,6 +55,19 @@ const Schema<LiftBatchRun>& run_schema() {
     d.custom(
         "no_approach", "bool", unit::none, [](R& r, const YamlNode& n, double) { r.grasp.approach = !n.as<bool>(); },
         [](const R& r, double) { return !r.grasp.approach; }, "close from the start pose without approaching");
+    d.custom(
+        "pose_error", "3 numbers", unit::none,
+        [](R& r, const YamlNode& n, double) {
+          const auto v = n.as_numbers(3);
+          r.grasp.pose_error.x = v[0];
+          r.grasp.pose_error.y = v[1];
+          r.grasp.pose_error.theta = deg_to_rad(v[2]);
+        },
+        [](const R& r, double) {
+          const auto& e = r.grasp.pose_error;
+          return std::vector<double>{e.x, e.y, e.theta * 180.0 / kPi};
+        },
+        "x, y (m), theta (deg): the object moved after the start pose was placed (the paper's pose error)");
     d.field("seed", [](auto& r) -> auto& { return r.options.seed; }, "ODE's seed (default: the spec's seed + index)");
     for (const char* key : kRunLiftKeys) {
       const auto& lift = physics::lift_options_schema();
@@ -79,8 +94,8 @@ const Schema<LiftBatchSpec>& lift_batch_spec_schema() {
     using S = LiftBatchSpec;
     Schema<S> d("Lift-batch spec",
                 "The spec of `tactigrasp lift-batch` (`experiments::LiftBatchSpec`): many ODE lift-and-shake tests, "
-                "each run's grasp executed on the table. `hand` and `runs` are required; paths are relative to the "
-                "spec. Without `mu` (in `options` or the run), a run uses its object's catalog friction.");
+                "each run's grasp executed on the table (in free space with `table: false`). `hand` and `runs` are "
+                "required; paths are relative to the spec. Without `mu` (in `options` or the run), a run uses its object's catalog friction.");
     d.path("hand", &S::hand, "the hand directory");
     d.path("catalog", &S::catalog, "the object catalog; empty: the caller's default");
     d.field("seed", &S::seed, "run i's ODE seed is seed + i unless the run gives one");
@@ -94,7 +109,6 @@ const Schema<LiftBatchSpec>& lift_batch_spec_schema() {
         "every run's lift options: any key of docs/reference/lift-options.md");
     d.list("runs", &S::runs, run_schema(), "one block per lift test", [](const S& s, std::size_t i) {
       LiftBatchRun r;
-      r.grasp.on_table = true;
       r.grasp.catalog = s.catalog;
       r.options = s.options;
       r.options.seed = s.seed + i;
@@ -119,6 +133,7 @@ LiftBatchSpec load_lift_batch_spec(const std::string& path, const std::string& d
       if (r.grasp.object.empty()) throw Error("object: expected a catalog name or mesh file");
       r.grasp.validate();
       r.options.validate();
+      if (r.options.table_height != 0.0) throw Error("table_height: the grasp's table is at z = 0");
     } catch (const Error& e) {
       fail("runs[" + std::to_string(i) + "]: " + e.what());
     }
@@ -149,10 +164,12 @@ LiftBatchResult run_lift_batch(const LiftBatchSpec& spec, const hand::HandModel&
       const LiftBatchRun& run = spec.runs[i];
       LiftBatchItem& item = res.items[i];
       try {
-        scenes.push_back(sim::request_scene(hand, run.grasp));
+        sim::GraspRequest request = run.grasp;
+        request.on_table = run.options.table;  // one table for the approach and the lift
+        scenes.push_back(sim::request_scene(hand, request));
         sim::AutograspOptions ao;
-        ao.approach = run.grasp.approach;
-        item.grasp = sim::execute_grasp(scenes.back(), sim::request_start(run.grasp, scenes.back()), ao);
+        ao.approach = request.approach;
+        item.grasp = sim::execute_grasp(scenes.back(), sim::request_start(request, scenes.back()), ao);
       } catch (const Error& e) {
         throw Error(spec_path + ": runs[" + std::to_string(i) + "]: " + e.what());
       }
@@ -193,8 +210,12 @@ json lift_grasp_json(const LiftBatchItem& item) {
                         {"triangles", item.triangles}, {"friction", item.friction}}},
             {"autograsp", {{"status", sim::status_name(ag.status)}, {"message", ag.message},
                            {"links_in_contact", ag.links_in_contact}, {"contacts", ag.contacts.size()},
-                           {"palm_position", vec3_json(ag.T_world_palm.translation())}, {"seconds", ag.seconds}}}};
+                           {"palm_position", vec3_json(ag.T_world_palm.translation())},
+                           {"palm_pose", pose_json(ag.T_world_palm)}, {"seconds", ag.seconds}}}};
   j["autograsp"]["dofs"] = vector_json(ag.state.dofs);
+  json points = json::array();
+  for (const auto& c : ag.contacts) points.push_back({{"link", c.link}, {"point", vec3_json(c.point)}});
+  j["autograsp"]["contact_points"] = points;
   return j;
 }
 

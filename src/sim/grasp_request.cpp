@@ -15,6 +15,9 @@ void GraspRequest::validate() const {
     throw Error("approach_dir: the direction must be finite and non-zero");
   if (!std::isfinite(roll)) throw Error("roll: expected a finite angle in rad");
   if (spread && !std::isfinite(*spread)) throw Error("spread: expected a finite angle in rad");
+  const PoseError& e = pose_error;
+  for (const double v : {e.x, e.y, e.z, e.roll, e.pitch, e.theta})
+    if (!std::isfinite(v)) throw Error("pose_error: expected finite numbers");
 }
 
 Scene request_scene(const hand::HandModel& hand, const GraspRequest& r) {
@@ -25,7 +28,9 @@ Scene request_scene(const hand::HandModel& hand, const GraspRequest& r) {
   ro.recentre = r.scale_to > 0;
   ro.validate();
   auto object = load_object(r.object, ro);
-  return r.on_table ? Scene::on_table(hand, std::move(object)) : Scene::free_space(hand, std::move(object));
+  Scene scene = r.on_table ? Scene::on_table(hand, std::move(object)) : Scene::free_space(hand, std::move(object));
+  scene.set_object_pose(apply_pose_error(scene.nominal_object_pose(), r.pose_error, scene.nominal_com()));
+  return scene;
 }
 
 GraspSpec request_start(const GraspRequest& r, const Scene& scene) {

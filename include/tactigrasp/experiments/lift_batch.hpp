@@ -1,6 +1,7 @@
 #pragma once
-// Many ODE lift-and-shake tests from one spec: every run's grasp is executed on the table
-// (serially), then the lift tests run in forked children, `threads` at a time. Run i's ODE
+// Many ODE lift-and-shake tests from one spec: every run's grasp is executed (serially) in
+// the scene its request and its lift options' `table` give, as `tactigrasp grasp` would
+// execute it, then the lift tests run in forked children, `threads` at a time. Run i's ODE
 // seed is seed + i unless the run gives one, so results do not depend on the thread count.
 //
 // Spec YAML (example: tests/physics/lift_batch_example.yaml): every key, its unit and
@@ -19,7 +20,7 @@
 namespace tg::experiments {
 
 struct LiftBatchRun {
-  sim::GraspRequest grasp;   ///< on_table: the table is part of the protocol
+  sim::GraspRequest grasp;   ///< on_table is ignored: options.table decides the scene
   physics::LiftOptions options;
   bool mu_given = false;     ///< false: mu is the object's friction
 };

@@ -371,7 +371,7 @@ void bind_scene(py::module_& m) {
 
   py::class_<Lift>(m, "LiftResult", "The ODE lift-and-shake test of a grasp (Scene.lift).")
       .def_property_readonly("status", [](const Lift& l) { return physics::status_name(l.result.status); },
-                             "ok, diverged, ode_error or crashed.")
+                             "ok, unstable_simulation, ode_error or crashed.")
       .def_property_readonly("message", [](const Lift& l) { return l.result.message; })
       .def_property_readonly("score", [](const Lift& l) { return l.result.score; },
                              "0 fell, 0.5 moved in the hand, 1 held.")

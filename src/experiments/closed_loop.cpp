@@ -111,7 +111,8 @@ json trial_json(const TrialResult& r) {
     trace.push_back({to_string(t.state), t.adjustment, real(t.seconds), t.contacts, t.pads, real(t.epsilon),
                      real(t.volume), real(t.estimate), t.stable, real(t.distance), t.decision, t.note, real(t.score)});
   return {{"mode", to_string(r.mode)}, {"adjustments", r.adjustments}, {"explorations", r.explorations},
-          {"lifted", r.lifted}, {"gave_up", r.gave_up}, {"score", r.score}, {"epsilon", r.epsilon},
+          {"lifted", r.lifted}, {"gave_up", r.gave_up}, {"score", r.score},
+          {"lift_status", physics::status_name(r.lift_status)}, {"epsilon", r.epsilon},
           {"volume", r.volume}, {"seconds", r.seconds}, {"trace", trace}};
 }
 
@@ -123,6 +124,7 @@ TrialResult trial_from_json(const json& j) {
   r.lifted = j.at("lifted").get<bool>();
   r.gave_up = j.at("gave_up").get<bool>();
   r.score = j.at("score").get<double>();
+  r.lift_status = physics::lift_status_from_string(j.at("lift_status").get<std::string>());
   r.epsilon = j.at("epsilon").get<double>();
   r.volume = j.at("volume").get<double>();
   r.seconds = j.at("seconds").get<double>();
@@ -221,6 +223,8 @@ ClosedLoopSummary summarise_closed_loop(const std::vector<const ClosedLoopTrial*
     s.baseline_lift_ups += t->without.lifted;
     s.explorations += t->with.explorations > 0;
     s.gave_up += t->with.gave_up;
+    s.unstable_lifts += t->with.lift_status == physics::LiftStatus::unstable_simulation;
+    s.baseline_unstable_lifts += t->without.lift_status == physics::LiftStatus::unstable_simulation;
     s.mean_seconds += t->with.seconds;
     s.baseline_mean_seconds += t->without.seconds;
     const auto st = t->with.stage_seconds();

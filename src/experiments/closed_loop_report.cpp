@@ -39,6 +39,8 @@ json summary_json(const ClosedLoopSummary& s) {
           {"ci95_difference", ci(s.ci_difference)},
           {"explorations", s.explorations},
           {"gave_up", s.gave_up},
+          {"unstable_lifts", s.unstable_lifts},
+          {"baseline_unstable_lifts", s.baseline_unstable_lifts},
           {"mean_seconds", s.mean_seconds},
           {"baseline_mean_seconds", s.baseline_mean_seconds},
           {"stage_seconds", st},
@@ -166,6 +168,8 @@ void write_closed_loop_report(const std::string& path, const ClosedLoopSpec& spe
     md << "Overall difference with − without adjustment: "
        << fmt("%.3f", r.overall.score_with_adjustment - r.overall.score_without_adjustment) << " ± "
        << fmt("%.3f", r.overall.ci_difference) << " (paired 95 % interval).\n\n";
+  md << "Lift tests out of physical bounds (`unstable_simulation`, scored 0): " << r.overall.unstable_lifts
+     << " with adjustment, " << r.overall.baseline_unstable_lifts << " without.\n\n";
   md << "## Time per trial by stage (s, mean over the pipeline's trials)\n\n" << stage_table(r) << "\n";
   if (plots)
     md << "## Plots\n\n![scores](pipeline_scores.png)\n\n![adjustments](pipeline_adjustments.png)\n\n"

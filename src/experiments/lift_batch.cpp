@@ -199,7 +199,7 @@ LiftBatchResult run_lift_batch(const LiftBatchSpec& spec, const hand::HandModel&
   }
   double score_sum = 0;
   for (const auto& item : res.items)
-    if (item.executed) score_sum += item.lift.score, ++res.lifted;
+    if (item.executed) score_sum += item.lift.score, ++res.lifted, res.tally.add(item.lift);
   res.mean_score = res.lifted ? score_sum / res.lifted : 0.0;
   return res;
 }
@@ -232,6 +232,7 @@ json lift_batch_json(const LiftBatchResult& r, const std::string& hand, const st
   }
   out["lifted"] = r.lifted;
   out["mean_score"] = r.mean_score;
+  out["lift_tally"] = physics::to_json(r.tally);
   return out;
 }
 

@@ -12,6 +12,7 @@
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/progress.hpp"
 #include "tactigrasp/core/rng.hpp"
+#include "tactigrasp/physics/lift_json.hpp"
 #include "tactigrasp/sim/grasp_quality.hpp"
 #include "tactigrasp/sim/placement.hpp"
 #include "tactigrasp/sim/scene.hpp"
@@ -151,6 +152,8 @@ json write_lift_vs_quality_files(const std::string& out, const LiftVsQualitySpec
     b[2] += q.volume;
   }
   if (!csv) throw Error(csv_path + ": write failed");
+  physics::LiftTally tally;
+  for (const auto& s : r.samples) tally.add(s.lift);
   json per_score = json::array();
   for (const auto& [score, b] : by_score)
     per_score.push_back({{"score", score}, {"grasps", b[0]}, {"mean_epsilon", b[1] / b[0]},
@@ -180,7 +183,8 @@ json write_lift_vs_quality_files(const std::string& out, const LiftVsQualitySpec
                          {"not_predicted_not_lifted", r.not_predicted_not_lifted}}},
           {"agreement", r.agreement},
           {"by_score", per_score},
-          {"by_object", per_object}};
+          {"by_object", per_object},
+          {"lift_tally", physics::to_json(tally)}};
 }
 
 }  // namespace tg::experiments

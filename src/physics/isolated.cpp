@@ -85,6 +85,7 @@ LiftResult run_lift_test_isolated(const hand::HandModel& hand, const LiftObject&
   if (r.status == LiftStatus::crashed) {
     r.score = 0;
     r.fell = true;
+    r.end_reason = LiftEnd::stopped;
   }
   r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;

@@ -12,10 +12,10 @@ using nlohmann::json;
 
 constexpr double kDeg = 180.0 / M_PI;
 
-LiftStatus status_from(const std::string& s) {
-  for (LiftStatus v : {LiftStatus::ok, LiftStatus::diverged, LiftStatus::ode_error, LiftStatus::crashed})
-    if (s == status_name(v)) return v;
-  throw Error("lift result JSON: unknown status '" + s + "'");
+LiftEnd end_from(const std::string& s) {
+  for (LiftEnd v : {LiftEnd::completed, LiftEnd::left_hand, LiftEnd::below_height, LiftEnd::stopped})
+    if (s == end_name(v)) return v;
+  throw Error("lift result JSON: unknown end_reason '" + s + "'");
 }
 
 LiftPhase phase_from(const std::string& s) {
@@ -43,6 +43,10 @@ json to_json(const LiftResult& r, bool with_trace) {
   j["score"] = r.score;
   j["fell"] = r.fell;
   j["moved"] = r.moved;
+  j["end_reason"] = end_name(r.end_reason);
+  j["ended_at"] = r.ended_at;
+  j["ended_phase"] = phase_name(r.ended_phase);
+  j["last_contact_at"] = r.last_contact_at;
   j["peak_slip_distance"] = r.peak_slip_distance;
   j["peak_slip_mm"] = r.peak_slip_distance * 1e3;
   j["peak_slip_angle"] = r.peak_slip_angle;
@@ -71,14 +75,25 @@ json to_json(const LiftResult& r, bool with_trace) {
   return j;
 }
 
+json to_json(const LiftTally& t) {
+  json statuses = json::object();
+  for (LiftStatus v : {LiftStatus::ok, LiftStatus::unstable_simulation, LiftStatus::ode_error, LiftStatus::crashed})
+    statuses[status_name(v)] = t.count(v);
+  return {{"tests", t.tests}, {"statuses", statuses}, {"dropped", t.dropped}};
+}
+
 LiftResult lift_result_from_json(const json& j) {
   try {
     LiftResult r;
-    r.status = status_from(j.at("status").get<std::string>());
+    r.status = lift_status_from_string(j.at("status").get<std::string>());
     r.message = j.at("message").get<std::string>();
     r.score = j.at("score").get<double>();
     r.fell = j.at("fell").get<bool>();
     r.moved = j.at("moved").get<bool>();
+    r.end_reason = end_from(j.at("end_reason").get<std::string>());
+    r.ended_at = j.at("ended_at").get<double>();
+    r.ended_phase = phase_from(j.at("ended_phase").get<std::string>());
+    r.last_contact_at = j.at("last_contact_at").get<double>();
     r.peak_slip_distance = j.at("peak_slip_distance").get<double>();
     r.peak_slip_angle = j.at("peak_slip_angle").get<double>();
     r.rise = j.at("rise").get<double>();

@@ -99,7 +99,10 @@ void LiftOptions::validate() const {
   require(positive(slip_angle), "slip_angle", "must be > 0 (rad)");
   require(std::isfinite(drop_fraction) && drop_fraction > 0 && drop_fraction < 1, "drop_fraction",
           "must be in (0, 1)");
+  require(positive(drop_contact_time), "drop_contact_time", "must be > 0 (s)");
+  require(positive(drop_depth), "drop_depth", "must be > 0 (m)");
   require(positive(max_speed), "max_speed", "must be > 0 (m/s)");
+  require(positive(max_specific_energy), "max_specific_energy", "must be > 0 (J/kg)");
   require(non_negative(record_interval), "record_interval", "must be >= 0 (s)");
   require(total_time() / time_step < 1e8, "time_step", "gives too many steps for the protocol");
 }
@@ -107,9 +110,25 @@ void LiftOptions::validate() const {
 const char* status_name(LiftStatus s) {
   switch (s) {
     case LiftStatus::ok: return "ok";
-    case LiftStatus::diverged: return "diverged";
+    case LiftStatus::unstable_simulation: return "unstable_simulation";
     case LiftStatus::ode_error: return "ode_error";
     case LiftStatus::crashed: return "crashed";
+  }
+  return "?";
+}
+
+LiftStatus lift_status_from_string(const std::string& s) {
+  for (LiftStatus v : {LiftStatus::ok, LiftStatus::unstable_simulation, LiftStatus::ode_error, LiftStatus::crashed})
+    if (s == status_name(v)) return v;
+  throw Error("lift status: unknown name '" + s + "'");
+}
+
+const char* end_name(LiftEnd e) {
+  switch (e) {
+    case LiftEnd::completed: return "completed";
+    case LiftEnd::left_hand: return "left_hand";
+    case LiftEnd::below_height: return "below_height";
+    case LiftEnd::stopped: return "stopped";
   }
   return "?";
 }
@@ -123,6 +142,12 @@ const char* phase_name(LiftPhase p) {
     case LiftPhase::hold: return "hold";
   }
   return "?";
+}
+
+void LiftTally::add(const LiftResult& r) {
+  ++tests;
+  ++statuses[static_cast<int>(r.status)];
+  dropped += r.status == LiftStatus::ok && r.end_reason != LiftEnd::completed;
 }
 
 LiftObject make_lift_object(const geometry::TriMesh& mesh, double mass_kg, double density, const Pose& T_world_object) {
@@ -246,6 +271,10 @@ void simulate(const hand::HandModel& hand, const LiftObject& object, const Pose&
   auto stalled = [&](int j) { return std::abs(scene.joint_rate(j)) < 0.05 * opt.squeeze_speed; };
   std::vector<bool> locked(hand.joints.size(), false);
   std::vector<double> furthest(q0.data(), q0.data() + q0.size());  // ratchet positions
+  const int n_drop = std::max(1, to_steps(opt.drop_contact_time, h));
+  int last_contact = 0;          // last step with a hand-object contact
+  const double start_height = scene.object_com().z();
+  double peak_d = 0, peak_a = 0;  // peak slip so far, in contact or not
   int n = 0;
   // A closing joint squeezes with its limit; with worm_lock it locks at the first step from
   // lift-off on at which it is stalled, so a finger still closing at the end of the squeeze
@@ -291,10 +320,16 @@ void simulate(const hand::HandModel& hand, const LiftObject& object, const Pose&
     }
     scene.track_palm(path.at((n + 1) * h));
     scene.step();
-    if (!scene.healthy(opt.max_speed)) {
-      r.status = LiftStatus::diverged;
-      r.message = "the simulation diverged (non-finite state or a body faster than " + std::to_string(opt.max_speed) +
-                  " m/s) at t = " + std::to_string((n + 1) * h) + " s, phase " + phase_name(phase);
+    r.ended_phase = phase;
+    // Energy the object gained per kilogram since the start (kinetic + potential): a free
+    // fall keeps it, only the hand's motion and drives can add to it.
+    const double gained = scene.object_specific_energy() + opt.gravity * (scene.object_com().z() - start_height);
+    if (!scene.healthy(opt.max_speed) || !(gained <= opt.max_specific_energy)) {
+      r.status = LiftStatus::unstable_simulation;
+      r.end_reason = LiftEnd::stopped;
+      r.message = "unstable simulation (a non-finite state, a body faster than " + std::to_string(opt.max_speed) +
+                  " m/s or an object that gained more than " + std::to_string(opt.max_specific_energy) +
+                  " J/kg of mechanical energy) at t = " + std::to_string((n + 1) * h) + " s, phase " + phase_name(phase);
       ++n;
       break;
     }
@@ -332,11 +367,18 @@ void simulate(const hand::HandModel& hand, const LiftObject& object, const Pose&
       for (std::size_t d = 0; d < drives.size(); ++d) r.delivered[static_cast<Eigen::Index>(d)] = scene.joint_effort(drives[d].leader);
     }
     double slip_d = 0, slip_a = 0;
+    const bool in_hand = scene.hand_contacts() > 0;
+    if (in_hand) last_contact = n + 1;
     if (n + 1 > n_lift_start) {
       slip_d = (com_palm - ref_com).norm();
       slip_a = Eigen::AngleAxisd(ref_R.transpose() * T_palm_object.linear()).angle();
-      r.peak_slip_distance = std::max(r.peak_slip_distance, slip_d);
-      r.peak_slip_angle = std::max(r.peak_slip_angle, slip_a);
+      peak_d = std::max(peak_d, slip_d);
+      peak_a = std::max(peak_a, slip_a);
+      // The motion after the last contact is the fall of a dropped object, not a slip.
+      if (in_hand) {
+        r.peak_slip_distance = peak_d;
+        r.peak_slip_angle = peak_a;
+      }
       for (std::size_t l = 0; l < link_normal.size(); ++l)
         forces[l].normal_peak = std::max(forces[l].normal_peak, link_normal[l]);
     }
@@ -354,10 +396,23 @@ void simulate(const hand::HandModel& hand, const LiftObject& object, const Pose&
       p.normal_force = total_normal;
       r.trace.push_back(p);
     }
+    // The object has left the hand: no contact with any link for drop_contact_time since
+    // lift-off (or since the last contact after it), or it fell drop_depth below its height
+    // at lift-off. The protocol stops: a dropped object is not carried on being shaken.
+    if (n + 1 > n_lift_start) {
+      if (n + 1 - std::max(last_contact, n_lift_start) >= n_drop) r.end_reason = LiftEnd::left_hand;
+      else if (scene.object_com().z() < ref_height - opt.drop_depth) r.end_reason = LiftEnd::below_height;
+      if (r.end_reason != LiftEnd::completed) {
+        ++n;
+        break;
+      }
+    }
   }
   r.steps = n;
+  r.ended_at = n * h;
+  r.last_contact_at = last_contact * h;
   r.simulated_time = n * h;
-  const bool ok = r.status == LiftStatus::ok;  // a diverged step's forces are not numbers
+  const bool ok = r.status == LiftStatus::ok;  // an unstable step's forces are not numbers
   const auto& link_normal = scene.link_normal_force();
   for (std::size_t l = 0; l < link_normal.size(); ++l) {
     forces[l].normal_end = ok ? link_normal[l] : 0.0;
@@ -371,11 +426,18 @@ void simulate(const hand::HandModel& hand, const LiftObject& object, const Pose&
   }
   r.final_hand_contacts = scene.hand_contacts();
   r.rise = scene.object_com().z() - ref_height;
-  r.fell = r.final_hand_contacts == 0 || r.rise < opt.drop_fraction * opt.lift_height;
+  const bool dropped = r.end_reason != LiftEnd::completed;
+  r.fell = dropped || r.final_hand_contacts == 0 || r.rise < opt.drop_fraction * opt.lift_height;
   r.moved = r.peak_slip_distance > opt.slip_distance || r.peak_slip_angle > opt.slip_angle;
   r.score = r.fell ? 0.0 : (r.moved ? 0.5 : 1.0);
-  r.message = r.fell ? (r.final_hand_contacts == 0 ? "fell: the object left the hand" : "fell: the object ended near the table")
-                     : (r.moved ? "held, but moved relative to the palm" : "held still");
+  const std::string when = std::to_string(last_contact * h) + " s";
+  r.message = dropped ? (r.end_reason == LiftEnd::left_hand
+                             ? "fell: the object left the hand (last contact at t = " + when + ")"
+                             : "fell: the object dropped " + std::to_string(opt.drop_depth) +
+                                   " m below its height at lift-off (last contact at t = " + when + ")")
+              : r.fell ? (r.final_hand_contacts == 0 ? "fell: the object left the hand"
+                                                     : "fell: the object ended near the table")
+                       : (r.moved ? "held, but moved relative to the palm" : "held still");
 }
 
 }  // namespace
@@ -391,6 +453,7 @@ LiftResult run_lift_test(const hand::HandModel& hand, const LiftObject& object, 
     simulate(hand, object, T_world_palm, state, options, r);
   } catch (const detail::OdeFailure& e) {
     r.status = LiftStatus::ode_error;
+    r.end_reason = LiftEnd::stopped;
     r.message = e.what();
     r.score = 0;
     r.fell = true;

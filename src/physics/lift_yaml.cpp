@@ -75,8 +75,17 @@ const Schema<LiftOptions>& lift_options_schema() {
     s.renamed("slip_deg", "slip_angle_deg");
     s.field("drop_fraction", &O::drop_fraction, unit::none,
             "fell (score 0) if the object rose less than this times lift_height");
+    s.field("drop_contact_time", &O::drop_contact_time, unit::s,
+            "after lift-off, no contact between the object and any hand link for this long: the object left the "
+            "hand, the test ends (fell, end_reason left_hand)");
+    s.field("drop_depth", &O::drop_depth, unit::m,
+            "after lift-off, the object's centre of mass this far below its lift-off height: the test ends (fell, "
+            "end_reason below_height)");
     // Safety and output
-    s.field("max_speed", &O::max_speed, Unit{"m/s"}, "any body faster than this: diverged");
+    s.field("max_speed", &O::max_speed, Unit{"m/s"}, "any body faster than this: status unstable_simulation");
+    s.field("max_specific_energy", &O::max_specific_energy, Unit{"J/kg"},
+            "the object's mechanical energy per kilogram (kinetic + g z) grown by more than this since the start: "
+            "status unstable_simulation (a fall keeps it; lifting a held object adds 1.5)");
     s.field("record_interval", &O::record_interval, unit::s, "> 0 records the trace every this often");
     return s;
   }();

@@ -455,6 +455,17 @@ void OdeScene::track_palm(const Pose& T_world_palm_target) {
   dBodySetAngularVel(palm, w.x(), w.y(), w.z());
 }
 
+double OdeScene::object_specific_energy() const {
+  dMass m;
+  dBodyGetMass(object_body_, &m);
+  const Vec3 v = vec(dBodyGetLinearVel(object_body_));
+  const Vec3 w = vec(dBodyGetAngularVel(object_body_));
+  // ODE's inertia is about the body frame (the centre of mass); rotate w into it.
+  const Vec3 wb = from_ode(dBodyGetRotation(object_body_)).transpose() * w;
+  const Mat3 I = from_ode(m.I);
+  return 0.5 * v.squaredNorm() + 0.5 * wb.dot(I * wb) / m.mass;
+}
+
 bool OdeScene::healthy(double max_speed) const {
   auto ok = [max_speed](dBodyID b) {
     const dReal* p = dBodyGetPosition(b);

@@ -77,6 +77,8 @@ class OdeScene {
   Vec3 object_com() const;
   /// False if any body's state is non-finite or faster than max_speed.
   bool healthy(double max_speed) const;
+  /// The object's kinetic energy (translation and rotation) per kilogram, J/kg.
+  double object_specific_energy() const;
 
   const std::vector<double>& link_normal_force() const { return link_normal_; }
   int hand_contacts() const { return hand_contacts_; }

@@ -265,6 +265,7 @@ class Loop {
                                         ? physics::run_lift_test_isolated(hand_, lobj, grasp_.T_world_palm, grasp_.state, lo)
                                         : physics::run_lift_test(hand_, lobj, grasp_.T_world_palm, grasp_.state, lo);
       res_.score = r.score;
+      res_.lift_status = r.status;
       TraceStep& t = push(State::lift, t0);
       t.score = r.score;
       // The peak slip after lift-off tells a 0.5 ("moved") near the threshold from a slide.

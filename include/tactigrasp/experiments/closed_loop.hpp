@@ -69,6 +69,8 @@ struct ClosedLoopSummary {
   double ci_with = 0, ci_without = 0, ci_difference = 0;
   int explorations = 0;               ///< trials with at least one exploration
   int gave_up = 0;
+  /// Lift tests stopped out of physical bounds (LiftStatus::unstable_simulation, score 0).
+  int unstable_lifts = 0, baseline_unstable_lifts = 0;
   std::vector<double> stage_seconds;  ///< mean per pipeline trial, by State
   double mean_seconds = 0, baseline_mean_seconds = 0;  ///< wall time per trial
   std::vector<int> adjustment_histogram;  ///< trials by adjustments (0 .. max_adjustments)

@@ -56,6 +56,7 @@ struct LiftBatchResult {
   std::vector<LiftBatchItem> items;
   int lifted = 0;
   double mean_score = 0;  ///< over the executed runs
+  physics::LiftTally tally;  ///< the executed runs' statuses and drops
 };
 
 /// Runs the batch with `hand` (the spec's). tg::Error names the run that failed to load.

@@ -14,5 +14,7 @@ nlohmann::json to_json(const LiftOptions& options);
 nlohmann::json to_json(const LiftResult& result, bool with_trace = false);
 /// Inverse of to_json(result, true); throws tg::Error on a malformed document.
 LiftResult lift_result_from_json(const nlohmann::json& j);
+/// {tests, statuses: {ok, unstable_simulation, ode_error, crashed}, dropped}.
+nlohmann::json to_json(const LiftTally& tally);
 
 }  // namespace tg::physics

@@ -58,10 +58,14 @@
 // Protocol (phases in this order): settle (hand holds its pose, object settles), squeeze
 // (motors close), lift (palm rises lift_height along world +z, minimum-jerk profile),
 // shake (palm rotates shake_angle * sin(2 pi n t / T) about its approach axis through the
-// palm origin), hold. Score (paper's rule): 0 if the object fell (no hand contact at the
-// end, or it rose less than drop_fraction * lift_height); 0.5 if, after lift-off (start of
-// the lift phase), it moved relative to the palm by more than slip_distance or slip_angle
-// at any time but stayed; 1 otherwise.
+// palm origin), hold. The protocol stops early when the object has left the hand after
+// lift-off: no contact with any hand link for drop_contact_time (LiftEnd::left_hand), or
+// its centre of mass drop_depth below its height at lift-off (LiftEnd::below_height); a
+// dropped object is not shaken on, and its fall is not counted as slip. Score (paper's
+// rule): 0 if the object fell (it left the hand, had no hand contact at the end, or rose
+// less than drop_fraction * lift_height); 0.5 if, after lift-off (start of the lift phase)
+// and while touching the hand, it moved relative to the palm by more than slip_distance or
+// slip_angle at any time but stayed; 1 otherwise.
 //
 // Numerics follow the measured set-up (shared reference ode-lift-test-facts.md): QuickStep,
 // 50 iterations, 1 ms steps, soft finger contacts with dContactApprox1 (mu a Coulomb
@@ -69,9 +73,9 @@
 // points, ODE's random generator seeded per test, auto-disable off, metres.
 //
 // Failure handling: ODE's error and debug handlers are replaced (once per process) by one
-// that throws; run_lift_test catches it and returns LiftStatus::ode_error. Non-finite or
-// exploding states (any body faster than max_speed) stop the run with
-// LiftStatus::diverged. ODE can still abort() from code paths that bypass its handlers;
+// that throws; run_lift_test catches it and returns LiftStatus::ode_error. States out of
+// physical bounds (non-finite, any body faster than max_speed, the object's mechanical
+// energy grown by more than max_specific_energy) stop the run with LiftStatus::unstable_simulation. ODE can still abort() from code paths that bypass its handlers;
 // run_lift_test_isolated runs the test in a forked child so that such an abort becomes
 // LiftStatus::crashed instead of taking the caller down.
 //
@@ -169,9 +173,20 @@ struct LiftOptions {
   double slip_distance = 2e-3;     ///< m (2 mm): "moved" beyond this
   double slip_angle = 0.03490658503988659;  ///< rad (2 deg)
   double drop_fraction = 0.5;      ///< fell if the object rose less than this * lift_height
+  /// s; after lift-off, no contact between the object and any hand link for this long: the
+  /// object has left the hand, the test ends (fell). A held object always touches a link.
+  double drop_contact_time = 0.2;
+  /// m; after lift-off, the object's centre of mass this far below its height at lift-off
+  /// (no table to catch it): the test ends (fell).
+  double drop_depth = 0.05;
 
   // Safety and output
-  double max_speed = 20.0;         ///< m/s; any body faster than this: diverged
+  double max_speed = 20.0;         ///< m/s; any body faster than this: unstable_simulation
+  /// J/kg; the object's mechanical energy per kilogram (kinetic + g z) grown by more than
+  /// this since the start: unstable_simulation. Only the hand adds energy (a fall keeps it):
+  /// lifting a held object gives g * lift_height = 1.5 J/kg plus under 0.1 J/kg of motion
+  /// (palm below 0.4 m/s, finger motors at 0.5 rad/s); 10 J/kg is 4.5 m/s on top.
+  double max_specific_energy = 10.0;
   double record_interval = 0.0;    ///< s; > 0 records the trace every this often
 
   void validate() const;           ///< throws tg::Error naming the field
@@ -194,14 +209,25 @@ LiftObject make_lift_object(const geometry::TriMesh& mesh, double mass_kg, doubl
 
 enum class LiftStatus {
   ok,         ///< the protocol ran to the end; the score is meaningful
-  diverged,   ///< NaN or a body faster than max_speed: stopped, score 0
+  unstable_simulation,  ///< out of physical bounds (non-finite, max_speed, max_specific_energy): stopped, score 0
   ode_error,  ///< ODE reported an error through its handler: stopped, score 0
   crashed,    ///< (isolated runs) the child process died, e.g. ODE abort()
 };
 const char* status_name(LiftStatus s);
+/// Inverse of status_name; throws tg::Error for an unknown name.
+LiftStatus lift_status_from_string(const std::string& name);
 
 enum class LiftPhase { settle, squeeze, lift, shake, hold };
 const char* phase_name(LiftPhase p);
+
+/// Why the protocol ended.
+enum class LiftEnd {
+  completed,     ///< it ran to the end of the hold
+  left_hand,     ///< no hand contact for drop_contact_time after lift-off: dropped
+  below_height,  ///< the object fell drop_depth below its lift-off height: dropped
+  stopped,       ///< a status other than ok stopped it
+};
+const char* end_name(LiftEnd e);
 
 /// Force of one hand link on the object, summed over its contact points (newtons).
 struct LinkForce {
@@ -231,8 +257,12 @@ struct LiftResult {
   double score = 0.0;            ///< 0, 0.5 or 1
   bool fell = false;
   bool moved = false;
-  double peak_slip_distance = 0.0;  ///< m, after lift-off
-  double peak_slip_angle = 0.0;     ///< rad, after lift-off
+  LiftEnd end_reason = LiftEnd::completed;
+  double ended_at = 0.0;            ///< s, simulated time at which the protocol stopped
+  LiftPhase ended_phase = LiftPhase::settle;  ///< the phase it stopped in
+  double last_contact_at = 0.0;     ///< s, the last time the object touched a hand link (0: never)
+  double peak_slip_distance = 0.0;  ///< m, after lift-off, up to the last hand contact
+  double peak_slip_angle = 0.0;     ///< rad, after lift-off, up to the last hand contact
   double rise = 0.0;                ///< m, object COM height gained from lift-off to the end
   int final_hand_contacts = 0;
   std::vector<LinkForce> forces;    ///< links that touched the object at some point
@@ -246,6 +276,15 @@ struct LiftResult {
   double wall_time = 0.0;        ///< s
   int steps = 0;
   std::vector<TracePoint> trace;  ///< when record_interval > 0
+};
+
+/// Lift outcomes counted for a batch's or a report's summary.
+struct LiftTally {
+  int tests = 0;
+  int statuses[4] = {};  ///< by LiftStatus (ok, unstable_simulation, ode_error, crashed)
+  int dropped = 0;       ///< status ok, ended early: the object left the hand
+  void add(const LiftResult& r);
+  int count(LiftStatus s) const { return statuses[static_cast<int>(s)]; }
 };
 
 /// Runs the protocol on an executed grasp: T_world_palm and `state` as sim::autograsp left

@@ -108,6 +108,9 @@ struct TrialResult {
   bool lifted = false;       ///< the pipeline decided to lift (lift-up; the ODE test runs if lift_test)
   bool gave_up = false;
   double score = 0;          ///< lift-and-shake score; 0 when not lifted
+  /// The lift test's status (ok also when no test ran); unstable_simulation and the other
+  /// failures score 0 and are counted in the reports.
+  physics::LiftStatus lift_status = physics::LiftStatus::ok;
   double epsilon = 0, volume = 0;  ///< true quality of the final grasp
   double seconds = 0;
   std::vector<TraceStep> trace;

@@ -177,7 +177,8 @@ struct LiftOptions {
   /// object has left the hand, the test ends (fell). A held object always touches a link.
   double drop_contact_time = 0.2;
   /// m; after lift-off, the object's centre of mass this far below its height at lift-off
-  /// (no table to catch it): the test ends (fell).
+  /// (the palm has risen: it toppled out of the hand, or fell with no table to catch it):
+  /// the test ends (fell).
   double drop_depth = 0.05;
 
   // Safety and output

@@ -3,6 +3,8 @@
 // approaches, rolls, spreads and pose errors; without the table the grasp differs.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -21,7 +23,8 @@ json run_json(const std::string& args) {
 
 // A lift protocol of ten steps: only its executed grasp is compared here.
 const char* kShortLift =
-    " --set settle_time=0 --set squeeze_time=0 --set lift_time=0.01 --set shake_time=0 --set hold_time=0";
+    " --set settle_time=0 --set squeeze_time=0 --set lift_time=0.01 --set lift_height=0.001 --set shake_time=0"
+    " --set hold_time=0";
 
 struct Case {
   std::string grasp_args;
@@ -65,6 +68,32 @@ TEST(OneGrasp, GraspOnTheTableIsTheGraspTheLiftLifts) {
                          free["dof_values"] != g["dof_values"] || free["status"] != g["status"];
     EXPECT_EQ(differs, c.table_matters);
   }
+}
+
+// A lift-batch run takes the same scene options (its lift options' `table`, `pose_error`).
+TEST(OneGrasp, LiftBatchRunsLiftTheGraspOfTheSameOptions) {
+  const auto spec = std::filesystem::temp_directory_path() / "tg_test_one_grasp_batch.yaml";
+  {
+    std::ofstream f(spec);
+    f << "hand: " << TG_SOURCE_DIR << "/models/hands/barrett_bh8_280\n"
+      << "options: {settle_time: 0, squeeze_time: 0, lift_time: 0.01, lift_height: 0.001, shake_time: 0, hold_time: 0}\n"
+      << "runs:\n"
+      << "  - {object: sphere, approach_dir: [1, 0, 0.5], roll: -0.3}\n"
+      << "  - {object: sphere, approach_dir: [1, 0, 0.5], roll: -0.3, table: false}\n"
+      << "  - {object: cylinder, approach_dir: [1, 0, 0], pose_error: [0.01, -0.01, 5]}\n";
+  }
+  const json batch = run_json("lift-batch --jobs 1 --spec " + spec.string());
+  std::filesystem::remove(spec);
+  ASSERT_FALSE(batch.is_null());
+  ASSERT_EQ(batch["runs"].size(), 3u);
+  const json on_table = run_json("grasp --table --json --object sphere --approach-dir 1,0,0.5 --roll -0.3");
+  const json free = run_json("grasp --json --object sphere --approach-dir 1,0,0.5 --roll -0.3");
+  const json moved = run_json("grasp --table --json --object cylinder --approach-dir 1,0,0 --pose-error 0.01 -0.01 5");
+  ASSERT_FALSE(on_table.is_null() || free.is_null() || moved.is_null());
+  expect_same_grasp(on_table, batch["runs"][0]);
+  expect_same_grasp(free, batch["runs"][1]);
+  expect_same_grasp(moved, batch["runs"][2]);
+  EXPECT_EQ(batch["lift_tally"]["tests"].get<int>(), batch["lifted"].get<int>());
 }
 
 TEST(OneGrasp, LiftWithoutTableLiftsTheFreeSpaceGrasp) {

@@ -31,6 +31,26 @@ target_link_libraries(tg_libsvm INTERFACE libsvm::libsvm)
 
 set(TG_WARNINGS -Wall -Wextra -Wpedantic)
 
+# Sanitizers for the whole build (library, tests, CLI): e.g. -DTG_SANITIZE=address,undefined
+# (`make test-asan`). Any report aborts the process (no recovery), so ctest sees a failure.
+set(TG_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for every target (empty: none)")
+# libFuzzer targets in fuzz/ (clang only): the library gets ASan+UBSan and the fuzzer's
+# coverage instrumentation; `make fuzz` builds and runs them.
+option(TG_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(TG_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TG_BUILD_FUZZ needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang)")
+  endif()
+  if(TG_SANITIZE STREQUAL "")
+    set(TG_SANITIZE address,undefined)
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(NOT TG_SANITIZE STREQUAL "")
+  add_compile_options(-fsanitize=${TG_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${TG_SANITIZE})
+endif()
+
 # tg_module(NAME DEPS ...): a static library from src/NAME/*.cpp with the public headers
 # in include/tactigrasp/NAME/. Modules may only depend on those before them (DESIGN.md).
 set(TG_MODULES "")
@@ -77,11 +97,16 @@ target_compile_features(tactigrasp INTERFACE cxx_std_20)  # the public headers a
 add_library(tactigrasp::tactigrasp ALIAS tactigrasp)
 
 # ---- the command-line tool -----------------------------------------------------------
+# The commands in a static library of their own: the option-parsing fuzz target uses them too.
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
-add_executable(tactigrasp_cli ${cli_srcs})
+list(FILTER cli_srcs EXCLUDE REGEX "/main\\.cpp$")
+add_library(tg_cli STATIC ${cli_srcs})
+target_link_libraries(tg_cli PUBLIC tactigrasp::tactigrasp CLI11::CLI11)
+target_include_directories(tg_cli PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(tg_cli PRIVATE ${TG_WARNINGS})
+add_executable(tactigrasp_cli ${PROJECT_SOURCE_DIR}/src/cli/main.cpp)
 set_target_properties(tactigrasp_cli PROPERTIES OUTPUT_NAME tactigrasp)
-target_link_libraries(tactigrasp_cli PRIVATE tactigrasp::tactigrasp CLI11::CLI11)
-target_include_directories(tactigrasp_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(tactigrasp_cli PRIVATE tg_cli)
 target_compile_options(tactigrasp_cli PRIVATE ${TG_WARNINGS})
 
 # ---- the Python package (python/): pybind11 for Debian's /usr/bin/python3, whatever python3
@@ -97,6 +122,9 @@ if(TG_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+if(TG_BUILD_FUZZ OR TG_BUILD_TESTS)
+  add_subdirectory(fuzz)  # after tests: the replay tests need enable_testing()
 endif()
 if(TG_BUILD_BENCH)
   find_package(benchmark REQUIRED)

@@ -18,6 +18,7 @@ packages=(
   libnanoflann-dev       # k-d trees
   libomp-dev             # OpenMP
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang libclang-rt-14-dev  # libFuzzer + sanitizer runtimes for the fuzz targets (fuzz/, `make fuzz`)
   libqhull-dev           # bench-only baseline; the library never links it
   libcgal-demo           # real meshes (bunny, elephant, ...) for tests and benchmarks
   python3-matplotlib     # plots in bench/

@@ -4,7 +4,6 @@
 #include <exception>
 
 #include "cli/commands.hpp"
-#include "cli/shipped.hpp"
 #include "tactigrasp/core/error.hpp"
 
 namespace {
@@ -22,24 +21,10 @@ bool is_command(const CLI::App& app, const char* name) {
 
 int main(int argc, char** argv) {
   CLI::App app{"tactigrasp: grasp planning under pose uncertainty with tactile feedback"};
-  app.require_subcommand(1);
-  app.set_help_all_flag("--help-all", "Print help for every subcommand");
-  app.footer(tg::cli::kDataHelp);
   try {
     // The commands' defaults are resolved in the data directory here, so a missing one is
     // reported like any other bad input.
-    tg::cli::add_hand_commands(app);
-    tg::cli::add_objects_commands(app);
-    tg::cli::add_grasp_commands(app);
-    tg::cli::add_quality_commands(app);
-    tg::cli::add_lift_commands(app);
-    tg::cli::add_experiment_commands(app);
-    tg::cli::add_plan_commands(app);
-    tg::cli::add_stability_commands(app);
-    tg::cli::add_experience_commands(app);
-    tg::cli::add_explore_commands(app);
-    tg::cli::add_run_commands(app);
-    tg::cli::add_schema_commands(app);
+    tg::cli::add_all_commands(app);
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);

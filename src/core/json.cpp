@@ -1,5 +1,7 @@
 #include "tactigrasp/core/json.hpp"
 
+#include <cmath>
+#include <limits>
 #include <vector>
 
 #include "tactigrasp/core/error.hpp"
@@ -18,6 +20,14 @@ Eigen::VectorXd json_vector(const json& j, const std::string& what) {
     v[static_cast<Eigen::Index>(i)] = j[i].get<double>();
   }
   return v;
+}
+
+int json_int(const json& j, const std::string& what) {
+  const double v = j.is_number() ? j.get<double>() : std::nan("");
+  // Both bounds are exact doubles; NaN fails every comparison.
+  if (!(v >= std::numeric_limits<int>::min() && v <= std::numeric_limits<int>::max() && v == std::floor(v)))
+    throw Error(what + ": expected an integer, got " + j.dump());
+  return static_cast<int>(v);
 }
 
 json vec3_json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }

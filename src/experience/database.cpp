@@ -23,8 +23,15 @@ ExperienceData load_experience(const std::string& path) {
   const auto version = d.metadata.find("schema_version");
   try {
     const json spec = json::parse(d.metadata.at("spec"));
-    d.spec = version != d.metadata.end() && version->second == "1" ? spec_from_version1_json(spec)
-                                                                   : spec_from_json(spec, path + " (metadata 'spec')");
+    if (version != d.metadata.end() && version->second == "1") {
+      try {
+        d.spec = spec_from_version1_json(spec);
+      } catch (const Error& e) {
+        throw Error(path + ": malformed metadata 'spec': " + e.what());
+      }
+    } else {
+      d.spec = spec_from_json(spec, path + " (metadata 'spec')");
+    }
   } catch (const json::exception& e) {
     throw Error(path + ": malformed metadata 'spec': " + e.what());
   }

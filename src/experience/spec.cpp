@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tactigrasp/core/error.hpp"
+#include "tactigrasp/core/json.hpp"
 #include "tactigrasp/core/units.hpp"
 #include "tactigrasp/core/schema.hpp"
 #include "tactigrasp/core/yaml.hpp"
@@ -230,18 +231,19 @@ ExperienceSpec spec_from_json(const nlohmann::json& j, const std::string& name) 
 // Databases of schema version 1 stored the spec in SI units with other keys.
 ExperienceSpec spec_from_version1_json(const nlohmann::json& j) {
   ExperienceSpec s;
+  if (!j.at("seed").is_number_unsigned()) throw Error("seed: expected an unsigned integer");
   s.seed = j.at("seed").get<std::uint64_t>();
   s.objects = j.at("objects").get<std::vector<std::string>>();
-  s.stable_grasps_per_object = j.at("stable_grasps_per_object").get<int>();
+  s.stable_grasps_per_object = json_int(j.at("stable_grasps_per_object"), "stable_grasps_per_object");
   const auto& p = j.at("planner");
   const auto d = p.at("approach_dir").get<std::vector<double>>();
   s.approach_dir = Vec3(d.at(0), d.at(1), d.at(2));
   s.roll = p.at("roll").get<double>();
   s.algorithm = p.at("algorithm").get<std::string>();
-  s.max_evaluations = p.at("evaluations").get<int>();
-  s.starts = p.at("starts").get<int>();
-  s.candidates = p.value("candidates", s.stable_grasps_per_object);
-  s.min_pads = p.value("min_pads", 0);
+  s.max_evaluations = json_int(p.at("evaluations"), "planner.evaluations");
+  s.starts = json_int(p.at("starts"), "planner.starts");
+  s.candidates = p.contains("candidates") ? json_int(p["candidates"], "planner.candidates") : s.stable_grasps_per_object;
+  s.min_pads = p.contains("min_pads") ? json_int(p["min_pads"], "planner.min_pads") : 0;
   for (const auto& a : kAxes) {
     const auto v = j.at("space").at(a.name).get<std::vector<double>>();
     s.space.*a.axis = {v.at(0), v.at(1), v.at(2)};
@@ -249,7 +251,7 @@ ExperienceSpec spec_from_version1_json(const nlohmann::json& j) {
   const auto& q = j.at("quality");
   s.mu = q.at("mu").get<double>();
   s.gws = q.at("gws").get<std::string>() == "linf" ? quality::GwsType::linf : quality::GwsType::l1;
-  s.cone_edges = q.at("cone_edges").get<int>();
+  s.cone_edges = json_int(q.at("cone_edges"), "quality.cone_edges");
   s.distance.alpha = j.at("distance").at("alpha").get<double>();
   s.distance.empty_distance = j.at("distance").at("empty_distance").get<double>();
   return s;

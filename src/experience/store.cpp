@@ -130,14 +130,18 @@ std::vector<StableGrasp> ExperienceStore::stable_grasps() const {
     g.id = s.integer(0);
     g.object_id = s.integer(1);
     g.grasp_index = s.integer(2);
-    g.T_object_start = json_pose_array(s.parsed(3));
-    g.start_dofs = json_vector(s.parsed(4));
-    g.T_object_palm = json_pose_array(s.parsed(5));
-    g.dofs = json_vector(s.parsed(6));
-    g.joints = json_vector(s.parsed(7));
-    g.selected = json_vector(s.parsed(8));
-    g.frame = s.parsed(9).get<std::vector<double>>();
-    g.contacts = sim::json_tactile_contacts(s.parsed(10));
+    try {
+      g.T_object_start = json_pose_array(s.parsed(3));
+      g.start_dofs = json_vector(s.parsed(4));
+      g.T_object_palm = json_pose_array(s.parsed(5));
+      g.dofs = json_vector(s.parsed(6));
+      g.joints = json_vector(s.parsed(7));
+      g.selected = json_vector(s.parsed(8));
+      g.frame = s.parsed(9).get<std::vector<double>>();
+      g.contacts = sim::json_tactile_contacts(s.parsed(10));
+    } catch (const std::exception& e) {
+      throw Error(path_ + ": stable grasp " + std::to_string(g.id) + ": malformed column: " + e.what());
+    }
     g.status = s.text(11);
     g.epsilon = s.real(12);
     g.volume = s.real(13);
@@ -195,17 +199,22 @@ std::vector<ExperienceRecord> ExperienceStore::experience(int stable_id, bool fu
     ExperienceRecord r;
     r.stable_id = stable_id;
     r.index = s.integer(0);
-    r.perturbation = json_perturbation(s.parsed(1));
     r.status = s.text(2);
-    r.T_object_palm = json_pose_array(s.parsed(3));
-    r.adj.motion = json_pose_array(s.parsed(4));
-    r.adj.selected = json_vector(s.parsed(5));
-    r.selected = json_vector(s.parsed(6));
-    r.contacts = sim::json_tactile_contacts(s.parsed(7));
-    if (full) {
-      r.dofs = json_vector(s.parsed(8));
-      r.joints = json_vector(s.parsed(9));
-      r.frame = s.parsed(10).get<std::vector<double>>();
+    try {
+      r.perturbation = json_perturbation(s.parsed(1));
+      r.T_object_palm = json_pose_array(s.parsed(3));
+      r.adj.motion = json_pose_array(s.parsed(4));
+      r.adj.selected = json_vector(s.parsed(5));
+      r.selected = json_vector(s.parsed(6));
+      r.contacts = sim::json_tactile_contacts(s.parsed(7));
+      if (full) {
+        r.dofs = json_vector(s.parsed(8));
+        r.joints = json_vector(s.parsed(9));
+        r.frame = s.parsed(10).get<std::vector<double>>();
+      }
+    } catch (const std::exception& e) {
+      throw Error(path_ + ": experience (" + std::to_string(stable_id) + ", " + std::to_string(r.index) +
+                  "): malformed column: " + e.what());
     }
     out.push_back(std::move(r));
   }

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <tuple>
 
 #include "geometry/internal.hpp"
@@ -32,6 +33,33 @@ std::string extension(const std::string& path) {
 }
 
 bool supported(const std::string& ext) { return ext == "off" || ext == "obj" || ext == "ply" || ext == "stl"; }
+
+// CGAL's PLY reader trusts two things in the header that a file can get wrong (undefined
+// behaviour, found by fuzzing): that a `property` line follows an `element` line, and
+// that a vertex's x, y, z are float or double. The header is checked here first. Empty
+// when fine, else the problem.
+std::string ply_header_problem(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string element;  // the current element's name; empty before the first
+  bool in_element = false;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream words(line);
+    std::string keyword, type, name;
+    words >> keyword;
+    if (keyword == "end_header") break;
+    if (keyword == "element") {
+      words >> element;
+      in_element = true;
+    }
+    if (keyword != "property") continue;
+    if (!in_element) return "PLY header: 'property' before any 'element'";
+    words >> type >> name;
+    const bool coordinate = (element == "vertex" || element == "vertices") && (name == "x" || name == "y" || name == "z");
+    if (coordinate && type != "float" && type != "float32" && type != "double" && type != "float64")
+      return "PLY header: vertex property '" + name + "' is '" + type + "' (expected float or double)";
+  }
+  return {};
+}
 
 double unit_factor(const std::string& units) {
   if (units == "m") return 1.0;
@@ -80,6 +108,10 @@ PolygonSoup read_polygon_soup(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": no such mesh file");
   if (!std::ifstream(path).good()) throw Error(path + ": cannot open mesh file for reading");
+  if (ext == "ply") {
+    const std::string problem = ply_header_problem(path);
+    if (!problem.empty()) throw Error(path + ": cannot parse as ply: " + problem);
+  }
   std::vector<Point> points;
   std::vector<std::vector<std::size_t>> polygons;
   bool ok = false;
@@ -148,18 +180,18 @@ std::string format_mesh(const TriMesh& mesh, const std::string& ext_in, const Me
   } else if (ext == "ply") {
     put("ply\nformat ascii 1.0\ncomment tactigrasp mesh\nelement vertex %zu\n", mesh.vertices.size());
     put("property double x\nproperty double y\nproperty double z\nelement face %zu\n", mesh.faces.size());
-    put("property list uchar int vertex_indices\nend_header\n");
+    out += "property list uchar int vertex_indices\nend_header\n";
     for (const Vec3& p : mesh.vertices) point("", p);
     for (const auto& f : mesh.faces) put("3 %d %d %d\n", f[0], f[1], f[2]);
   } else {
-    put("solid tactigrasp\n");
+    out += "solid tactigrasp\n";
     for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
       const Vec3 n = mesh.face_normal(f);
       put("facet normal %.6f %.6f %.6f\nouter loop\n", n.x(), n.y(), n.z());
       for (int v : mesh.faces[f]) point("vertex ", mesh.vertices[v]);
-      put("endloop\nendfacet\n");
+      out += "endloop\nendfacet\n";
     }
-    put("endsolid tactigrasp\n");
+    out += "endsolid tactigrasp\n";
   }
   return out;
 }

@@ -55,18 +55,24 @@ std::size_t merge_vertices(std::vector<Vec3>& pts, std::vector<int>& remap, doub
     std::iota(remap.begin(), remap.end(), 0);
     return 0;
   }
+  // Unsigned arithmetic: the products wrap instead of overflowing (cells far from the
+  // origin have indices up to 2^62).
   struct Hash {
     std::size_t operator()(const std::array<long long, 3>& k) const {
-      return static_cast<std::size_t>(k[0] * 73856093LL ^ k[1] * 19349663LL ^ k[2] * 83492791LL);
+      return static_cast<std::size_t>(k[0]) * 73856093u ^ static_cast<std::size_t>(k[1]) * 19349663u ^
+             static_cast<std::size_t>(k[2]) * 83492791u;
     }
+  };
+  // The grid only narrows the exact distance test below, so clamping a cell index (a
+  // coordinate beyond 2^62 cells, where a plain cast would be undefined) keeps the result.
+  auto cell = [tol](double x) {
+    return static_cast<long long>(std::clamp(std::floor(x / tol), -0x1p62, 0x1p62));
   };
   std::unordered_map<std::array<long long, 3>, std::vector<int>, Hash> grid;
   std::vector<Vec3> kept;
   std::size_t merged = 0;
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    const std::array<long long, 3> c{static_cast<long long>(std::floor(pts[i].x() / tol)),
-                                     static_cast<long long>(std::floor(pts[i].y() / tol)),
-                                     static_cast<long long>(std::floor(pts[i].z() / tol))};
+    const std::array<long long, 3> c{cell(pts[i].x()), cell(pts[i].y()), cell(pts[i].z())};
     int found = -1;
     for (int dx = -1; dx <= 1 && found < 0; ++dx)
       for (int dy = -1; dy <= 1 && found < 0; ++dy)

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tactigrasp/core/error.hpp"
+#include "tactigrasp/core/json.hpp"
 
 namespace tg::planning {
 
@@ -277,6 +278,13 @@ struct Reader {
     if (!j.is_number() || !std::isfinite(j.get<double>())) fail(path, "expected a finite number");
     return j.get<double>();
   }
+  int integer(const json& j, const std::string& path) const {
+    try {
+      return json_int(j, path);
+    } catch (const Error& e) {
+      throw Error(name + ": " + e.what());
+    }
+  }
   std::vector<double> numbers(const json& j, const std::string& path, std::size_t size = 0) const {
     if (!j.is_array()) fail(path, "expected an array of numbers");
     if (size && j.size() != size) fail(path, "expected " + std::to_string(size) + " numbers, got " + std::to_string(j.size()));
@@ -383,7 +391,7 @@ PatchSet patch_set_from_json(const json& j, const std::string& name) {
     if (f.contains("outlier_distance")) s.fit.outlier_distance = r.number(f["outlier_distance"], "fit.outlier_distance");
     if (f.contains("ridge")) s.fit.ridge = r.number(f["ridge"], "fit.ridge");
     if (f.contains("mesh_margin")) s.fit.mesh_margin = r.number(f["mesh_margin"], "fit.mesh_margin");
-    if (f.contains("mesh_cells")) s.fit.mesh_cells = static_cast<int>(r.number(f["mesh_cells"], "fit.mesh_cells"));
+    if (f.contains("mesh_cells")) s.fit.mesh_cells = r.integer(f["mesh_cells"], "fit.mesh_cells");
     try {
       s.fit.validate();
     } catch (const Error& e) {
@@ -414,7 +422,7 @@ PatchSet patch_set_from_json(const json& j, const std::string& name) {
     }
     if (pj.contains("rms")) p.rms = r.number(pj["rms"], path + ".rms");
     if (pj.contains("rms_all")) p.rms_all = r.number(pj["rms_all"], path + ".rms_all");
-    if (pj.contains("outliers")) p.outliers = static_cast<int>(r.number(pj["outliers"], path + ".outliers"));
+    if (pj.contains("outliers")) p.outliers = r.integer(pj["outliers"], path + ".outliers");
     s.patches.push_back(std::move(p));
   }
   return s;

@@ -19,13 +19,14 @@ json tactile_contacts_json(const std::vector<TactileContact>& cs) {
 
 std::vector<TactileContact> json_tactile_contacts(const json& a) {
   std::vector<TactileContact> cs;
+  if (!a.is_array()) throw Error("contacts: expected an array of contacts");
   for (const auto& e : a) {
     const Eigen::VectorXd v = json_vector(e, "contacts");
     if (v.size() != 11) throw Error("contacts: expected 11 numbers per contact");
     TactileContact c;
-    c.cell = static_cast<int>(v[0]);
-    c.pad = static_cast<int>(v[1]);
-    c.link = static_cast<int>(v[2]);
+    c.cell = json_int(e[0], "contacts: cell");
+    c.pad = json_int(e[1], "contacts: pad");
+    c.link = json_int(e[2], "contacts: link");
     c.position = Vec3(v[3], v[4], v[5]);
     c.orientation = Eigen::Quaterniond(v[9], v[6], v[7], v[8]);
     c.force = v[10];

@@ -82,6 +82,21 @@ TEST(MeshLoad, FileErrorsNameTheFile) {
   EXPECT_FALSE(load_error(truncated).empty());
 }
 
+// Found by fuzz/fuzz_mesh: CGAL's reader indexed the (empty) element list of this header,
+TEST(MeshLoad, PlyHeadersCgalWouldMisreadAreRejected) {
+  const std::string p = write_file(scratch_dir() / "property_first.ply",
+                                   "ply\nformat ascii 1.0\nproperty float x\nelement vertex 1\nend_header\n0\n");
+  EXPECT_NE(load_error(p).find(p + ": cannot parse as ply: PLY header: 'property' before any 'element'"), std::string::npos)
+      << load_error(p);
+  // and one with an integer coordinate: CGAL's reader dereferenced a null float property.
+  const std::string q = write_file(scratch_dir() / "int_coordinate.ply",
+                                   "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty int32 y\n"
+                                   "property float z\nend_header\n0 0 0\n");
+  EXPECT_NE(load_error(q).find(q + ": cannot parse as ply: PLY header: vertex property 'y' is 'int32' (expected float or double)"),
+            std::string::npos)
+      << load_error(q);
+}
+
 TEST(MeshLoad, EmptyMeshIsRejected) {
   const auto dir = scratch_dir();
   const std::string p = write_file(dir / "empty.off", "OFF\n0 0 0\n");

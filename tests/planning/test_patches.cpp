@@ -262,6 +262,13 @@ TEST(Patches, JsonRoundTripAndErrorsNameTheField) {
   bad = j;
   bad["fit"]["loss"] = "tukey";
   expect_error(bad, "fit.loss");
+  // Integer fields: a value outside int or with a fraction is an error, not a cast.
+  bad = j;
+  bad["fit"]["mesh_cells"] = 1e300;
+  expect_error(bad, "fit.mesh_cells");
+  bad = j;
+  bad["patches"][0]["outliers"] = 0.5;
+  expect_error(bad, "patches[0].outliers");
   EXPECT_THROW(planning::load_patch_set("/nonexistent/p.json"), Error);
 }
 

@@ -12,6 +12,9 @@ namespace tg {
 nlohmann::json vector_json(const Eigen::VectorXd& v);
 /// tg::Error naming `what` unless `j` is an array of numbers.
 Eigen::VectorXd json_vector(const nlohmann::json& j, const std::string& what = "vector");
+/// A number with an integral value that fits an int; tg::Error naming `what` otherwise
+/// (a plain get<int>() of 1e300 or 0.5 would be undefined or silently truncated).
+int json_int(const nlohmann::json& j, const std::string& what);
 nlohmann::json vec3_json(const Vec3& v);
 
 /// Results: {"position": [x, y, z], "orientation_xyzw": [qx, qy, qz, qw]}.

@@ -19,7 +19,7 @@ for t in "${targets[@]}"; do
       -max_len=65536 -artifact_prefix="$findings/" -print_final_stats=1 > "$build/findings/$t.log" 2>&1
   rc=$?
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$build/findings/$t.log" | grep -o '[0-9]*$')
-  echo "fuzz_$t: ${runs:-?} executions in ${seconds}s, exit $rc"
+  echo "fuzz_$t: ${runs:-?} executions (limit ${seconds} s), exit $rc"
   [ $rc -eq 0 ] || failed+=("$t")
 done
 if [ ${#failed[@]} -ne 0 ]; then

@@ -54,7 +54,7 @@ namespace {
 // range given in degrees is drawn exactly as written); `_deg` or radians.
 using Range = std::pair<double SamplingRanges::*, double SamplingRanges::*>;
 void degree_range(Schema<SamplingRanges>& d, const char* key, Range r, const char* doc) {
-  auto [lo, hi] = r;
+  const auto lo = r.first, hi = r.second;  // not a structured binding: clang 14 cannot capture one
   d.custom(
       key, "[lo, hi]", unit::deg,
       [lo, hi](SamplingRanges& s, const YamlNode& n, double k) {

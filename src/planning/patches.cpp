@@ -441,7 +441,7 @@ PatchSet load_patch_set(const std::string& path) {
   json j;
   try {
     j = json::parse(f);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number like 1e999
     throw Error(path + ": not valid JSON (" + std::string(e.what()) + ")");
   }
   return patch_set_from_json(j, path);

@@ -5,11 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/rng.hpp"
 #include "tactigrasp/planning/patches.hpp"
+#include "test_files.hpp"
 
 using namespace tg;
 using planning::Patch;
@@ -270,6 +272,16 @@ TEST(Patches, JsonRoundTripAndErrorsNameTheField) {
   bad["patches"][0]["outliers"] = 0.5;
   expect_error(bad, "patches[0].outliers");
   EXPECT_THROW(planning::load_patch_set("/nonexistent/p.json"), Error);
+  // Found by fuzz/fuzz_patches: a number beyond double's range is nlohmann's out_of_range,
+  // not a parse_error, and escaped the reader.
+  const std::string huge = test::temp_file("planning", "huge.json");
+  std::ofstream(huge) << R"({"format": "tactigrasp-patches", "version": 1e999})";
+  try {
+    planning::load_patch_set(huge);
+    ADD_FAILURE() << "no error for 1e999";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(huge + ": not valid JSON"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Patches, OptionsValidateNameTheField) {

@@ -97,7 +97,7 @@ target_compile_features(tactigrasp INTERFACE cxx_std_20)  # the public headers a
 add_library(tactigrasp::tactigrasp ALIAS tactigrasp)
 
 # ---- the command-line tool -----------------------------------------------------------
-# The commands in a static library of their own: the option-parsing fuzz target uses them too.
+# The commands in a static library of their own, apart from main().
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
 list(FILTER cli_srcs EXCLUDE REGEX "/main\\.cpp$")
 add_library(tg_cli STATIC ${cli_srcs})

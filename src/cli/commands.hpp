@@ -16,7 +16,7 @@ inline void renamed_flag(CLI::App& cmd, const std::string& old_flag, const std::
 }
 
 /// The whole command line: every command below, the --help-all flag and the footer
-/// (main.cpp, and the fuzz target of the option parsing).
+/// (main.cpp).
 void add_all_commands(CLI::App& app);
 
 void add_hand_commands(CLI::App& app);

@@ -1,7 +1,5 @@
 #include "experiments/spec_yaml.hpp"
 
-#include <filesystem>
-
 namespace tg::experiments {
 
 const Schema<experience::AdjustOptions>& adjust_block_schema() {
@@ -26,11 +24,6 @@ const Schema<sim::AdjustmentOptions>& execution_block_schema() {
     return s;
   }();
   return schema;
-}
-
-std::string spec_relative_path(const YamlNode& node, const std::string& spec_path) {
-  const std::filesystem::path p = node.as<std::string>();
-  return p.is_absolute() ? p.string() : (std::filesystem::path(spec_path).parent_path() / p).lexically_normal().string();
 }
 
 }  // namespace tg::experiments

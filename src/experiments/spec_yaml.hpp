@@ -1,7 +1,5 @@
 #pragma once
 // YAML blocks more than one experiment's spec reads, read one way.
-#include <string>
-
 #include "tactigrasp/core/schema.hpp"
 #include "tactigrasp/experience/adjustment.hpp"
 #include "tactigrasp/sim/adjustment.hpp"
@@ -12,7 +10,5 @@ namespace tg::experiments {
 const Schema<experience::AdjustOptions>& adjust_block_schema();
 /// `execution: {standoff, max_backoff}` (Sec. 4.6).
 const Schema<sim::AdjustmentOptions>& execution_block_schema();
-/// A path in a spec, absolute against the spec file's folder.
-std::string spec_relative_path(const YamlNode& node, const std::string& spec_path);
 
 }  // namespace tg::experiments

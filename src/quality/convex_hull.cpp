@@ -108,20 +108,19 @@ HullFacet<D> export_facet(const typename detail::HullEngine<D>::Facet& f) {
 }
 
 // Inserts `apex` through its visible facet `fid` and hands the points that were outside
-// the removed facets to the new ones; `now_inside(i)` hears of each point that no new
-// facet sees. Returns false on a numerical failure.
-template <int D, class NowInside>
-bool insert_point(detail::HullEngine<D>& h, int apex, int fid, std::vector<int>& pending,
-                  NowInside&& now_inside) {
+// the removed facets to the new ones (a point no new facet sees is inside the hull now).
+// Returns false on a numerical failure.
+template <int D>
+bool insert_point(detail::HullEngine<D>& h, int apex, int fid, std::vector<int>& pending) {
   if (!h.insert(apex, fid)) return false;
   const auto& F = h.facets();
   pending.clear();
   for (int v : h.visible())
-    for (int i : F[v].outside)
+    for (int i = F[v].head; i >= 0; i = h.next_outside(i))
       if (i != apex) pending.push_back(i);
   h.release_visible();
-  for (int i : pending)
-    if (!h.assign(i, h.new_facets())) now_inside(i);
+  h.set_candidates(h.new_facets());
+  for (int i : pending) h.assign(i);
   return true;
 }
 
@@ -129,20 +128,32 @@ template <int D>
 bool quickhull(detail::HullEngine<D>& h, int n) {
   const auto& F = h.facets();
   const std::vector<int> initial = h.alive_facets();
+  h.set_candidates(initial);
   for (int i = 0; i < n; ++i)
-    if (!h.vertex_flags()[i]) h.assign(i, initial);
+    if (!h.vertex_flags()[i]) h.assign(i);
   std::vector<int> stack, pending;
   for (int fid : initial)
-    if (!F[fid].outside.empty()) stack.push_back(fid);
+    if (F[fid].has_outside()) stack.push_back(fid);
   while (!stack.empty()) {
     const int fid = stack.back();
     stack.pop_back();
-    if (!F[fid].alive || F[fid].outside.empty()) continue;
-    if (!insert_point(h, F[fid].far, fid, pending, [](int) {})) return false;
+    if (!F[fid].alive || !F[fid].has_outside()) continue;
+    if (!insert_point(h, F[fid].far, fid, pending)) return false;
     for (int nf : h.new_facets())
-      if (!F[nf].outside.empty()) stack.push_back(nf);
+      if (F[nf].has_outside()) stack.push_back(nf);
   }
   return true;
+}
+
+// One engine per thread and dimension, reused across hulls: evaluating many grasps then
+// allocates nothing after the first (fresh pages cost as much as the hull on small sets).
+// Buffers over kKeepBytes are freed after the run.
+constexpr std::size_t kKeepBytes = std::size_t{128} << 20;
+
+template <int D>
+detail::HullEngine<D>& workspace() {
+  static thread_local detail::HullEngine<D> engine;
+  return engine;
 }
 
 constexpr double factorial(int d) { return d <= 1 ? 1.0 : d * factorial(d - 1); }
@@ -163,7 +174,8 @@ int run_search(const double* points, std::size_t n, const HullOptions& options, 
   const int ni = static_cast<int>(n);
   const int joggles = with_joggle<D>(pre.data.data(), n, options, pre.max_abs, pre.tol,
                                      [&](const double* p, double t) {
-    detail::HullEngine<D> h(p, ni, t);
+    detail::HullEngine<D>& h = workspace<D>();
+    h.reset(p, ni, t);
     const int dim = h.init(options.dimension_tolerance * pre.max_abs);
     if (dim < 0) {
       why = "degenerate initial simplex";
@@ -178,6 +190,7 @@ int run_search(const double* points, std::size_t n, const HullOptions& options, 
     }
     return search(h, p, t, why);
   });
+  if (workspace<D>().footprint() > kKeepBytes) workspace<D>().release();
   if (joggles < 0) {
     r = Result{};
     r.status = HullStatus::failed;
@@ -243,43 +256,32 @@ NearestFacetResult<D> nearest_facet(const double* points, std::size_t n,
     const auto& F = h.facets();
     using Item = std::tuple<double, int, std::uint32_t>;
     std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
-    const std::vector<int> initial = h.alive_facets();
-    for (int fid : initial) heap.emplace(F[fid].b, fid, F[fid].gen);
-    // Points outside the current polytope Q, partitioned over its facets as in Quickhull.
-    // Points inside Q are below every facet of Q, so only these need support queries.
-    std::vector<int> live, pending;
-    std::vector<char> dead(n, 0);
-    for (int i = 0; i < ni; ++i) {
-      if (!h.vertex_flags()[i] && h.assign(i, initial))
-        live.push_back(i);
-      else
-        dead[i] = 1;
-    }
+    for (int fid : h.alive_facets()) heap.emplace(F[fid].b, fid, F[fid].gen);
+    // Support queries scan every point not yet a vertex: with n <= a few thousand that is
+    // cheaper than partitioning the points over the new facets after each insertion.
+    std::vector<int> live;
+    for (int i = 0; i < ni; ++i)
+      if (!h.vertex_flags()[i]) live.push_back(i);
     std::size_t built = heap.size(), inserted = 0;
     while (!heap.empty()) {
       const auto [b, fid, gen] = heap.top();
       heap.pop();
       const auto& f = F[fid];
       if (!f.alive || f.gen != gen) continue;
-      // Support query along the facet normal over the live points: a point beyond the
-      // facet means it is not a hull facet yet.
+      // Support query along the facet normal: a point beyond the facet means it is not a
+      // hull facet yet.
       int apex = -1;
+      std::size_t at = 0;
       double best = f.b + t;
-      for (std::size_t q = 0; q < live.size();) {
-        const int i = live[q];
-        if (dead[i]) {
-          live[q] = live.back();
-          live.pop_back();
-          continue;
-        }
-        const double* x = p + static_cast<std::ptrdiff_t>(D) * i;
+      for (std::size_t q = 0; q < live.size(); ++q) {
+        const double* x = p + static_cast<std::ptrdiff_t>(D) * live[q];
         double s = 0.0;
         for (int k = 0; k < D; ++k) s += f.n[k] * x[k];
         if (s > best) {
           best = s;
-          apex = i;
+          apex = live[q];
+          at = q;
         }
-        ++q;
       }
       if (apex < 0) {
         r.status = HullStatus::ok;
@@ -289,11 +291,13 @@ NearestFacetResult<D> nearest_facet(const double* points, std::size_t n,
         r.insertions = inserted;
         return true;
       }
-      if (!insert_point(h, apex, fid, pending, [&](int i) { dead[i] = 1; })) {
+      if (!h.insert(apex, fid)) {
         why = h.failure();
         return false;
       }
-      dead[apex] = 1;
+      h.release_visible();
+      live[at] = live.back();
+      live.pop_back();
       ++inserted;
       built += h.new_facets().size();
       for (int nf : h.new_facets()) heap.emplace(F[nf].b, nf, F[nf].gen);

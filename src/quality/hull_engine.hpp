@@ -35,15 +35,40 @@ class HullEngine {
     bool alive = false;
     int far = -1;             // farthest outside point (Quickhull mode)
     double far_d = 0.0;
-    std::vector<int> outside;
+    int head = -1, tail = -1;  // outside points, a list threaded through next_
+    bool has_outside() const { return head >= 0; }
   };
 
-  /// `pts` holds n points of D contiguous doubles; it must outlive the engine.
-  HullEngine(const double* pts, int n, double tol) : p_(pts), n_(n), tol_(tol) {
+  /// Starts a new hull on `pts` (n points of D contiguous doubles, which must outlive the
+  /// run). The buffers keep their capacity, so an engine reused for many hulls allocates
+  /// (and page-faults) only while it grows.
+  void reset(const double* pts, int n, double tol) {
+    p_ = pts;
+    n_ = n;
+    tol_ = tol;
     double m = 0.0;
     for (int i = 0; i < D * n; ++i) m = std::max(m, std::abs(pts[i]));
     residual_ = kResidual * m;
+    f_.clear();
+    marks_.clear();
+    free_.clear();
+    visible_.clear();
+    new_.clear();
+    vertex_.assign(static_cast<std::size_t>(n), 0);
+    next_.assign(static_cast<std::size_t>(n), -1);
+    stamp_ = hstamp_ = 0;
+    failure_ = "";
   }
+
+  /// Bytes held by the buffers that grow with the hull's facet count.
+  std::size_t footprint() const {
+    return f_.capacity() * sizeof(Facet) + marks_.capacity() * sizeof(Marks) +
+           packed_.capacity() * sizeof(Packed) + links_.capacity() * sizeof(Link) +
+           cands_.capacity() * sizeof(Candidate) + table_.capacity() * sizeof(int);
+  }
+
+  /// Frees every buffer (an engine kept for reuse holds at most what one hull needs).
+  void release() { *this = HullEngine(); }
 
   double tol() const { return tol_; }
   const std::vector<Facet>& facets() const { return f_; }
@@ -265,7 +290,7 @@ class HullEngine {
       Facet& f = f_[fid];
       f.alive = false;
       ++f.gen;
-      f.outside.clear();
+      f.head = f.tail = -1;
       f.far = -1;
       free_.push_back(fid);
     }
@@ -279,40 +304,62 @@ class HullEngine {
   const std::vector<char>& vertex_flags() const { return vertex_; }
   const std::array<double, D>& centre() const { return centre_; }
 
-  /// Assigns point i to the first facet among `candidates` it lies beyond; false if none.
-  template <class Range>
-  bool assign(int i, const Range& candidates) {
-    for (int fid : candidates) {
-      Facet& f = f_[fid];
-      const double d = dist(f, i);
+  /// Makes `ids` the facets that assign() tries, in this order. Their planes are packed
+  /// contiguously: assign() is the hot loop of Quickhull.
+  void set_candidates(const std::vector<int>& ids) {
+    packed_.resize(ids.size());
+    for (std::size_t q = 0; q < ids.size(); ++q) {
+      const Facet& f = f_[ids[q]];
+      for (int k = 0; k < D; ++k) packed_[q].n[k] = f.n[k];
+      packed_[q].b = f.b;
+      packed_[q].id = ids[q];
+    }
+  }
+
+  /// Appends point i to the outside list of the first candidate facet it lies beyond (none:
+  /// the point is inside).
+  void assign(int i) {
+    const double* x = point(i);
+    for (const Packed& c : packed_) {
+      double d = -c.b;  // as dist()
+      for (int k = 0; k < D; ++k) d += c.n[k] * x[k];
       if (d > tol_) {
-        f.outside.push_back(i);
+        Facet& f = f_[c.id];
+        next_[i] = -1;
+        if (f.tail < 0)
+          f.head = i;
+        else
+          next_[f.tail] = i;
+        f.tail = i;
         if (d > f.far_d || f.far < 0) {
           f.far = i;
           f.far_d = d;
         }
-        return true;
+        return;
       }
     }
-    return false;
   }
+
+  /// The point after i in its facet's outside list, or -1.
+  int next_outside(int i) const { return next_[i]; }
 
   /// |det(v_1 - c, ..., v_D - c)| for the facet's vertices v and the interior point c:
   /// D! times the volume of the cone from c over the facet (Gaussian elimination with
   /// partial pivoting).
   double cone_det(int fid) const {
-    double a[D][D];
+    double m[D][D];
+    double* a[D];  // rows, swapped by pointer
     for (int j = 0; j < D; ++j) {
       const double* x = point(f_[fid].v[j]);
-      for (int k = 0; k < D; ++k) a[j][k] = x[k] - centre_[k];
+      for (int k = 0; k < D; ++k) m[j][k] = x[k] - centre_[k];
+      a[j] = m[j];
     }
     double det = 1.0;
     for (int r = 0; r < D; ++r) {
       int br = r;
       for (int i = r + 1; i < D; ++i)
         if (std::abs(a[i][r]) > std::abs(a[br][r])) br = i;
-      if (br != r)
-        for (int k = r; k < D; ++k) std::swap(a[r][k], a[br][k]);
+      std::swap(a[r], a[br]);
       const double p = a[r][r];
       if (p == 0.0) return 0.0;
       det *= p;
@@ -360,6 +407,12 @@ class HullEngine {
   // about what elimination leaves.
   static constexpr double kResidual = 1.0 * D * std::numeric_limits<double>::epsilon();
 
+  struct Packed {
+    double n[D];
+    double b;
+    int id;
+  };
+
   struct Link {
     std::array<int, D - 2> key;
     int facet;
@@ -391,6 +444,7 @@ class HullEngine {
     f.alive = true;
     f.far = -1;
     f.far_d = 0.0;
+    f.head = f.tail = -1;
     marks_[id] = Marks{};
     return id;
   }
@@ -451,10 +505,7 @@ class HullEngine {
     return m.horizon;
   }
 
-  void is_vertex_(int i) {
-    if (vertex_.empty()) vertex_.assign(static_cast<std::size_t>(n_), 0);
-    vertex_[i] = 1;
-  }
+  void is_vertex_(int i) { vertex_[i] = 1; }
 
   // Hyperplane through the facet's vertices: null vector of the (D-1) x D edge matrix by
   // elimination with pivoting over columns.
@@ -515,9 +566,9 @@ class HullEngine {
     return true;
   }
 
-  const double* p_;
-  int n_;
-  double tol_;
+  const double* p_ = nullptr;
+  int n_ = 0;
+  double tol_ = 0.0;
   double residual_ = 0.0;
   std::array<double, D> centre_{};
   std::vector<Facet> f_;
@@ -527,6 +578,8 @@ class HullEngine {
   std::vector<Candidate> cands_;
   std::vector<int> table_;
   std::vector<char> vertex_;
+  std::vector<int> next_;  // outside-list successor of each point
+  std::vector<Packed> packed_;
   std::uint32_t stamp_ = 0;
   std::uint32_t hstamp_ = 0;
   const char* failure_ = "";

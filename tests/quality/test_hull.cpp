@@ -14,6 +14,7 @@
 #include <numbers>
 #include <numeric>
 #include <set>
+#include <thread>
 
 #include "tactigrasp/core/rng.hpp"
 #include "tactigrasp/quality/convex_hull.hpp"
@@ -49,7 +50,8 @@ template <int D>
 struct CgalHull {
   std::set<std::array<int, D>> facets;
   double volume = 0.0;
-  double origin_distance = std::numeric_limits<double>::infinity();
+  double origin_distance = std::numeric_limits<double>::infinity();  // conditioned facets
+  bool all_conditioned = true;
 };
 
 template <int D>
@@ -85,13 +87,22 @@ CgalHull<D> cgal_hull(const Points<D>& p) {
       }
       std::sort(f.begin(), f.end());
       out.facets.insert(f);
-      // Facet plane through the D vertices, from the kernel of the edge matrix.
-      Eigen::Matrix<double, D - 1, D> e;
+      // Facet plane through the D vertices: the edge matrix's right singular vector of the
+      // smallest singular value (an LU kernel's rank threshold misreads thin facets).
+      Eigen::Matrix<double, D, D> e = Eigen::Matrix<double, D, D>::Zero();
       for (int j = 1; j < D; ++j) e.row(j - 1) = (m.col(j) - m.col(0)).transpose();
-      Eigen::Matrix<double, D, 1> nrm = e.fullPivLu().kernel().col(0).normalized();
+      const Eigen::Matrix<double, D, 1> nrm =
+          Eigen::JacobiSVD<Eigen::Matrix<double, D, D>>(e, Eigen::ComputeFullV).matrixV().col(D - 1);
       double b = nrm.dot(m.col(0));
       const Eigen::Matrix<double, D, 1> centroid = p.rowwise().mean();
       if (nrm.dot(centroid) > b) b = -b;
+      // A cell through nearly coplanar points (rounded copies of coplanar ones) is exact
+      // for CGAL, but its plane is not computable in doubles: only conditioned facets count.
+      const auto sv = Eigen::JacobiSVD<Eigen::Matrix<double, D, D>>(e).singularValues();
+      if (!(sv(D - 2) > 1e-8 * sv(0))) {
+        out.all_conditioned = false;
+        continue;
+      }
       out.origin_distance = std::min(out.origin_distance, b);
     } else {
       Eigen::Matrix<double, D, D> m;
@@ -424,4 +435,118 @@ TEST(ConvexHull, DegenerateBoxFrictionConeSetsMatchCgal) {
     ASSERT_EQ(e.status, HullStatus::ok);
     EXPECT_LT(rel(e.origin_distance, r.origin_distance), r.joggles == 0 ? 1e-9 : 1e-8);
   }
+}
+
+namespace {
+
+enum class Kind { sphere, box, ellipsoid, cloud };
+
+// The benchmark's set kinds at random: friction-cone wrenches (8 edges, mu = 1) of
+// contacts at random directions on a sphere about its centre (all wrenches cospherical),
+// a box (exact coplanarities) and an ellipsoid, and Gaussian clouds.
+Points<6> kind_set(Kind kind, int contacts, tg::Rng& rng) {
+  if (kind == Kind::cloud) return gaussian<6>(8 * contacts, rng);
+  const Eigen::Vector3d half(0.05, 0.03, 0.02);
+  std::vector<Contact> cs;
+  for (int i = 0; i < contacts; ++i) {
+    const Eigen::Vector3d d =
+        Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()).normalized();
+    Contact c;
+    if (kind == Kind::sphere) {
+      c.position = 0.04 * d;
+      c.normal = d;
+    } else if (kind == Kind::ellipsoid) {
+      c.position = d.cwiseProduct(half);
+      c.normal = d.cwiseQuotient(half).normalized();
+    } else {
+      Eigen::Index k;
+      d.cwiseQuotient(half).cwiseAbs().maxCoeff(&k);
+      c.position = d * (half[k] / std::abs(d[k]));
+      c.normal = Eigen::Vector3d::Unit(k) * (d[k] > 0 ? 1.0 : -1.0);
+    }
+    cs.push_back(c);
+  }
+  WrenchOptions o;
+  o.torque_scale = kind == Kind::sphere ? 0.04 : half.norm();
+  return build_wrench_set(cs, o).wrenches;
+}
+
+}  // namespace
+
+// The epsilon-only search against the full hull and CGAL on every benchmark kind, plain
+// and made degenerate: duplicated wrenches, and the set shifted so that the origin is
+// near or beyond the boundary (no force closure).
+TEST(NearestFacet, MatchesFullHullAndCgalOnEveryBenchmarkKind) {
+  tg::Rng rng(31);
+  int closure = 0, open = 0;
+  for (Kind kind : {Kind::sphere, Kind::box, Kind::ellipsoid, Kind::cloud}) {
+    for (int rep = 0; rep < 24; ++rep) {
+      Points<6> p = kind_set(kind, 3 + static_cast<int>(rng.below(10)), rng);
+      if (rep % 3 == 1) {  // duplicates
+        Points<6> q(6, p.cols() + p.cols() / 2);
+        q << p, p.leftCols(p.cols() / 2);
+        p = q;
+      } else if (rep % 3 == 2) {  // the origin moved towards (or past) the boundary
+        p.colwise() -= p.col(0) * rng.uniform(0.3, 1.5);
+      }
+      const auto full = convex_hull<6>(p);
+      const auto e = nearest_facet<6>(p);
+      ASSERT_EQ(full.status, e.status) << full.message << " / " << e.message;
+      if (full.status != HullStatus::ok) continue;
+      const auto c = cgal_hull<6>(p);
+      const double tol = full.joggles == 0 && e.joggles == 0 ? 1e-9 : 1e-7;
+      if (full.origin_distance > full.tolerance) {
+        ++closure;
+        EXPECT_LT(rel(e.origin_distance, full.origin_distance), tol) << int(kind) << " " << rep;
+        if (c.all_conditioned)
+          EXPECT_LT(rel(e.origin_distance, c.origin_distance), tol) << int(kind) << " " << rep;
+        else  // every conditioned CGAL facet still bounds epsilon from above
+          EXPECT_LE(e.origin_distance, c.origin_distance * (1 + tol)) << int(kind) << " " << rep;
+        // The facet found supports every point (epsilon <= its offset), and the support
+        // function is >= epsilon in every direction (the ball of radius epsilon is inside).
+        auto support = [&](const Eigen::Matrix<double, 6, 1>& u) {
+          double h = -std::numeric_limits<double>::infinity();
+          for (int i = 0; i < p.cols(); ++i) h = std::max(h, u.dot(p.col(i)));
+          return h;
+        };
+        EXPECT_LE(support(e.facet.normal), e.facet.offset + 10 * e.tolerance);
+        for (int k = 0; k < 200; ++k) {
+          const Eigen::Matrix<double, 6, 1> u = gaussian<6>(1, rng).col(0).normalized();
+          EXPECT_GE(support(u), e.origin_distance - 10 * e.tolerance);
+        }
+      } else {
+        ++open;
+        EXPECT_LE(e.origin_distance, e.tolerance) << int(kind) << " " << rep;
+      }
+    }
+  }
+  EXPECT_GT(closure, 40);
+  EXPECT_GT(open, 8);
+}
+
+// The engine is reused between calls on one thread (its buffers are kept): a hull must not
+// depend on what was computed before it, nor on another thread computing at the same time.
+TEST(ConvexHull, ReusedEngineGivesIdenticalResults) {
+  tg::Rng rng(5);
+  const Points<6> a = kind_set(Kind::sphere, 12, rng);
+  const Points<6> b = gaussian<6>(400, rng);
+  const auto a1 = convex_hull<6>(a);
+  const auto e1 = nearest_facet<6>(a);
+  const auto b1 = convex_hull<6>(b);
+  ASSERT_EQ(a1.status, HullStatus::ok);
+  ASSERT_EQ(b1.status, HullStatus::ok);
+  const auto a2 = convex_hull<6>(a);
+  const auto e2 = nearest_facet<6>(a);
+  EXPECT_EQ(a2.volume, a1.volume);
+  EXPECT_EQ(a2.origin_distance, a1.origin_distance);
+  EXPECT_EQ(facet_set<6>(a2), facet_set<6>(a1));
+  EXPECT_EQ(e2.origin_distance, e1.origin_distance);
+  EXPECT_EQ(e2.facet.vertices, e1.facet.vertices);
+  HullResult<6> t1, t2;
+  std::thread other([&] { t2 = convex_hull<6>(b); });
+  t1 = convex_hull<6>(a);
+  other.join();
+  EXPECT_EQ(t1.volume, a1.volume);
+  EXPECT_EQ(t2.volume, b1.volume);
+  EXPECT_EQ(facet_set<6>(t2), facet_set<6>(b1));
 }

@@ -88,6 +88,8 @@ tg_module(experience DEPS tg_learning)
 tg_module(pipeline  DEPS tg_experience tg_planning tg_physics)
 # Datasets, the experience builder (Algorithm 2), every experiment and benchmark.
 tg_module(experiments DEPS tg_pipeline)
+# The 3-D viewer pages (one HTML file each) of grasps, patches, plans, lifts and trials.
+tg_module(viz DEPS tg_experiments)
 # CGAL is a private dependency of geometry (mesh I/O) so its heavy headers stay there.
 target_link_libraries(tg_geometry PRIVATE CGAL::CGAL)
 

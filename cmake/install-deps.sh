@@ -24,6 +24,8 @@ packages=(
   python3-matplotlib     # plots in bench/
   pybind11-dev python3-pybind11 python3-dev  # the Python package (python/), for /usr/bin/python3
   python3-numpy python3-pytest               # its arrays and its tests
+  libjs-three            # three.js r111 + OrbitControls, inlined into `tactigrasp view` pages
+  chromium               # headless browser of the viewer tests (tests/viz)
 )
 
 missing=()

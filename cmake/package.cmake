@@ -33,6 +33,23 @@ foreach(script ${TG_PLOT_SCRIPTS})
   file(CREATE_LINK ${script} ${tg_build_data}/scripts/${name} SYMBOLIC)
 endforeach()
 
+# The viewer's scripts (viz::render_html inlines them into every page): three.js and its
+# OrbitControls from Debian's libjs-three, never copied into the source tree, and the
+# viewer's own script and style from src/viz/web/.
+find_file(TG_THREE_JS three.min.js PATHS /usr/share/javascript/three NO_DEFAULT_PATH)
+find_file(TG_ORBIT_CONTROLS_JS OrbitControls.js PATHS /usr/share/javascript/three/examples/js/controls NO_DEFAULT_PATH)
+set(TG_VIEWER_ASSETS ${PROJECT_SOURCE_DIR}/src/viz/web/viewer.js ${PROJECT_SOURCE_DIR}/src/viz/web/viewer.css)
+if(TG_THREE_JS AND TG_ORBIT_CONTROLS_JS)
+  list(APPEND TG_VIEWER_ASSETS ${TG_THREE_JS} ${TG_ORBIT_CONTROLS_JS})
+else()
+  message(WARNING "three.js not found (Debian's libjs-three): `tactigrasp view` will fail; run cmake/install-deps.sh")
+endif()
+file(MAKE_DIRECTORY ${tg_build_data}/viewer)
+foreach(asset ${TG_VIEWER_ASSETS})
+  get_filename_component(name ${asset} NAME)
+  file(CREATE_LINK ${asset} ${tg_build_data}/viewer/${name} SYMBOLIC)
+endforeach()
+
 # ---- install ---------------------------------------------------------------------------
 install(TARGETS tactigrasp_cli RUNTIME DESTINATION bin)
 install(DIRECTORY include/ DESTINATION include)
@@ -41,6 +58,7 @@ foreach(dir ${TG_DATA_DIRS})
   install(DIRECTORY ${dir} DESTINATION ${TG_DATA_DESTINATION}/${parent})
 endforeach()
 install(FILES ${TG_PLOT_SCRIPTS} DESTINATION ${TG_DATA_DESTINATION}/scripts)
+install(FILES ${TG_VIEWER_ASSETS} DESTINATION ${TG_DATA_DESTINATION}/viewer)
 
 # Every module, exported as tactigrasp::<module> (tg_core -> tactigrasp::core).
 foreach(target ${TG_MODULES})

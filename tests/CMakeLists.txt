@@ -28,6 +28,16 @@ tg_module_tests(experience)
 tg_module_tests(pipeline)
 tg_module_tests(experiments)
 tg_module_tests(cli)
+tg_module_tests(viz)
+
+# The viewer's pages in headless Chromium (tests/viz/browser_test.py; skipped, exit 77, when
+# chromium is missing: cmake/install-deps.sh installs it).
+foreach(case grasp patches trial)
+  add_test(NAME viz_browser_${case}
+    COMMAND ${TG_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/viz/browser_test.py ${case} --cli $<TARGET_FILE:tactigrasp_cli>
+            --source ${PROJECT_SOURCE_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/viz_browser)
+  set_tests_properties(viz_browser_${case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS browser)
+endforeach()
 
 # The CLI tests run the tactigrasp binary.
 if(TARGET test_cli)

@@ -20,6 +20,7 @@ void add_all_commands(CLI::App& app) {
   add_explore_commands(app);
   add_run_commands(app);
   add_schema_commands(app);
+  add_view_commands(app);
 }
 
 }  // namespace tg::cli

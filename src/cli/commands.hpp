@@ -41,5 +41,6 @@ void add_experience_commands(CLI::App& app);  // experience build/info/query, ex
 void add_explore_commands(CLI::App& app);     // explore, explore-and-plan, experiment patches
 void add_run_commands(CLI::App& app);         // run PROBLEM.yaml (the closed loop)
 void add_schema_commands(CLI::App& app);      // schema NAME (reference pages of problem files)
+void add_view_commands(CLI::App& app);        // view grasp|plan|patches|lift|trial (HTML pages)
 
 }  // namespace tg::cli

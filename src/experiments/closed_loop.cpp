@@ -230,14 +230,55 @@ ClosedLoopSummary summarise_closed_loop(const std::vector<const ClosedLoopTrial*
   return s;
 }
 
-ClosedLoopResult run_closed_loop(const ClosedLoopSpec& spec_in, const experience::ExperienceData& data,
-                                 const hand::HandModel& hand, const std::string& catalog,
-                                 const learning::StabilityModel* model, const ExperimentOptions& options,
-                                 const std::string& checkpoint_path) {
+namespace {
+
+// What one object's trials share: its stable grasps as experience, the first of them as
+// the planned grasp, the object on the table and the database's quality settings.
+struct ObjectTrials {
+  experience::ExperienceIndex index;
+  const experience::StableGrasp* planned = nullptr;
+  sim::Scene scene;
+  sim::GraspQuality quality;
+  TrialContext context(const learning::StabilityModel* model) const { return {&quality, &index, planned, model}; }
+};
+
+ObjectTrials object_trials(const experience::ExperienceData& data, const experience::ObjectRecord& o,
+                           const hand::HandModel& hand, const std::string& catalog) {
+  std::vector<int> ids;
+  experience::ExperienceIndex index = experience::make_index(data, o.id, &ids);
+  if (ids.empty()) throw Error("pipeline run: object '" + o.name + "' has no stable grasp in the database");
+  geometry::ResolveOptions ro;
+  ro.catalog_path = catalog;
+  sim::Scene scene = sim::Scene::on_table(hand, sim::load_object(o.name, ro));
+  sim::GraspQuality quality = experience::spec_quality(data.spec, scene.object());
+  return {std::move(index), &data.stable[ids.front()], std::move(scene), std::move(quality)};
+}
+
+// Trial t of the object with database id `object_id`: its pose error and ODE seed. Keyed by
+// the database's object id: a subset of objects sees the same errors.
+void draw_trial(const ClosedLoopSpec& spec, const experience::ExperienceData& data, int object_id,
+                ClosedLoopTrial& tr) {
+  const auto item = (static_cast<std::uint64_t>(object_id) << 32) | static_cast<std::uint64_t>(tr.trial);
+  Rng rng = Rng::for_item(spec.seed, item);
+  tr.error = data.spec.space.sample(rng).error;
+  tr.lift_seed = rng.next_u64();
+}
+
+ClosedLoopSpec effective_spec(const ClosedLoopSpec& spec_in, const ExperimentOptions& options) {
   ClosedLoopSpec spec = spec_in;
   if (options.trials_override > 0) spec.trials = options.trials_override;
   if (options.seed_override > 0) spec.seed = options.seed_override;
   spec.validate();
+  return spec;
+}
+
+}  // namespace
+
+ClosedLoopResult run_closed_loop(const ClosedLoopSpec& spec_in, const experience::ExperienceData& data,
+                                 const hand::HandModel& hand, const std::string& catalog,
+                                 const learning::StabilityModel* model, const ExperimentOptions& options,
+                                 const std::string& checkpoint_path) {
+  const ClosedLoopSpec spec = effective_spec(spec_in, options);
   if (options.threads < 0) throw Error("experiments::ExperimentOptions.threads: expected >= 0");
   if (!data.stable.empty() && static_cast<std::size_t>(data.stable[0].dofs.size()) != hand.dofs.size())
     throw Error("pipeline run: the experience database was built for another hand (DOF count differs)");
@@ -254,24 +295,15 @@ ClosedLoopResult run_closed_loop(const ClosedLoopSpec& spec_in, const experience
     if (std::none_of(objects.begin(), objects.end(), [&](const auto* o) { return o->name == name; }))
       throw Error("pipeline run: object '" + name + "' is not in the experience database");
   ClosedLoopResult res;
-  std::vector<experience::ExperienceIndex> indices;
-  std::vector<sim::Scene> scenes;
-  std::vector<sim::GraspQuality> qualities;
+  std::vector<ObjectTrials> setups;
+  setups.reserve(objects.size());  // the contexts point into it
   std::vector<TrialContext> contexts;
-  indices.reserve(objects.size());
-  qualities.reserve(objects.size());
   for (const auto* o : objects) {
-    std::vector<int> ids;
-    indices.push_back(experience::make_index(data, o->id, &ids));
-    if (ids.empty()) throw Error("pipeline run: object '" + o->name + "' has no stable grasp in the database");
-    geometry::ResolveOptions ro;
-    ro.catalog_path = catalog;
-    scenes.push_back(sim::Scene::on_table(hand, sim::load_object(o->name, ro)));
-    qualities.push_back(experience::spec_quality(data.spec, scenes.back().object()));
-    contexts.push_back({&qualities.back(), &indices.back(), &data.stable[ids.front()], model});
+    setups.push_back(object_trials(data, *o, hand, catalog));
+    contexts.push_back(setups.back().context(model));
     res.objects.push_back(o->name);
   }
-  const int n_obj = static_cast<int>(scenes.size());
+  const int n_obj = static_cast<int>(setups.size());
   res.trials.resize(static_cast<std::size_t>(n_obj) * spec.trials);
   PipelineOptions baseline = spec.options;
   baseline.mode = spec.baseline;
@@ -280,11 +312,7 @@ ClosedLoopResult run_closed_loop(const ClosedLoopSpec& spec_in, const experience
     ClosedLoopTrial& tr = res.trials[j];
     tr.object = static_cast<int>(j / spec.trials);
     tr.trial = static_cast<int>(j % spec.trials);
-    // Keyed by the database's object id: a subset of objects sees the same errors.
-    const auto item = (static_cast<std::uint64_t>(objects[tr.object]->id) << 32) | static_cast<std::uint64_t>(tr.trial);
-    Rng rng = Rng::for_item(spec.seed, item);
-    tr.error = data.spec.space.sample(rng).error;
-    tr.lift_seed = rng.next_u64();
+    draw_trial(spec, data, objects[tr.object]->id, tr);
   }
   const json settings = settings_json(spec);
   Done done;
@@ -299,7 +327,7 @@ ClosedLoopResult run_closed_loop(const ClosedLoopSpec& spec_in, const experience
   Progress progress("run", 2 * res.trials.size(), options.progress_options());
 #pragma omp parallel num_threads(threads)
   {
-    std::vector<std::optional<sim::Scene>> own(scenes.size());  // this thread's copies
+    std::vector<std::optional<sim::Scene>> own(setups.size());  // this thread's copies
 #pragma omp for schedule(dynamic)
     for (std::size_t k = 0; k < 2 * res.trials.size(); ++k) {
       ClosedLoopTrial& tr = res.trials[k / 2];
@@ -310,7 +338,7 @@ ClosedLoopResult run_closed_loop(const ClosedLoopSpec& spec_in, const experience
         out = it->second;
       } else {
         auto& sc = own[tr.object];
-        if (!sc) sc.emplace(scenes[tr.object]);
+        if (!sc) sc.emplace(setups[tr.object].scene);
         out = run_trial(*sc, contexts[tr.object], tr.error, run == 0 ? spec.options : baseline, tr.lift_seed);
         if (checkpoint.is_open()) {
           const std::string line =
@@ -333,6 +361,34 @@ ClosedLoopResult run_closed_loop(const ClosedLoopSpec& spec_in, const experience
   res.overall = summarise_closed_loop(all, spec.options.max_adjustments);
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
+}
+
+ClosedLoopReplay replay_closed_loop_trial(const ClosedLoopSpec& spec_in, const experience::ExperienceData& data,
+                                          const hand::HandModel& hand, const std::string& catalog,
+                                          const learning::StabilityModel* model, const ReplayRequest& request) {
+  const ClosedLoopSpec spec = effective_spec(spec_in, request.options);
+  if (request.trial < 0 || request.trial >= spec.trials)
+    throw Error("replay: trial " + std::to_string(request.trial) + " is not in 0.." + std::to_string(spec.trials - 1));
+  if (request.record_interval < 0) throw Error("replay: record_interval: expected >= 0 (s)");
+  if (!spec.objects.empty() && std::find(spec.objects.begin(), spec.objects.end(), request.object) == spec.objects.end())
+    throw Error("replay: object '" + request.object + "' is not one of the problem's objects");
+  const auto o = std::find_if(data.objects.begin(), data.objects.end(),
+                              [&](const auto& r) { return r.name == request.object; });
+  if (o == data.objects.end()) throw Error("replay: object '" + request.object + "' is not in the experience database");
+  if (model) model->check_hand(hand);
+  ObjectTrials setup = object_trials(data, *o, hand, catalog);
+  ClosedLoopReplay r{nullptr, request.object, request.trial, request.baseline, {}, 0, setup.scene, {}, {}};
+  ClosedLoopTrial tr;
+  tr.trial = request.trial;
+  draw_trial(spec, data, o->id, tr);
+  r.error = tr.error;
+  r.lift_seed = tr.lift_seed;
+  PipelineOptions options = spec.options;
+  if (request.baseline) options.mode = spec.baseline;
+  // Sampling the lift's state changes nothing it simulates (physics::LiftOptions::record_interval).
+  options.lift.record_interval = request.record_interval;
+  r.result = run_trial(r.scene, setup.context(model), tr.error, options, tr.lift_seed, &r.recording);
+  return r;
 }
 
 }  // namespace tg::experiments

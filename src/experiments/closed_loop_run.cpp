@@ -22,31 +22,52 @@ void ClosedLoopRunRequest::validate() const {
   if (options.trials_override < 0) throw Error("trials: expected >= 1");
 }
 
+namespace {
+
+// What a run reads before it runs: the problem (overrides applied), the hand and catalog
+// of its experience spec, the classifier when a mode needs it.
+struct RunInputs {
+  experience::ExperienceSpec espec;
+  std::shared_ptr<const hand::HandModel> hand;
+  std::string catalog;
+  std::string model_dir;
+  std::unique_ptr<learning::StabilityModel> model;
+};
+
+RunInputs run_inputs(const ClosedLoopRunRequest& r, const ClosedLoopSpec& spec) {
+  RunInputs in;
+  in.espec = spec.experience_spec.empty() ? experience::ExperienceSpec{} : experience::load_experience_spec(spec.experience_spec);
+  in.hand = std::make_shared<const hand::HandModel>(hand::HandModel::load(in.espec.hand.empty() ? r.default_hand : in.espec.hand));
+  in.catalog = in.espec.catalog.empty() ? r.default_catalog : in.espec.catalog;
+  in.model_dir = !r.model.empty()                 ? r.model
+                 : !spec.stability_model.empty() ? spec.stability_model
+                                                 : r.default_model;
+  auto needs = [](pipeline::Mode m) { return m != pipeline::Mode::conventional && m != pipeline::Mode::ground_truth; };
+  if (needs(spec.options.mode) || needs(spec.baseline)) {
+    if (!fs::exists(in.model_dir))
+      throw Error(in.model_dir + ": no stability classifier (make stability-model builds it; --model DIR uses another)");
+    in.model = std::make_unique<learning::StabilityModel>(learning::StabilityModel::load(in.model_dir));
+  }
+  return in;
+}
+
+}  // namespace
+
 ClosedLoopRun run_closed_loop_problem(const ClosedLoopRunRequest& r) {
   r.validate();
   ClosedLoopRun run;
   ClosedLoopSpec& spec = run.spec;
   spec = load_closed_loop_spec(r.problem, r.sets);
-  const experience::ExperienceSpec espec =
-      spec.experience_spec.empty() ? experience::ExperienceSpec{} : experience::load_experience_spec(spec.experience_spec);
-  const hand::HandModel hand = hand::HandModel::load(espec.hand.empty() ? r.default_hand : espec.hand);
-  const std::string catalog = espec.catalog.empty() ? r.default_catalog : espec.catalog;
+  const RunInputs in = run_inputs(r, spec);
+  const hand::HandModel& hand = *in.hand;
+  const std::string& catalog = in.catalog;
   fs::create_directories(r.out);
   const std::string db = ensure_experience_db(
-      {r.command, r.db, r.out, spec.experience_spec, catalog, r.options.threads, !r.options.progress}, espec, hand,
+      {r.command, r.db, r.out, spec.experience_spec, catalog, r.options.threads, !r.options.progress}, in.espec, hand,
       r.options.progress_sink);
   const experience::ExperienceData data = experience::load_experience(db);
-
-  const std::string model_dir = !r.model.empty()                 ? r.model
-                                : !spec.stability_model.empty() ? spec.stability_model
-                                                                : r.default_model;
-  auto needs = [](pipeline::Mode m) { return m != pipeline::Mode::conventional && m != pipeline::Mode::ground_truth; };
-  std::unique_ptr<learning::StabilityModel> model;
-  if (needs(spec.options.mode) || needs(spec.baseline)) {
-    if (!fs::exists(model_dir))
-      throw Error(model_dir + ": no stability classifier (make stability-model builds it; --model DIR uses another)");
-    model = std::make_unique<learning::StabilityModel>(learning::StabilityModel::load(model_dir));
-  }
+  const std::string& model_dir = in.model_dir;
+  const std::unique_ptr<learning::StabilityModel>& model = in.model;
   if (r.options.trials_override > 0) spec.trials = r.options.trials_override;
   if (r.options.seed_override > 0) spec.seed = r.options.seed_override;
   // Per-run checkpoint: an interrupted run resumes where it stopped, in the same build only.
@@ -70,6 +91,21 @@ ClosedLoopRun run_closed_loop_problem(const ClosedLoopRunRequest& r) {
   run.report = run.results["files"]["report"].get<std::string>();
   write_closed_loop_report(run.report, spec, run.result, provenance, run.plots);
   return run;
+}
+
+ClosedLoopReplay replay_closed_loop_problem(const ClosedLoopRunRequest& r, const ReplayRequest& request) {
+  r.validate();
+  const ClosedLoopSpec spec = load_closed_loop_spec(r.problem, r.sets);
+  const RunInputs in = run_inputs(r, spec);
+  const std::string db = !r.db.empty() ? r.db : (fs::path(r.out) / "experience.sqlite").string();
+  if (!fs::exists(db)) throw Error(db + ": no experience database (the run's; --db names another)");
+  const experience::ExperienceData data = experience::load_experience(db);
+  ReplayRequest q = request;
+  q.options.trials_override = r.options.trials_override;
+  q.options.seed_override = r.options.seed_override;
+  ClosedLoopReplay replay = replay_closed_loop_trial(spec, data, *in.hand, in.catalog, in.model.get(), q);
+  replay.hand = in.hand;
+  return replay;
 }
 
 }  // namespace tg::experiments

@@ -75,8 +75,9 @@ namespace {
 // One trial's loop; `trace` grows as states are visited.
 class Loop {
  public:
-  Loop(sim::Scene& scene, const TrialContext& context, const PipelineOptions& options, std::uint64_t seed)
-      : scene_(scene), ctx_(context), hand_(scene.hand()), opt_(options), seed_(seed),
+  Loop(sim::Scene& scene, const TrialContext& context, const PipelineOptions& options, std::uint64_t seed,
+       TrialRecording* recording)
+      : scene_(scene), ctx_(context), hand_(scene.hand()), opt_(options), seed_(seed), rec_(recording),
         sel_(experience::selected_dofs(hand_)), sensor_(hand_) {
     exec_ = opt_.execution;
     // The Barrett's flat default hand overlaps the table from a side approach: open to the
@@ -114,7 +115,17 @@ class Loop {
     t.adjustment = res_.adjustments;
     t.seconds = since(t0);
     res_.trace.push_back(t);
+    if (rec_) {
+      rec_->grasps.push_back(grasp_);
+      rec_->tactile.push_back(reading_.frame.forces);
+    }
     return res_.trace.back();
+  }
+
+  // The grasp the hand holds changed during the step just pushed.
+  void moved(sim::AutograspResult next) {
+    grasp_ = std::move(next);
+    if (rec_) rec_->grasps.back() = grasp_;
   }
 
   void sense() {
@@ -204,7 +215,7 @@ class Loop {
     TraceStep& t = push(State::adjust, t0);
     t.note = why + sim::status_name(next.status);
     if (next.status == sim::AutograspStatus::in_collision_at_start) return "adjustment start in collision";
-    grasp_ = std::move(next);
+    moved(std::move(next));
     ++res_.adjustments;
     res_.trace.back().adjustment = res_.adjustments;
     return "";
@@ -241,7 +252,7 @@ class Loop {
     TraceStep& m = push(State::adjust, t1);
     m.note = std::string("planned:") + sim::status_name(next.status);
     if (next.status == sim::AutograspStatus::in_collision_at_start) return "planned start in collision";
-    grasp_ = std::move(next);
+    moved(std::move(next));
     ++res_.adjustments;
     res_.trace.back().adjustment = res_.adjustments;
     return "";
@@ -273,6 +284,7 @@ class Loop {
       std::snprintf(slip, sizeof slip, " slip %.1f mm %.1f deg", r.peak_slip_distance * 1e3,
                     r.peak_slip_angle * 180.0 / kPi);
       t.note = physics::status_name(r.status) + std::string(slip);
+      if (rec_) rec_->lift = r;
     }
     res_.seconds = since(t_start);
     return std::move(res_);
@@ -283,6 +295,7 @@ class Loop {
   const hand::HandModel& hand_;
   const PipelineOptions& opt_;
   std::uint64_t seed_;
+  TrialRecording* rec_;
   std::vector<int> sel_;
   sim::TactileSensor sensor_;
   sim::AdjustmentOptions exec_;
@@ -298,7 +311,7 @@ class Loop {
 }  // namespace
 
 TrialResult run_trial(sim::Scene& scene, const TrialContext& context, const sim::PoseError& error,
-                      const PipelineOptions& options, std::uint64_t seed) {
+                      const PipelineOptions& options, std::uint64_t seed, TrialRecording* recording) {
   options.validate();
   if (!context.planned) throw Error("pipeline::run_trial: the context has no planned grasp");
   if (!context.quality) throw Error("pipeline::run_trial: the context has no grasp quality");
@@ -308,7 +321,7 @@ TrialResult run_trial(sim::Scene& scene, const TrialContext& context, const sim:
   const bool needs_experience = options.mode != Mode::conventional && options.mode != Mode::exploration_only;
   if (needs_experience && !context.experience)
     throw Error(std::string("pipeline mode ") + to_string(options.mode) + ": needs an experience database");
-  return Loop(scene, context, options, seed).run(error);
+  return Loop(scene, context, options, seed, recording).run(error);
 }
 
 // ---- traces CSV -----------------------------------------------------------------------

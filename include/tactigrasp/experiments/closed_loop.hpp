@@ -20,6 +20,7 @@
 //   execution: {standoff: 0.05, max_backoff: 0.25}
 //   lift: {squeeze_torque: 1.0, shake_deg: 60}
 #include <cstdint>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -98,6 +99,32 @@ ClosedLoopResult run_closed_loop(const ClosedLoopSpec& spec, const experience::E
                                  const hand::HandModel& hand, const std::string& catalog,
                                  const learning::StabilityModel* model, const ExperimentOptions& options = {},
                                  const std::string& checkpoint = "");
+
+/// One trial of run_closed_loop run again, with the hand recorded at every state (for the
+/// viewer: the trace's numbers do not say where the hand was). The same spec, database and
+/// model give the same trace, as every trial's error and seed come from (seed, object, trial).
+struct ReplayRequest {
+  std::string object;            ///< a catalog name among the run's objects
+  int trial = 0;                 ///< 0 .. trials - 1
+  bool baseline = false;         ///< the baseline's run of the trial instead of the pipeline's
+  double record_interval = 0.02; ///< s between the lift's recorded samples (0: none)
+  ExperimentOptions options;     ///< trials and seed overrides, as the run had them
+};
+struct ClosedLoopReplay {
+  std::shared_ptr<const hand::HandModel> hand;  ///< set when the replay owns the hand (replay_closed_loop_problem)
+  std::string object;
+  int trial = 0;
+  bool baseline = false;
+  sim::PoseError error;
+  std::uint64_t lift_seed = 0;
+  sim::Scene scene;                   ///< the object at its true pose in the trial
+  pipeline::TrialResult result;
+  pipeline::TrialRecording recording;
+};
+/// Throws tg::Error for an object or trial the run does not have.
+ClosedLoopReplay replay_closed_loop_trial(const ClosedLoopSpec& spec, const experience::ExperienceData& data,
+                                          const hand::HandModel& hand, const std::string& catalog,
+                                          const learning::StabilityModel* model, const ReplayRequest& request);
 
 ClosedLoopSummary summarise_closed_loop(const std::vector<const ClosedLoopTrial*>& trials, int max_adjustments);
 

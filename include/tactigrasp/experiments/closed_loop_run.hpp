@@ -42,4 +42,9 @@ struct ClosedLoopRun {
 /// Runs the request; throws tg::Error for bad files or options (naming them).
 ClosedLoopRun run_closed_loop_problem(const ClosedLoopRunRequest& request);
 
+/// One trial of the run `request` made (its problem, overrides, database: `db`, else
+/// OUT/experience.sqlite, which must exist; its classifier), replayed with the hand
+/// recorded (replay_closed_loop_trial). The replay owns the hand its scene points to.
+ClosedLoopReplay replay_closed_loop_problem(const ClosedLoopRunRequest& request, const ReplayRequest& trial);
+
 }  // namespace tg::experiments

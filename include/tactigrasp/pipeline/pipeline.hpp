@@ -39,6 +39,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -126,13 +127,25 @@ struct TrialContext {
   const learning::StabilityModel* model = nullptr;          ///< null: only ground_truth/conventional
 };
 
+/// What the hand did in a trial, for viewers: the trace's numbers do not say where the hand
+/// was. Recording copies the state at each step and changes nothing the loop computes.
+struct TrialRecording {
+  /// Per trace step: the grasp the hand holds once the step is done (world frame; an
+  /// adjustment's step holds the adjusted grasp).
+  std::vector<sim::AutograspResult> grasps;
+  /// Per trace step: the pads' last reading (that of the latest sense step; empty before it).
+  std::vector<std::vector<double>> tactile;
+  /// The lift test's result, with its recorded object motion when options.lift.record_interval > 0.
+  std::optional<physics::LiftResult> lift;
+};
+
 /// One trial: the true object moved by `error` from the scene's nominal pose (about its
 /// centre of mass), the planned grasp executed, the loop of Fig. 2. `scene` is this
-/// thread's copy (its object pose is changed). `seed` seeds ODE. Throws tg::Error for
-/// invalid options or a context without what the mode needs (classifier, experience,
-/// planned grasp, quality).
+/// thread's copy (its object pose is changed). `seed` seeds ODE. `recording`, if given, is
+/// filled as the trial runs. Throws tg::Error for invalid options or a context without what
+/// the mode needs (classifier, experience, planned grasp, quality).
 TrialResult run_trial(sim::Scene& scene, const TrialContext& context, const sim::PoseError& error,
-                      const PipelineOptions& options, std::uint64_t seed);
+                      const PipelineOptions& options, std::uint64_t seed, TrialRecording* recording = nullptr);
 
 /// Labelled traces: CSV with a header, one row per trace step
 ///   object,trial,mode,step,state,adjustment,seconds,contacts,pads,epsilon,volume,estimate,

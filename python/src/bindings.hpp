@@ -88,6 +88,7 @@ struct Grasp {
   sim::GraspSpec start;
   sim::AutograspResult result;
   Pose T_world_object = Pose::Identity();
+  std::optional<sim::Table> table;  ///< the scene's, for the viewer page
   sim::TactileReading tactile;
 };
 

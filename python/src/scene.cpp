@@ -17,6 +17,7 @@
 #include "tactigrasp/quality/measure.hpp"
 #include "tactigrasp/sim/grasp_quality.hpp"
 #include "tactigrasp/sim/grasp_request.hpp"
+#include "tactigrasp/viz/pages.hpp"
 
 namespace tg::python {
 
@@ -86,7 +87,7 @@ sim::GraspSpec start_of(const Scene& s, const py::object& approach_dir, double r
 
 // One grasp as `tactigrasp grasp` executes and reads it (the caller holds the scene).
 Grasp execute(const Scene& s, sim::Scene& scene, const sim::GraspSpec& start, bool approach) {
-  Grasp g{s.hand, scene.object_ptr(), start, {}, scene.object_pose(), {}};
+  Grasp g{s.hand, scene.object_ptr(), start, {}, scene.object_pose(), scene.table(), {}};
   sim::AutograspOptions opt;
   opt.approach = approach;
   g.result = sim::execute_grasp(scene, start, opt);
@@ -302,6 +303,19 @@ void bind_scene(py::module_& m) {
       .def_property_readonly("seconds", [](const Grasp& g) { return g.result.seconds; }, "Autograsp wall time.")
       .def("to_yaml", [](const Grasp& g) { return sim::grasp_to_yaml(g.start, *g.hand); },
            "The grasp-file text (start pose and DOFs) that `tactigrasp grasp --grasp FILE` replays.")
+      .def(
+          "to_html",
+          [](const Grasp& g, const std::string& path, std::size_t max_triangles) {
+            const sim::Scene scene(*g.hand, g.object, g.table, g.T_world_object);
+            viz::ViewOptions options;
+            options.max_triangles = max_triangles;
+            viz::write_html(path, viz::grasp_page(scene, viz::grasp_state(scene, g.result), options),
+                            {shipped("viewer").string()});
+          },
+          py::arg("path"), py::arg("max_triangles") = viz::ViewOptions{}.max_triangles,
+          "Writes the grasp's 3-D page, as `tactigrasp view grasp` does: one self-contained HTML file (no server, "
+          "no network) with the object, hand, contacts, friction cones, tactile cells and their legend, epsilon "
+          "and volume. Objects above max_triangles are decimated for display.")
       .def("__repr__", [](const Grasp& g) {
         return std::string("<tactigrasp.Grasp ") + sim::status_name(g.result.status) + ": " +
                std::to_string(g.result.contacts.size()) + " contacts, " +

@@ -104,6 +104,8 @@ class Grasp:
     @property
     def seconds(self) -> float: ...
     def to_yaml(self) -> str: ...
+    def to_html(self, path: str, max_triangles: int = 20000) -> None:
+        """Writes the grasp's self-contained 3-D page (as `tactigrasp view grasp`)."""
 
 class PlannedGrasp:
     """A grasp found by Scene.plan, re-evaluated from its grasp-file text."""

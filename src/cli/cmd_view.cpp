@@ -213,6 +213,7 @@ void add_view_commands(CLI::App& app) {
                                                   "the true object as a ghost (with --object), RMS per patch");
   patches->add_option("file", x->file, "Patch file (explore --out)")->required();
   add_grasp_options(*patches, x->grasp);
+  patches->get_option("--object")->required(false);  // without it, no ghost
   add_view_options(*patches, x->view);
   patches->callback([x] { view_patches(*x); });
 

@@ -343,8 +343,7 @@ Page patches_page(const hand::HandModel& hand, const planning::PatchSet& set, co
     for (const Vec3& q : all) centre += q;
     centre /= static_cast<double>(all.size());
   }
-  Eigen::VectorXd dofs = set.dofs;
-  const hand::HandState state = hand.state_from_dofs(dofs);
+  const hand::HandState state = hand.state_from_dofs(set.dofs);
   page.layers.push_back({"hand", kHand, true, hand_items(hand, W * set.T_frame_palm, hand.joint_values(state))});
   page.notes.push_back("the hand at the grasp the exploration started from (its DOF values; the file keeps no "
                        "joints held by contact)");

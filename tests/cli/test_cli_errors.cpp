@@ -520,3 +520,24 @@ TEST_F(Cli, DemoRuns) {
 }
 
 }  // namespace
+
+TEST_F(Cli, ViewInputsThatAreWrongNameTheFileAndField) {
+  expect_input_error(run({"view", "plan", file("p.json", "{\"best\": 3}").string(), "--object", "box", "--out", "x.html"}),
+                     {"p.json", "field 'best'"});
+  expect_input_error(run({"view", "plan", file("q.json", "{\"best\": [{\"palm\": {}}]}").string(), "--object", "box",
+                          "--out", "x.html"}),
+                     {"q.json: best[0]", "'dofs'"});
+  expect_input_error(run({"view", "lift", file("r.csv", "time,phase\n").string(), "--object", "cup", "--out", "x.html"}),
+                     {"r.csv:1", "header"});
+  expect_input_error(run({"view", "patches", "missing.json", "--out", "x.html"}), {"missing.json"});
+  expect_input_error(run({"view", "grasp", "--object", "box", "--max-triangles", "5", "--out", "x.html"}),
+                     {"max_triangles", ">= 100"});
+  expect_input_error(run({"view", "trial", TG_SOURCE_DIR "/tests/viz/trial.yaml", "--run", "none", "--object", "box",
+                          "--out", "x.html"}),
+                     {"none/experience.sqlite", "no experience database"});
+  EXPECT_FALSE(fs::exists(dir_ / "x.html"));
+  const RunResult ok = run({"view", "grasp", "--object", "box", "--out", "x.html"});
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_NE(ok.out.find("x.html: Grasp: box, "), std::string::npos) << ok.out;
+  EXPECT_TRUE(fs::exists(dir_ / "x.html"));
+}

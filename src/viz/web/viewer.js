@@ -316,4 +316,20 @@
     layers: layers.length, frames: frames.length, legend: !!document.getElementById('tg-legend'),
     triangles: triangles
   }));
+
+  // PAGE.html#bench: 120 frames orbiting the camera, each finished (a pixel read back), and
+  // the rate logged as "tgview: bench {...}".
+  if (window.location.hash === '#bench') {
+    var gl = renderer.getContext(), pixel = new Uint8Array(4), n = 120;
+    var t0 = performance.now();
+    for (var i = 0; i < n; ++i) {
+      camera.position.sub(controls.target).applyAxisAngle(camera.up, 2 * Math.PI / n).add(controls.target);
+      camera.lookAt(controls.target);
+      renderer.render(scene, camera);
+      gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
+    }
+    var seconds = (performance.now() - t0) / 1000;
+    console.log('tgview: bench ' + JSON.stringify({ frames: n, seconds: seconds, fps: n / seconds,
+                                                     width: view.clientWidth, height: view.clientHeight }));
+  }
 })();

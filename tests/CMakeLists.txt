@@ -38,6 +38,10 @@ foreach(case grasp patches trial)
             --source ${PROJECT_SOURCE_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/viz_browser)
   set_tests_properties(viz_browser_${case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS browser)
 endforeach()
+# `view --serve`: the page on 127.0.0.1, rebuilt when the watched folder changes.
+add_test(NAME viz_serve COMMAND ${TG_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/viz/serve_test.py
+  --cli $<TARGET_FILE:tactigrasp_cli> --out ${CMAKE_CURRENT_BINARY_DIR}/viz_serve)
+set_tests_properties(viz_serve PROPERTIES TIMEOUT 120)
 
 # The CLI tests run the tactigrasp binary.
 if(TARGET test_cli)

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -10,6 +11,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/grasp_options.hpp"
+#include "cli/serve.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/experiments/closed_loop_run.hpp"
 #include "tactigrasp/planning/patches.hpp"
@@ -24,6 +26,8 @@ using nlohmann::json;
 struct ViewArgs {
   std::string out;
   std::size_t max_triangles = viz::ViewOptions{}.max_triangles;
+  int serve = 0;      ///< > 0: serve the page on 127.0.0.1:serve and rebuild it on changes
+  std::string watch;  ///< the folder watched; empty: the input's
   viz::ViewOptions options() const {
     viz::ViewOptions o;
     o.max_triangles = max_triangles;
@@ -37,11 +41,24 @@ void add_view_options(CLI::App& cmd, ViewArgs& a) {
   cmd.add_option("--max-triangles", a.max_triangles,
                  "Objects with more triangles are decimated for display (the page says so; figures use the full mesh)")
       ->capture_default_str();
+  cmd.add_option("--serve", a.serve,
+                 "Serve the page on http://127.0.0.1:PORT/ (this machine only) and rebuild it when the watched "
+                 "folder's files change; the page reloads itself");
+  cmd.add_option("--watch", a.watch, "With --serve: the folder watched (default: the input's folder)");
 }
 
-void write(const ViewArgs& a, const viz::Page& page) {
-  viz::write_html(a.out, page);
-  std::printf("%s: %s, %.1f kB\n", a.out.c_str(), page.title.c_str(), fs::file_size(a.out) / 1024.0);
+// Writes the page; with --serve, serves it and rebuilds it whenever the watched folder (by
+// default that of `input`) changes.
+void publish(const ViewArgs& a, const std::function<viz::Page()>& build, const std::string& input) {
+  auto write = [&] {
+    const viz::Page page = build();
+    viz::write_html(a.out, page);
+    std::printf("%s: %s, %.1f kB\n", a.out.c_str(), page.title.c_str(), fs::file_size(a.out) / 1024.0);
+  };
+  write();
+  if (a.serve == 0) return;
+  const fs::path folder = fs::path(input).parent_path();
+  serve_page(a.out, a.serve, !a.watch.empty() ? a.watch : folder.empty() ? std::string(".") : folder.string(), write);
 }
 
 // ---- grasp ---------------------------------------------------------------------------------
@@ -51,9 +68,9 @@ struct GraspViewArgs {
   ViewArgs view;
 };
 
-void view_grasp(const GraspViewArgs& a) {
+viz::Page grasp_view(const GraspViewArgs& a) {
   GraspRun e = execute_grasp(a.grasp);
-  write(a.view, viz::grasp_page(e.scene, viz::grasp_state(e.scene, std::move(e.result)), a.view.options()));
+  return viz::grasp_page(e.scene, viz::grasp_state(e.scene, std::move(e.result)), a.view.options());
 }
 
 // ---- plan ----------------------------------------------------------------------------------
@@ -76,7 +93,7 @@ json read_json(const std::string& path) {
 
 // Each file: the JSON of `plan --json` (its best grasps and convergence trace) or a grasp
 // file (`plan --out`), executed in the scene the grasp options make, as `grasp --grasp` does.
-void view_plan(const PlanViewArgs& a) {
+viz::Page plan_view(const PlanViewArgs& a) {
   if (!a.grasp.grasp_file.empty()) throw Error("view plan: --grasp: give the plan's files as arguments");
   GraspArgs ga = a.grasp;
   const auto hand = std::make_unique<const hand::HandModel>(hand::HandModel::load(ga.hand));
@@ -110,7 +127,7 @@ void view_plan(const PlanViewArgs& a) {
         trace.push_back({p[0].get<long>(), p[1].get<double>(), p[2].get<double>(), p[3].get<double>()});
       }
   }
-  write(a.view, viz::plan_page(scene, grasps, trace, a.view.options()));
+  return viz::plan_page(scene, grasps, trace, a.view.options());
 }
 
 // ---- patches -------------------------------------------------------------------------------
@@ -121,7 +138,7 @@ struct PatchViewArgs {
   ViewArgs view;
 };
 
-void view_patches(const PatchViewArgs& a) {
+viz::Page patches_view(const PatchViewArgs& a) {
   const planning::PatchSet set = planning::load_patch_set(a.file);
   const hand::HandModel hand = hand::HandModel::load(a.grasp.hand);
   std::optional<sim::Scene> truth;
@@ -129,7 +146,7 @@ void view_patches(const PatchViewArgs& a) {
     truth.emplace(grasp_scene(a.grasp, hand));
     print_warnings(truth->object());
   }
-  write(a.view, viz::patches_page(hand, set, truth ? &*truth : nullptr, a.view.options()));
+  return viz::patches_page(hand, set, truth ? &*truth : nullptr, a.view.options());
 }
 
 // ---- lift ----------------------------------------------------------------------------------
@@ -140,10 +157,10 @@ struct LiftViewArgs {
   ViewArgs view;
 };
 
-void view_lift(const LiftViewArgs& a) {
+viz::Page lift_view(const LiftViewArgs& a) {
   const std::vector<physics::TracePoint> trace = viz::read_lift_recording(a.record);
   GraspRun e = execute_grasp(a.grasp);
-  write(a.view, viz::lift_page(e.scene, viz::grasp_state(e.scene, std::move(e.result)), trace, a.view.options()));
+  return viz::lift_page(e.scene, viz::grasp_state(e.scene, std::move(e.result)), trace, a.view.options());
 }
 
 // ---- trial ---------------------------------------------------------------------------------
@@ -157,7 +174,7 @@ struct TrialViewArgs {
   ViewArgs view;
 };
 
-void view_trial(const TrialViewArgs& a) {
+viz::Page trial_view(const TrialViewArgs& a) {
   experiments::ClosedLoopRunRequest r;
   r.problem = a.problem;
   r.sets = a.sets;
@@ -183,7 +200,7 @@ void view_trial(const TrialViewArgs& a) {
   if (recorded && !viz::same_trace(replay.result.trace, recorded->trace))
     std::fprintf(stderr, "warning: %s: the replayed trial differs from the run's trace (another build or settings?)\n",
                  traces.c_str());
-  write(a.view, viz::trial_page(replay, recorded ? &*recorded : nullptr, a.view.options()));
+  return viz::trial_page(replay, recorded ? &*recorded : nullptr, a.view.options());
 }
 
 }  // namespace
@@ -198,7 +215,7 @@ void add_view_commands(CLI::App& app) {
                                               "cones, tactile cells, epsilon and volume");
   add_grasp_options(*grasp, g->grasp);
   add_view_options(*grasp, g->view);
-  grasp->callback([g] { view_grasp(*g); });
+  grasp->callback([g] { publish(g->view, [g] { return grasp_view(*g); }, g->grasp.grasp_file); });
 
   auto p = std::make_shared<PlanViewArgs>();
   auto* plan = view->add_subcommand("plan", "A plan's best grasps (plan --json output, or plan --out grasp files), "
@@ -206,7 +223,7 @@ void add_view_commands(CLI::App& app) {
   plan->add_option("files", p->files, "plan --json output (.json) or grasp files (plan --out)")->required();
   add_grasp_options(*plan, p->grasp);
   add_view_options(*plan, p->view);
-  plan->callback([p] { view_plan(*p); });
+  plan->callback([p] { publish(p->view, [p] { return plan_view(*p); }, p->files.front()); });
 
   auto x = std::make_shared<PatchViewArgs>();
   auto* patches = view->add_subcommand("patches", "An exploration's patch file: points per pad, fitted patches, "
@@ -215,7 +232,7 @@ void add_view_commands(CLI::App& app) {
   add_grasp_options(*patches, x->grasp);
   patches->get_option("--object")->required(false);  // without it, no ghost
   add_view_options(*patches, x->view);
-  patches->callback([x] { view_patches(*x); });
+  patches->callback([x] { publish(x->view, [x] { return patches_view(*x); }, x->file); });
 
   auto l = std::make_shared<LiftViewArgs>();
   l->grasp.table = true;  // as `lift`
@@ -224,7 +241,7 @@ void add_view_commands(CLI::App& app) {
   lift->add_option("record", l->record, "Recording CSV (lift --record)")->required();
   add_grasp_options(*lift, l->grasp);
   add_view_options(*lift, l->view);
-  lift->callback([l] { view_lift(*l); });
+  lift->callback([l] { publish(l->view, [l] { return lift_view(*l); }, l->record); });
 
   auto t = std::make_shared<TrialViewArgs>();
   auto* trial = view->add_subcommand("trial", "A closed-loop trial of `run`, replayed with the hand recorded: each "
@@ -240,7 +257,7 @@ void add_view_commands(CLI::App& app) {
   trial->add_option("--db", t->db, "Experience database (default RUN/experience.sqlite)");
   trial->add_option("--model", t->model, "Stability classifier folder (default: the problem's)");
   add_view_options(*trial, t->view);
-  trial->callback([t] { view_trial(*t); });
+  trial->callback([t] { publish(t->view, [t] { return trial_view(*t); }, t->run + "/traces.csv"); });
 }
 
 }  // namespace tg::cli

@@ -306,7 +306,31 @@
 
   resize();
   resetView();
-  if (frames.length) showFrame(doc.initial_frame || 0);
+  // Served by `tactigrasp view --serve` (127.0.0.1 only): poll the build count, reload on a
+  // new build, keeping the camera and the step. Pages opened from disk never do this.
+  var served = window.location.protocol === 'http:' && window.location.hostname === '127.0.0.1';
+  var kept = served ? JSON.parse(window.sessionStorage.getItem('tg-view') || 'null') : null;
+  if (kept) {
+    camera.position.fromArray(kept.position);
+    controls.target.fromArray(kept.target);
+    controls.update();
+  }
+  if (frames.length) showFrame(kept && kept.frame < frames.length ? kept.frame : doc.initial_frame || 0);
+  if (served) {
+    var seen = null;
+    setInterval(function () {
+      var x = new XMLHttpRequest();
+      x.open('GET', '/version');
+      x.onload = function () {
+        if (seen === null) seen = x.responseText;
+        if (x.responseText === seen) return;
+        window.sessionStorage.setItem('tg-view', JSON.stringify({
+          position: camera.position.toArray(), target: controls.target.toArray(), frame: current }));
+        window.location.reload();
+      };
+      x.send();
+    }, 1000);
+  }
   render();  // drawn before load ends, so a headless screenshot has it
   var triangles = 0;
   scene.traverse(function (o) {

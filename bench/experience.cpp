@@ -1,16 +1,19 @@
-// Experience-database query time (target: <= 1 ms median on the five-object
-// database, <= 10 ms on a synthetic database 100x larger). One query = Algorithm 1 with the
+// Experience-database query time (targets, median: <= 1 ms on the five-object database and
+// on a synthetic one of 2.3 M perturbed grasps, <= 5 ms at 25 M). One query = Algorithm 1 with the
 // decision: the k = 20 nearest stable grasps, the 5 nearest local entries of each,
 // Algorithm 3. Queries: 200 perturbed grasps of the database, every contact moved by
 // N(0, 1 mm) per axis (new grasps near the experience, as in the experiment).
 //
-//   TG_EXPERIENCE_DB=FILE [TG_LEAF=16] bench_experience   (default: build-experience/experience.sqlite)
+//   TG_EXPERIENCE_DB=FILE [TG_COPIES=100] [TG_LEAF=16] bench_experience
+//   (default database: build-experience/experience.sqlite)
 //
-// real/index, real/brute: the database as built. synthetic100x/*: every stable grasp and
-// its local experience copied 100 times (500 stable grasps, 2.28 M perturbed grasps), each
-// copy shifted rigidly by N(0, 5 mm) per axis plus N(0, 0.5 mm) per contact.
-// Counters: median_us and p90_us over the individual queries; distances (exact Eq. 6
-// evaluations per query).
+// real/index, real/brute: the database as built. synthetic/*: every stable grasp and its
+// local experience copied TG_COPIES times (100: 500 stable grasps, 2.28 M perturbed grasps;
+// 1096: 25 M), each copy shifted rigidly by N(0, 5 mm) per axis plus N(0, 0.5 mm) per contact.
+// Counters: median_us and p90_us over the individual queries; distances, Eq. 6 evaluations
+// started per query by the index (brute force: every entry of the 20 neighbourhoods and
+// the stable grasps); MB held by the index;
+// build_s, the synthetic index's build time.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -30,6 +33,12 @@ namespace {
 std::string db_path() {
   const char* e = std::getenv("TG_EXPERIENCE_DB");
   return e ? e : TG_SOURCE_DIR "/build-experience/experience.sqlite";
+}
+
+// TG_COPIES: copies of each stable grasp in the synthetic database (default 100).
+int copies() {
+  const char* e = std::getenv("TG_COPIES");
+  return e ? std::max(1, std::atoi(e)) : 100;
 }
 
 // TG_LEAF: the index's leaf size (default 16).
@@ -70,23 +79,33 @@ struct Setup {
     }
   }
 
+  // Copy c of stable grasp s is item c * S + s: shifted rigidly by N(0, 5 mm) per axis, each
+  // contact further by N(0, 0.5 mm); generated one local experience at a time.
   void make_synthetic() {
     if (synthetic || !data) return;
+    const std::size_t S = data->stable.size(), n = S * static_cast<std::size_t>(copies());
     std::vector<GraspSignature> stable;
-    std::vector<LocalExperience> local;
-    Rng rng(12);
-    for (int copy = 0; copy < 100; ++copy)
-      for (std::size_t s = 0; s < data->stable.size(); ++s) {
-        const Vec3 shift = 0.005 * Vec3(rng.normal(), rng.normal(), rng.normal());
-        stable.push_back(jitter(signature(data->stable[s]), rng, 0.0005, shift));
-        LocalExperience l;
-        l.adjustments = data->local[s].adjustments;
-        l.signatures.reserve(data->local[s].signatures.size());
-        for (const auto& e : data->local[s].signatures) l.signatures.push_back(jitter(e, rng, 0.0005, shift));
-        local.push_back(std::move(l));
-      }
-    synthetic = std::make_unique<ExperienceIndex>(std::move(stable), std::move(local), data->spec.distance, leaf());
+    std::vector<Vec3> shifts;
+    for (std::size_t i = 0; i < n; ++i) {
+      Rng rng = Rng::for_item(12, i);
+      shifts.push_back(0.005 * Vec3(rng.normal(), rng.normal(), rng.normal()));
+      stable.push_back(jitter(signature(data->stable[i % S]), rng, 0.0005, shifts.back()));
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    synthetic = std::make_unique<ExperienceIndex>(
+        stable,
+        [&](std::size_t i) {
+          Rng rng = Rng::for_item(13, i);
+          LocalExperience l;
+          l.adjustments = data->local[i % S].adjustments;
+          l.signatures.reserve(data->local[i % S].signatures.size());
+          for (const auto& e : data->local[i % S].signatures) l.signatures.push_back(jitter(e, rng, 0.0005, shifts[i]));
+          return l;
+        },
+        data->spec.distance, leaf());
+    synthetic_build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
+  double synthetic_build_s = 0;
 };
 
 Setup& setup() {
@@ -105,29 +124,34 @@ void run(benchmark::State& state, bool synthetic, bool brute) {
   AdjustOptions o;
   o.brute_force = brute;
   std::vector<double> us;
+  double distances = 0;
   std::size_t q = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     const AdjustResult r = compute_adjustment(index, s.queries[q++ % s.queries.size()], o);
     us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    distances += static_cast<double>(r.stats.distances_computed);
     benchmark::DoNotOptimize(r.adjustment.motion.data());
   }
   std::sort(us.begin(), us.end());
   state.counters["median_us"] = us[us.size() / 2];
+  if (!brute) state.counters["distances"] = distances / static_cast<double>(us.size());
   state.counters["p90_us"] = us[us.size() * 9 / 10];
   state.counters["stable"] = static_cast<double>(index.stable().size());
   state.counters["perturbed"] = static_cast<double>(index.local_size());
+  state.counters["MB"] = static_cast<double>(index.memory_bytes()) / 1e6;
+  if (synthetic) state.counters["build_s"] = s.synthetic_build_s;
 }
 
 void BM_real_index(benchmark::State& s) { run(s, false, false); }
 void BM_real_brute(benchmark::State& s) { run(s, false, true); }
-void BM_synthetic100x_index(benchmark::State& s) { run(s, true, false); }
-void BM_synthetic100x_brute(benchmark::State& s) { run(s, true, true); }
+void BM_synthetic_index(benchmark::State& s) { run(s, true, false); }
+void BM_synthetic_brute(benchmark::State& s) { run(s, true, true); }
 
 }  // namespace
 
 BENCHMARK(BM_real_index)->Unit(benchmark::kMicrosecond)->Iterations(1000);
 BENCHMARK(BM_real_brute)->Unit(benchmark::kMicrosecond)->Iterations(200);
-BENCHMARK(BM_synthetic100x_index)->Unit(benchmark::kMicrosecond)->Iterations(1000);
-BENCHMARK(BM_synthetic100x_brute)->Unit(benchmark::kMicrosecond)->Iterations(20);
+BENCHMARK(BM_synthetic_index)->Unit(benchmark::kMicrosecond)->Iterations(1000);
+BENCHMARK(BM_synthetic_brute)->Unit(benchmark::kMicrosecond)->Iterations(20);
 BENCHMARK_MAIN();

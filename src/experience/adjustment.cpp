@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "tactigrasp/core/error.hpp"
@@ -13,24 +14,57 @@ bool Adjustment::is_identity() const {
   return motion.matrix().isIdentity(0.0) && (selected.size() == 0 || selected.isZero(0.0));
 }
 
-ExperienceIndex::ExperienceIndex(std::vector<GraspSignature> stable, std::vector<LocalExperience> local,
+ExperienceIndex::ExperienceIndex(std::span<const GraspSignature> stable,
+                                 const std::function<LocalExperience(std::size_t)>& local_of,
                                  const DistanceOptions& distance, int leaf_size)
-    : stable_(std::move(stable), distance, leaf_size) {
-  if (local.size() != stable_.size())
-    throw Error("experience::ExperienceIndex: " + std::to_string(stable_.size()) + " stable grasps but " +
-                std::to_string(local.size()) + " local experiences");
-  local_index_.reserve(local.size());
-  for (auto& l : local) {
+    : stable_(stable, distance, leaf_size) {
+  selected_size_ = stable.empty() ? 0 : static_cast<int>(stable[0].selected.size());
+  local_index_.reserve(stable.size());
+  local_adj_.reserve(stable.size());
+  for (std::size_t i = 0; i < stable.size(); ++i) {
+    const LocalExperience l = local_of(i);
     if (l.adjustments.size() != l.signatures.size())
-      throw Error("experience::ExperienceIndex: one adjustment per local signature expected");
-    local_index_.emplace_back(std::move(l.signatures), distance, leaf_size);
-    local_adj_.push_back(std::move(l.adjustments));
+      throw Error("experience::ExperienceIndex: local experience " + std::to_string(i) +
+                  ": one adjustment per signature expected");
+    local_index_.emplace_back(l.signatures, distance, leaf_size);
+    std::vector<double> adj;
+    adj.reserve(l.adjustments.size() * (12 + static_cast<std::size_t>(selected_size_)));
+    for (const auto& a : l.adjustments) {
+      if (a.selected.size() != selected_size_)
+        throw Error("experience::ExperienceIndex: local experience " + std::to_string(i) + ": an adjustment of " +
+                    std::to_string(a.selected.size()) + " selected DOFs, the stable grasps have " +
+                    std::to_string(selected_size_));
+      if (a.motion.matrix().row(3) != Eigen::RowVector4d(0, 0, 0, 1))
+        throw Error("experience::ExperienceIndex: local experience " + std::to_string(i) +
+                    ": an adjustment that is not a rigid motion");
+      adj.insert(adj.end(), a.motion.linear().data(), a.motion.linear().data() + 9);
+      adj.insert(adj.end(), a.motion.translation().data(), a.motion.translation().data() + 3);
+      adj.insert(adj.end(), a.selected.data(), a.selected.data() + selected_size_);
+    }
+    local_adj_.push_back(std::move(adj));
   }
+}
+
+Adjustment ExperienceIndex::local_adjustment(int stable, int entry) const {
+  const double* v = &local_adj_.at(stable).at(static_cast<std::size_t>(entry) * (12 + selected_size_));
+  Adjustment a;
+  a.motion = Pose::Identity();
+  a.motion.linear() = Eigen::Map<const Eigen::Matrix3d>(v);
+  a.motion.translation() = Eigen::Map<const Vec3>(v + 9);
+  a.selected = Eigen::Map<const Eigen::VectorXd>(v + 12, selected_size_);
+  return a;
 }
 
 std::size_t ExperienceIndex::local_size() const {
   std::size_t n = 0;
   for (const auto& l : local_index_) n += l.size();
+  return n;
+}
+
+std::size_t ExperienceIndex::memory_bytes() const {
+  std::size_t n = stable_.memory_bytes();
+  for (const auto& l : local_index_) n += l.memory_bytes();
+  for (const auto& a : local_adj_) n += a.capacity() * sizeof(double);
   return n;
 }
 
@@ -98,10 +132,9 @@ Adjustment weighted_transformation(const std::vector<double>& distances, const s
 AdjustResult compute_adjustment(const ExperienceIndex& index, const GraspSignature& gx, const AdjustOptions& options) {
   options.validate();
   if (index.stable().size() == 0) throw Error("experience::compute_adjustment: the experience database is empty");
-  const auto& dopt = index.distance();
   AdjustResult r;
   // Algorithm 1 line 1: the k nearest stable grasps by Eq. 6.
-  r.stable = options.brute_force ? brute_force_knn(index.stable().entries(), gx, options.k, dopt)
+  r.stable = options.brute_force ? index.stable().brute_force_knn(gx, options.k)
                                  : index.stable().knn(gx, options.k);
   r.nearest_local = std::numeric_limits<double>::infinity();
   r.adjustment.selected = Eigen::VectorXd::Zero(gx.selected.size());
@@ -112,22 +145,50 @@ AdjustResult compute_adjustment(const ExperienceIndex& index, const GraspSignatu
     return r;
   }
   // Lines 4-9: rank each neighbour's local experience, sum its `local` smallest distances.
-  // The index abandons a neighbourhood whose sum provably exceeds the smallest so far
-  // (reference = infinity): line 10's choice is unchanged.
+  // The searches advance together, always the one whose sum may be smallest, and stop once
+  // a finished sum is provably the smallest: a neighbourhood left unfinished keeps
+  // reference = infinity, and line 10's choice is unchanged.
   const double inf = std::numeric_limits<double>::infinity();
-  std::vector<std::vector<Neighbour>> ranked;
-  double smallest = inf;
-  for (const auto& s : r.stable) {
-    const auto& li = index.local(s.index);
-    const int want = std::min<int>(options.local, static_cast<int>(li.size()));
-    ranked.push_back(li.size() == 0 ? std::vector<Neighbour>{}
-                     : options.brute_force ? brute_force_knn(li.entries(), gx, options.local, dopt)
-                                           : li.knn(gx, options.local, nullptr, smallest));
-    double sum = 0;
-    for (const auto& n : ranked.back()) sum += n.distance;
+  std::vector<std::vector<Neighbour>> ranked(r.stable.size());
+  r.reference.assign(r.stable.size(), inf);
+  if (options.brute_force) {
+    for (std::size_t i = 0; i < r.stable.size(); ++i) {
+      const auto& li = index.local(r.stable[i].index);
+      if (li.size() > 0) ranked[i] = li.brute_force_knn(gx, options.local);
+    }
+  } else {
+    std::vector<std::optional<SignatureIndex::Search>> search(r.stable.size());
+    for (std::size_t i = 0; i < r.stable.size(); ++i) {
+      const auto& li = index.local(r.stable[i].index);
+      if (li.size() > 0) search[i].emplace(li, gx, options.local);
+    }
+    double smallest = inf;  // the smallest finished sum
+    for (;;) {
+      std::size_t next = search.size();
+      double next_bound = inf;
+      for (std::size_t i = 0; i < search.size(); ++i)
+        if (search[i] && !search[i]->done() && search[i]->lower_sum() < next_bound)
+          next = i, next_bound = search[i]->lower_sum();
+      if (next == search.size() || next_bound > smallest * (1 + 1e-12)) break;
+      search[next]->step();
+      if (search[next]->done()) {
+        ranked[next] = search[next]->result();
+        smallest = std::min(smallest, search[next]->lower_sum());
+      }
+    }
+    for (const auto& s : search)
+      if (s) {
+        r.stats.nodes_visited += s->stats().nodes_visited;
+        r.stats.distances_computed += s->stats().distances_computed;
+      }
+  }
+  for (std::size_t i = 0; i < r.stable.size(); ++i) {
+    const int want = std::min<int>(options.local, static_cast<int>(index.local(r.stable[i].index).size()));
     // Interpretation: a stable grasp without local experience cannot locate Gx.
-    r.reference.push_back(ranked.back().empty() || static_cast<int>(ranked.back().size()) < want ? inf : sum);
-    smallest = std::min(smallest, r.reference.back());
+    if (ranked[i].empty() || static_cast<int>(ranked[i].size()) < want) continue;
+    double sum = 0;
+    for (const auto& n : ranked[i]) sum += n.distance;
+    r.reference[i] = sum;
   }
   // Line 10: the smallest sum (first on ties).
   const auto best = std::min_element(r.reference.begin(), r.reference.end()) - r.reference.begin();

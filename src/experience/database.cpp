@@ -50,19 +50,19 @@ ExperienceData load_experience(const std::string& path) {
 
 ExperienceIndex make_index(const ExperienceData& data, int object_id, std::vector<int>* stable_ids, int leaf_size) {
   std::vector<GraspSignature> stable;
-  std::vector<LocalExperience> local;
   std::vector<int> ids;
   for (std::size_t s = 0; s < data.stable.size(); ++s) {
     if (object_id >= 0 && data.stable[s].object_id != object_id) continue;
     stable.push_back(signature(data.stable[s]));
-    local.push_back(data.local[s]);
     ids.push_back(static_cast<int>(s));
   }
   if (stable.empty())
     throw Error("experience: no stable grasp in the database" +
                 (object_id >= 0 ? " for object id " + std::to_string(object_id) : std::string()));
   if (stable_ids) *stable_ids = ids;
-  return ExperienceIndex(std::move(stable), std::move(local), data.spec.distance, leaf_size);
+  return ExperienceIndex(
+      stable, [&](std::size_t i) { return data.local[static_cast<std::size_t>(ids[i])]; }, data.spec.distance,
+      leaf_size);
 }
 
 }  // namespace tg::experience

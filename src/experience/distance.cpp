@@ -14,15 +14,44 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// (1/N_a) sum over a of the distance to the nearest point of b (both non-empty).
-double mean_nearest(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
-  double sum = 0;
-  for (const Vec3& p : a) {
-    double best = kInf;
-    for (const Vec3& q : b) best = std::min(best, (p - q).squaredNorm());
-    sum += std::sqrt(best);
+// Eq. 6 between two non-empty contact sets, `a` as xyz triples and `b` as coordinate
+// arrays, and their selected DOF values. One pass over the pairs gives both directions'
+// nearest distances (minima do not depend on order, and the squared distances are those of
+// (p - q).squaredNorm()). Every term is >= 0 and every partial sum is rounded the way the
+// full one is, so a partial value in the final expression's order never exceeds the final
+// value: once one exceeds `limit` the pair is returned as that partial value (> limit).
+// `scratch` holds 2 nb doubles.
+double eq6(const double* a, std::size_t na, const double* bx, const double* by, const double* bz, std::size_t nb,
+           const double* sa, const double* sb, int ns, double alpha, double limit, double* scratch) {
+  double ds = 0;
+  for (int d = 0; d < ns; ++d) ds += (sa[d] - sb[d]) * (sa[d] - sb[d]);
+  const double spread = alpha * std::sqrt(ds);
+  if (spread > limit) return spread;
+  using Array = Eigen::Array<double, Eigen::Dynamic, 1>;
+  const Eigen::Map<const Array> X(bx, static_cast<Eigen::Index>(nb)), Y(by, X.size()), Z(bz, X.size());
+  Eigen::Map<Array> col(scratch, X.size()), d2(scratch + nb, X.size());
+  col.setConstant(kInf);
+  double sum = 0, h1 = 0;
+  for (std::size_t i = 0; i < na; ++i) {
+    d2 = (a[3 * i] - X).square() + (a[3 * i + 1] - Y).square() + (a[3 * i + 2] - Z).square();
+    col = col.min(d2);
+    sum += std::sqrt(d2.minCoeff());
+    h1 = 0.5 * (sum / static_cast<double>(na));
+    if (h1 + spread > limit) return h1 + spread;
   }
-  return sum / static_cast<double>(a.size());
+  double sum2 = 0;
+  for (std::size_t j = 0; j < nb; ++j) sum2 += std::sqrt(col[static_cast<Eigen::Index>(j)]);
+  const double h2 = 0.5 * (sum2 / static_cast<double>(nb));
+  return h1 + h2 + spread;
+}
+
+// A contact set as coordinate arrays (x..., y..., z...).
+std::vector<double> coordinates(const std::vector<Vec3>& points) {
+  const std::size_t n = points.size();
+  std::vector<double> c(3 * n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) c[k * n + i] = points[i][k];
+  return c;
 }
 
 // Squared distance from p to the box (min xyz, max xyz) at `box`.
@@ -39,39 +68,22 @@ bool before(const Neighbour& a, const Neighbour& b) {
   return a.distance < b.distance || (a.distance == b.distance && a.index < b.index);
 }
 
-// The k best so far: a max-heap on (distance, index).
-class Best {
- public:
-  explicit Best(int k) : k_(k) {}
-  bool full() const { return static_cast<int>(heap_.size()) == k_; }
-  double worst() const { return full() ? heap_.front().distance : kInf; }
-  void offer(const Neighbour& n) {
-    if (!full()) {
-      heap_.push_back(n);
-      std::push_heap(heap_.begin(), heap_.end(), before);
-    } else if (before(n, heap_.front())) {
-      std::pop_heap(heap_.begin(), heap_.end(), before);
-      heap_.back() = n;
-      std::push_heap(heap_.begin(), heap_.end(), before);
-    }
+// The k best so far as a max-heap on (distance, index).
+void offer(std::vector<Neighbour>& heap, int k, const Neighbour& n) {
+  if (static_cast<int>(heap.size()) < k) {
+    heap.push_back(n);
+    std::push_heap(heap.begin(), heap.end(), before);
+  } else if (before(n, heap.front())) {
+    std::pop_heap(heap.begin(), heap.end(), before);
+    heap.back() = n;
+    std::push_heap(heap.begin(), heap.end(), before);
   }
-  // Lower bound on the final sum of the k distances when every unseen entry is >= floor.
-  double lower_sum(double floor) const {
-    double sum = 0;
-    int m = 0;
-    for (const auto& n : heap_)
-      if (n.distance < floor) sum += n.distance, ++m;
-    return sum + (k_ - m) * floor;
-  }
-  std::vector<Neighbour> sorted() {
-    std::sort_heap(heap_.begin(), heap_.end(), before);
-    return std::move(heap_);
-  }
+}
 
- private:
-  int k_;
-  std::vector<Neighbour> heap_;
-};
+std::vector<Neighbour> sorted(std::vector<Neighbour> heap) {
+  std::sort(heap.begin(), heap.end(), before);
+  return heap;
+}
 
 // A bound above the k-th distance prunes; the slack covers rounding in the bound's own
 // arithmetic (mathematically bound <= distance, numerically within a few ulps).
@@ -100,102 +112,153 @@ double grasp_distance(const GraspSignature& a, const GraspSignature& b, const Di
     throw Error("experience::grasp_distance: selected DOF vectors of sizes " + std::to_string(a.selected.size()) +
                 " and " + std::to_string(b.selected.size()));
   if (a.points.empty() || b.points.empty()) return o.empty_distance;
-  // Eq. 6
-  return 0.5 * mean_nearest(a.points, b.points) + 0.5 * mean_nearest(b.points, a.points) +
-         o.alpha * (a.selected - b.selected).norm();
+  const std::size_t nb = b.points.size();
+  const std::vector<double> c = coordinates(b.points);
+  std::vector<double> scratch(2 * nb);
+  return eq6(a.points.front().data(), a.points.size(), &c[0], &c[nb], &c[2 * nb], nb, a.selected.data(),
+             b.selected.data(), static_cast<int>(a.selected.size()), o.alpha, kInf, scratch.data());
 }
 
 std::vector<Neighbour> brute_force_knn(std::span<const GraspSignature> entries, const GraspSignature& query, int k,
                                        const DistanceOptions& options) {
   if (k < 1) throw Error("experience::brute_force_knn: k must be >= 1");
-  Best best(k);
+  std::vector<Neighbour> best;
   for (std::size_t i = 0; i < entries.size(); ++i)
-    best.offer({static_cast<int>(i), grasp_distance(entries[i], query, options)});
-  return best.sorted();
+    offer(best, k, {static_cast<int>(i), grasp_distance(entries[i], query, options)});
+  return sorted(std::move(best));
 }
 
-SignatureIndex::SignatureIndex(std::vector<GraspSignature> entries, const DistanceOptions& options, int leaf_size)
-    : entries_(std::move(entries)), options_(options), leaf_size_(leaf_size) {
+std::vector<Neighbour> SignatureIndex::brute_force_knn(const GraspSignature& query, int k) const {
+  if (k < 1) throw Error("experience::SignatureIndex::brute_force_knn: k must be >= 1");
+  std::vector<Neighbour> best;
+  Query q(query);
+  for (int slot = 0; slot < static_cast<int>(ids_.size()); ++slot) offer(best, k, {ids_[slot], slot_distance(slot, q, kInf)});
+  return sorted(std::move(best));
+}
+
+SignatureIndex::SignatureIndex(std::span<const GraspSignature> entries, const DistanceOptions& options, int leaf_size)
+    : options_(options), leaf_size_(leaf_size) {
   options_.validate();
   if (leaf_size_ < 1) throw Error("experience::SignatureIndex: leaf_size must be >= 1");
-  if (!entries_.empty()) selected_size_ = static_cast<int>(entries_[0].selected.size());
-  for (const auto& e : entries_) {
+  if (!entries.empty()) selected_size_ = static_cast<int>(entries[0].selected.size());
+  std::size_t points = 0;
+  for (const auto& e : entries) {
     if (static_cast<int>(e.selected.size()) != selected_size_)
       throw Error("experience::SignatureIndex: entries with different numbers of selected DOFs");
     if (e.pads.size() != e.points.size()) throw Error("experience::SignatureIndex: one pad per contact point expected");
     for (int p : e.pads) {
-      if (p < 0) throw Error("experience::SignatureIndex: negative pad index");
+      if (p < 0 || p > 255) throw Error("experience::SignatureIndex: pad index " + std::to_string(p) + " outside 0..255");
       pads_ = std::max(pads_, p + 1);
     }
+    points += e.points.size();
   }
-  entry_bounds_.reserve(entries_.size());
-  for (int i = 0; i < static_cast<int>(entries_.size()); ++i) entry_bounds_.push_back(entry_bounds(i));
-  order_.resize(entries_.size());
-  std::iota(order_.begin(), order_.end(), 0);
-  if (!entries_.empty()) build(0, static_cast<int>(entries_.size()));
-}
-
-SignatureIndex::Bounds SignatureIndex::entry_bounds(int i) const {
-  const auto& e = entries_[i];
-  Bounds b;
-  b.boxes.assign(static_cast<std::size_t>(pads_) * 6, 0.0);
-  for (int p = 0; p < pads_; ++p)
-    for (int c = 0; c < 3; ++c) b.boxes[p * 6 + c] = kInf, b.boxes[p * 6 + 3 + c] = -kInf;
-  b.counts.assign(pads_, 0);
-  for (std::size_t m = 0; m < e.points.size(); ++m) {
-    double* box = &b.boxes[e.pads[m] * 6];
-    for (int c = 0; c < 3; ++c) {
-      box[c] = std::min(box[c], e.points[m][c]);
-      box[3 + c] = std::max(box[3 + c], e.points[m][c]);
-    }
-    ++b.counts[e.pads[m]];
-  }
-  b.shares.assign(pads_, 0.0);
-  for (int p = 0; p < pads_; ++p)
-    if (!e.points.empty()) b.shares[p] = static_cast<double>(b.counts[p]) / static_cast<double>(e.points.size());
-  b.sel_lo = b.sel_hi = e.selected;
-  b.has_points = !e.points.empty();
-  b.has_empty = e.points.empty();
-  return b;
-}
-
-int SignatureIndex::build(int begin, int end) {
-  const int id = static_cast<int>(nodes_.size());
-  nodes_.push_back({begin, end, -1, -1, entry_bounds_[order_[begin]]});
-  {
-    Bounds& nb = nodes_[id].bounds;
-    for (int j = begin + 1; j < end; ++j) {
-      const Bounds& eb = entry_bounds_[order_[j]];
-      for (std::size_t c = 0; c < nb.boxes.size(); ++c)
-        nb.boxes[c] = (c % 6 < 3) ? std::min(nb.boxes[c], eb.boxes[c]) : std::max(nb.boxes[c], eb.boxes[c]);
-      for (int p = 0; p < pads_; ++p) {
-        nb.counts[p] = std::max(nb.counts[p], eb.counts[p]);
-        if (eb.has_points) nb.shares[p] = nb.has_points ? std::min(nb.shares[p], eb.shares[p]) : eb.shares[p];
+  if (points > std::numeric_limits<std::uint32_t>::max())
+    throw Error("experience::SignatureIndex: more than 2^32 contact points in one index");
+  if (entries.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    throw Error("experience::SignatureIndex: more than 2^31 entries in one index");
+  // The entries' own bounds, for splitting and the node bounds; dropped after the build.
+  const std::size_t n = entries.size(), P = static_cast<std::size_t>(pads_);
+  std::vector<double> boxes(n * P * 6), shares(n * P, 0.0);
+  std::vector<std::uint8_t> has(n * P, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    double* b = &boxes[i * P * 6];
+    for (std::size_t p = 0; p < P; ++p)
+      for (int c = 0; c < 3; ++c) b[p * 6 + c] = kInf, b[p * 6 + 3 + c] = -kInf;
+    std::vector<int> counts(P, 0);
+    const auto& e = entries[i];
+    for (std::size_t m = 0; m < e.points.size(); ++m) {
+      const std::size_t p = static_cast<std::size_t>(e.pads[m]);
+      for (int c = 0; c < 3; ++c) {
+        b[p * 6 + c] = std::min(b[p * 6 + c], e.points[m][c]);
+        b[p * 6 + 3 + c] = std::max(b[p * 6 + 3 + c], e.points[m][c]);
       }
-      nb.sel_lo = nb.sel_lo.cwiseMin(eb.sel_lo);
-      nb.sel_hi = nb.sel_hi.cwiseMax(eb.sel_hi);
-      nb.has_empty = nb.has_empty || eb.has_empty;
-      nb.has_points = nb.has_points || eb.has_points;
+      ++counts[p];
+    }
+    for (std::size_t p = 0; p < P; ++p) {
+      has[i * P + p] = counts[p] > 0;
+      if (!e.points.empty()) shares[i * P + p] = static_cast<double>(counts[p]) / static_cast<double>(e.points.size());
+    }
+  }
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  if (n > 0) build(0, static_cast<int>(n), order, boxes, has, shares, entries);
+  // The slots, in leaf order.
+  ids_ = order;
+  first_.reserve(n + 1);
+  xyz_.reserve(3 * points);
+  pad_.reserve(points);
+  selected_.reserve(n * static_cast<std::size_t>(selected_size_));
+  first_.push_back(0);
+  for (int i : order) {
+    const auto& e = entries[i];
+    for (std::size_t m = 0; m < e.points.size(); ++m) {
+      xyz_.insert(xyz_.end(), e.points[m].data(), e.points[m].data() + 3);
+      pad_.push_back(static_cast<std::uint8_t>(e.pads[m]));
+    }
+    first_.push_back(static_cast<std::uint32_t>(pad_.size()));
+    selected_.insert(selected_.end(), e.selected.data(), e.selected.data() + selected_size_);
+  }
+}
+
+int SignatureIndex::build(int begin, int end, std::vector<int>& order, const std::vector<double>& entry_boxes,
+                          const std::vector<std::uint8_t>& entry_has, const std::vector<double>& entry_shares,
+                          std::span<const GraspSignature> entries) {
+  const std::size_t P = static_cast<std::size_t>(pads_), S = static_cast<std::size_t>(selected_size_);
+  const int id = static_cast<int>(nodes_.size());
+  nodes_.push_back({begin, end, -1, -1, false, false});
+  node_boxes_.resize(nodes_.size() * P * 6);
+  node_has_.resize(nodes_.size() * P);
+  node_shares_.resize(nodes_.size() * P);
+  node_sel_lo_.resize(nodes_.size() * S);
+  node_sel_hi_.resize(nodes_.size() * S);
+  {
+    double* box = &node_boxes_[id * P * 6];
+    std::uint8_t* nh = &node_has_[id * P];
+    double* ns = &node_shares_[id * P];
+    double* lo = &node_sel_lo_[id * S];
+    double* hi = &node_sel_hi_[id * S];
+    for (std::size_t p = 0; p < P; ++p)
+      for (int c = 0; c < 3; ++c) box[p * 6 + c] = kInf, box[p * 6 + 3 + c] = -kInf;
+    std::fill(nh, nh + P, 0);
+    std::fill(ns, ns + P, 0.0);
+    std::fill(lo, lo + S, kInf);
+    std::fill(hi, hi + S, -kInf);
+    Node& node = nodes_[id];
+    for (int j = begin; j < end; ++j) {
+      const std::size_t e = static_cast<std::size_t>(order[j]);
+      const double* eb = &entry_boxes[e * P * 6];
+      for (std::size_t c = 0; c < P * 6; ++c) box[c] = (c % 6 < 3) ? std::min(box[c], eb[c]) : std::max(box[c], eb[c]);
+      const bool points = !entries[e].points.empty();
+      for (std::size_t p = 0; p < P; ++p) {
+        nh[p] = nh[p] || entry_has[e * P + p];
+        if (points) ns[p] = node.has_points ? std::min(ns[p], entry_shares[e * P + p]) : entry_shares[e * P + p];
+      }
+      for (std::size_t d = 0; d < S; ++d) {
+        lo[d] = std::min(lo[d], entries[e].selected[d]);
+        hi[d] = std::max(hi[d], entries[e].selected[d]);
+      }
+      node.has_empty = node.has_empty || !points;
+      node.has_points = node.has_points || points;
     }
   }
   if (end - begin <= leaf_size_) return id;
   // Split at the median of the widest key: the selected DOFs (times alpha) or a pad-box
   // centre coordinate (entries without that pad take the node box's centre).
-  const Bounds nb = nodes_[id].bounds;
+  const std::vector<double> nb(node_boxes_.begin() + id * P * 6, node_boxes_.begin() + (id + 1) * P * 6);
+  const std::vector<std::uint8_t> nh(node_has_.begin() + id * P, node_has_.begin() + (id + 1) * P);
   auto key = [&](int entry, int dim) {
-    if (dim < selected_size_) return options_.alpha * entries_[entry].selected[dim];
-    const int p = (dim - selected_size_) / 3, c = (dim - selected_size_) % 3;
-    const Bounds& eb = entry_bounds_[entry];
-    const double* box = eb.counts[p] > 0 ? &eb.boxes[p * 6] : &nb.boxes[p * 6];
+    if (dim < selected_size_) return options_.alpha * entries[entry].selected[dim];
+    const std::size_t p = static_cast<std::size_t>((dim - selected_size_) / 3), c = (dim - selected_size_) % 3;
+    const double* box = entry_has[entry * P + p] ? &entry_boxes[(entry * P + p) * 6] : &nb[p * 6];
     return 0.5 * (box[c] + box[3 + c]);
   };
   int best_dim = -1;
   double best_width = -1;
   for (int dim = 0; dim < selected_size_ + 3 * pads_; ++dim) {
-    if (dim >= selected_size_ && nb.counts[(dim - selected_size_) / 3] == 0) continue;
+    if (dim >= selected_size_ && !nh[(dim - selected_size_) / 3]) continue;
     double lo = kInf, hi = -kInf;
     for (int j = begin; j < end; ++j) {
-      const double v = key(order_[j], dim);
+      const double v = key(order[j], dim);
       lo = std::min(lo, v);
       hi = std::max(hi, v);
     }
@@ -203,20 +266,59 @@ int SignatureIndex::build(int begin, int end) {
   }
   const int mid = begin + (end - begin) / 2;
   if (best_dim >= 0)
-    std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
+    std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
                      [&](int a, int b) { return key(a, best_dim) < key(b, best_dim); });
-  const int left = build(begin, mid);
-  const int right = build(mid, end);
+  const int left = build(begin, mid, order, entry_boxes, entry_has, entry_shares, entries);
+  const int right = build(mid, end, order, entry_boxes, entry_has, entry_shares, entries);
   nodes_[id].left = left;
   nodes_[id].right = right;
   return id;
 }
 
-double SignatureIndex::lower_bound(const Bounds& b, const GraspSignature& q, std::vector<double>& colmin) const {
-  if (q.points.empty() || !b.has_points) return options_.empty_distance;
+GraspSignature SignatureIndex::entry(int i) const {
+  const auto slot = std::find(ids_.begin(), ids_.end(), i);
+  if (slot == ids_.end()) throw Error("experience::SignatureIndex::entry: no entry " + std::to_string(i));
+  const std::size_t s = static_cast<std::size_t>(slot - ids_.begin());
+  GraspSignature g;
+  for (std::uint32_t m = first_[s]; m < first_[s + 1]; ++m) {
+    g.points.emplace_back(xyz_[3 * m], xyz_[3 * m + 1], xyz_[3 * m + 2]);
+    g.pads.push_back(pad_[m]);
+  }
+  g.selected = Eigen::Map<const Eigen::VectorXd>(&selected_[s * selected_size_], selected_size_);
+  return g;
+}
+
+std::size_t SignatureIndex::memory_bytes() const {
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  return bytes(ids_) + bytes(first_) + bytes(xyz_) + bytes(pad_) + bytes(selected_) + bytes(nodes_) +
+         bytes(node_boxes_) + bytes(node_shares_) + bytes(node_sel_lo_) + bytes(node_sel_hi_) + bytes(node_has_);
+}
+
+SignatureIndex::Query::Query(const GraspSignature& q) : signature(&q), coordinates(tg::experience::coordinates(q.points)) {
+  scratch.resize(2 * q.points.size());
+}
+
+double SignatureIndex::slot_distance(int slot, Query& q, double limit) const {
+  const std::uint32_t b = first_[slot], e = first_[slot + 1];
+  const std::size_t n = q.signature->points.size();
+  if (b == e || n == 0) return options_.empty_distance;
+  return eq6(&xyz_[3 * b], e - b, &q.coordinates[0], &q.coordinates[n], &q.coordinates[2 * n], n,
+             selected_.data() + static_cast<std::size_t>(slot) * selected_size_, q.signature->selected.data(),
+             selected_size_, options_.alpha, limit, q.scratch.data());
+}
+
+double SignatureIndex::lower_bound(int id, const GraspSignature& q, std::vector<double>& colmin) const {
+  const Node& n = nodes_[id];
+  if (q.points.empty() || !n.has_points) return options_.empty_distance;
+  const std::size_t P = static_cast<std::size_t>(pads_), S = static_cast<std::size_t>(selected_size_);
+  const double* boxes = &node_boxes_[id * P * 6];
+  const std::uint8_t* has = &node_has_[id * P];
+  const double* shares = &node_shares_[id * P];
+  const double* sel_lo = node_sel_lo_.data() + id * S;
+  const double* sel_hi = node_sel_hi_.data() + id * S;
   double spread = 0;
   for (int d = 0; d < selected_size_; ++d) {
-    const double g = std::max({b.sel_lo[d] - q.selected[d], 0.0, q.selected[d] - b.sel_hi[d]});
+    const double g = std::max({sel_lo[d] - q.selected[d], 0.0, q.selected[d] - sel_hi[d]});
     spread += g * g;
   }
   colmin.assign(pads_, kInf);
@@ -224,73 +326,103 @@ double SignatureIndex::lower_bound(const Bounds& b, const GraspSignature& q, std
   for (const Vec3& p : q.points) {
     double row = kInf;
     for (int pad = 0; pad < pads_; ++pad) {
-      if (b.counts[pad] == 0) continue;
-      const double d2 = box_distance2(p, &b.boxes[pad * 6]);
+      if (!has[pad]) continue;
+      const double d2 = box_distance2(p, &boxes[pad * 6]);
       row = std::min(row, d2);
       colmin[pad] = std::min(colmin[pad], d2);
     }
     term1 += std::sqrt(row);
   }
-  for (int pad = 0; pad < pads_; ++pad)
-    if (b.counts[pad] > 0) colmin[pad] = std::sqrt(colmin[pad]);
   term1 /= static_cast<double>(q.points.size());
   // Term 2: at least shares[p] of every entry's contacts are on pad p (entries: exactly).
   double term2 = 0, nearest = kInf, share = 0;
   for (int pad = 0; pad < pads_; ++pad)
-    if (b.counts[pad] > 0) {
-      term2 += b.shares[pad] * colmin[pad];
-      share += b.shares[pad];
-      nearest = std::min(nearest, colmin[pad]);
+    if (has[pad]) {
+      const double d = std::sqrt(colmin[pad]);
+      term2 += shares[pad] * d;
+      share += shares[pad];
+      nearest = std::min(nearest, d);
     }
   // The rest of the contacts are on some pad: at least the nearest pad box's distance.
   term2 += std::max(0.0, 1.0 - share) * nearest;
   const double geometric = 0.5 * term1 + 0.5 * term2 + options_.alpha * std::sqrt(spread);
-  return b.has_empty ? std::min(geometric, options_.empty_distance) : geometric;
+  return n.has_empty ? std::min(geometric, options_.empty_distance) : geometric;
 }
 
-std::vector<Neighbour> SignatureIndex::knn(const GraspSignature& query, int k, IndexStats* stats,
-                                           double abandon_sum) const {
+SignatureIndex::Search::Search(const SignatureIndex& index, const GraspSignature& query, int k)
+    : index_(&index), query_(query), k_(k) {
   if (k < 1) throw Error("experience::SignatureIndex::knn: k must be >= 1");
-  if (!entries_.empty() && query.selected.size() != selected_size_)
+  if (index.size() == 0) return;
+  if (query.selected.size() != index.selected_size_)
     throw Error("experience::SignatureIndex::knn: the query has " + std::to_string(query.selected.size()) +
-                " selected DOFs, the entries " + std::to_string(selected_size_));
-  Best best(k);
-  if (entries_.empty()) return best.sorted();
-  IndexStats local;
-  std::vector<double> scratch;
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-  open.push({lower_bound(nodes_[0].bounds, query, scratch), 0});
-  while (!open.empty()) {
-    const auto [bound, id] = open.top();
-    open.pop();
-    if (pruned(bound, best.worst())) break;
-    // Every entry not yet seen is at least `bound` away: the k-sum is at least the found
-    // distances below it plus `bound` for each missing one.
-    if (abandon_sum < kInf && best.lower_sum(bound) > abandon_sum * (1 + 1e-12)) return {};
-    ++local.nodes_visited;
-    const Node& n = nodes_[id];
-    if (n.left < 0) {
-      for (int j = n.begin; j < n.end; ++j) {
-        const int e = order_[j];
-        ++local.bounds_computed;
-        if (pruned(lower_bound(entry_bounds_[e], query, scratch), best.worst())) continue;
-        ++local.distances_computed;
-        best.offer({e, grasp_distance(entries_[e], query, options_)});
-      }
-      continue;
+                " selected DOFs, the entries " + std::to_string(index.selected_size_));
+  open_.push_back({index.lower_bound(0, query, colmin_), 0});
+}
+
+double SignatureIndex::Search::worst() const {
+  return static_cast<int>(best_.size()) == k_ ? best_.front().distance : kInf;
+}
+
+void SignatureIndex::Search::offer(const Neighbour& n) { tg::experience::offer(best_, k_, n); }
+
+bool SignatureIndex::Search::done() const { return open_.empty() || pruned(open_.front().first, worst()); }
+
+void SignatureIndex::Search::step() {
+  if (done()) return;
+  std::pop_heap(open_.begin(), open_.end(), std::greater<>());
+  const int id = open_.back().second;
+  open_.pop_back();
+  ++stats_.nodes_visited;
+  const Node& n = index_->nodes_[id];
+  if (n.left < 0) {
+    for (int slot = n.begin; slot < n.end; ++slot) {
+      ++stats_.distances_computed;
+      // A distance above the k-th found (with pruned()'s slack) would not enter the list.
+      const double limit = worst() * (1 + 1e-12);
+      const double d = index_->slot_distance(slot, query_, limit);
+      if (d <= limit) offer({index_->ids_[slot], d});
     }
-    for (int child : {n.left, n.right}) {
-      const double b = lower_bound(nodes_[child].bounds, query, scratch);
-      if (!pruned(b, best.worst())) open.push({b, child});
+    return;
+  }
+  for (int child : {n.left, n.right}) {
+    const double b = index_->lower_bound(child, *query_.signature, colmin_);
+    if (!pruned(b, worst())) {
+      open_.push_back({b, child});
+      std::push_heap(open_.begin(), open_.end(), std::greater<>());
     }
   }
+}
+
+double SignatureIndex::Search::lower_sum() const {
+  if (done()) {
+    double sum = 0;
+    for (const auto& n : result()) sum += n.distance;
+    return sum;
+  }
+  // Every entry not yet seen is at least the nearest open bound away: the k-sum is at least
+  // the found distances below it plus that bound for each missing one.
+  const double floor = open_.front().first;
+  double sum = 0;
+  int m = 0;
+  for (const auto& n : best_)
+    if (n.distance < floor) sum += n.distance, ++m;
+  const int missing = std::min<int>(k_, static_cast<int>(index_->size())) - m;
+  return sum + missing * floor;
+}
+
+std::vector<Neighbour> SignatureIndex::Search::result() const {
+  if (!done()) throw Error("experience::SignatureIndex::Search::result: the search is not done");
+  return sorted(best_);
+}
+
+std::vector<Neighbour> SignatureIndex::knn(const GraspSignature& query, int k, IndexStats* stats) const {
+  Search search(*this, query, k);
+  while (!search.done()) search.step();
   if (stats) {
-    stats->nodes_visited += local.nodes_visited;
-    stats->bounds_computed += local.bounds_computed;
-    stats->distances_computed += local.distances_computed;
+    stats->nodes_visited += search.stats().nodes_visited;
+    stats->distances_computed += search.stats().distances_computed;
   }
-  return best.sorted();
+  return search.result();
 }
 
 }  // namespace tg::experience

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/rng.hpp"
@@ -41,6 +42,21 @@ TEST(GraspDistance, HandComputedCases) {
   EXPECT_THROW(grasp_distance(a, GraspSignature{{Vec3::Zero()}, {0}, Eigen::VectorXd::Zero(2)}), tg::Error);
 }
 
+// Eq. 6 as written: two nearest-point loops on Eigen vectors, summed in the text's order.
+double textbook_distance(const GraspSignature& a, const GraspSignature& b, double alpha) {
+  auto mean_nearest = [](const std::vector<Vec3>& p, const std::vector<Vec3>& q) {
+    double sum = 0;
+    for (const Vec3& x : p) {
+      double best = std::numeric_limits<double>::infinity();
+      for (const Vec3& y : q) best = std::min(best, (x - y).squaredNorm());
+      sum += std::sqrt(best);
+    }
+    return sum / static_cast<double>(p.size());
+  };
+  return 0.5 * mean_nearest(a.points, b.points) + 0.5 * mean_nearest(b.points, a.points) +
+         alpha * (a.selected - b.selected).norm();
+}
+
 // Random grasps: 4 pads in separate regions, 0-4 points each, a few spreads, some empty.
 std::vector<GraspSignature> random_signatures(int n, std::uint64_t seed) {
   std::vector<GraspSignature> out;
@@ -63,6 +79,17 @@ std::vector<GraspSignature> random_signatures(int n, std::uint64_t seed) {
   return out;
 }
 
+TEST(GraspDistance, BitIdenticalToTheTextbookEvaluation) {
+  const auto a = random_signatures(300, 3), b = random_signatures(300, 4);
+  int compared = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].points.empty() || b[i].points.empty()) continue;
+    EXPECT_EQ(grasp_distance(a[i], b[i]), textbook_distance(a[i], b[i], 0.1)) << i;
+    ++compared;
+  }
+  EXPECT_GT(compared, 250);
+}
+
 TEST(SignatureIndex, EqualsBruteForceOnRandomData) {
   const auto entries = random_signatures(3000, 7);
   const auto queries = random_signatures(60, 99);
@@ -79,28 +106,37 @@ TEST(SignatureIndex, EqualsBruteForceOnRandomData) {
           EXPECT_EQ(fast[i].distance, slow[i].distance);
         }
       }
-    // The bounds prune: far fewer exact distances than brute force's.
-    EXPECT_LT(stats.distances_computed, static_cast<long>(entries.size() * queries.size() * 3 / 4));
+    // The bounds prune: with one entry per leaf, far fewer exact distances than brute force's
+    // (k = 1, 5, 20: 3 x entries x queries).
+    if (leaf == 1) {
+      EXPECT_LT(stats.distances_computed, static_cast<long>(entries.size() * queries.size() * 3 / 4));
+    }
   }
-  // Abandoning: an empty answer only when the k-sum really exceeds the limit.
+  // A search advanced step by step: its lower bound on the k-sum never exceeds the true sum
+  // and never decreases, and it ends at that sum.
   const SignatureIndex index(entries);
-  int abandoned = 0;
   for (const auto& q : queries) {
     const auto slow = brute_force_knn(entries, q, 5);
     double sum = 0;
     for (const auto& n : slow) sum += n.distance;
-    for (double limit : {0.5 * sum, sum, 2 * sum}) {
-      const auto fast = index.knn(q, 5, nullptr, limit);
-      if (fast.empty()) {
-        EXPECT_GT(sum, limit);
-        ++abandoned;
-      } else {
-        ASSERT_EQ(fast.size(), slow.size());
-        for (std::size_t i = 0; i < fast.size(); ++i) EXPECT_EQ(fast[i].index, slow[i].index);
-      }
+    SignatureIndex::Search search(index, q, 5);
+    double previous = 0;
+    int steps = 0;
+    while (!search.done()) {
+      const double bound = search.lower_sum();
+      EXPECT_LE(bound, sum * (1 + 1e-12));
+      EXPECT_GE(bound, previous * (1 - 1e-12));
+      previous = bound;
+      search.step();
+      ++steps;
     }
+    EXPECT_GT(steps, 1);
+    EXPECT_EQ(search.lower_sum(), sum);
+    const auto fast = search.result();
+    ASSERT_EQ(fast.size(), slow.size());
+    for (std::size_t i = 0; i < fast.size(); ++i) EXPECT_EQ(fast[i].index, slow[i].index);
   }
-  EXPECT_GT(abandoned, 0);
+  EXPECT_THROW(SignatureIndex::Search(index, queries[0], 5).result(), tg::Error);
   // Duplicates (ties) come in index order, like brute force.
   std::vector<GraspSignature> dup(50, entries[3]);
   const SignatureIndex di(dup);
@@ -165,7 +201,7 @@ TEST(ComputeAdjustment, DecisionAndIndexMatchBruteForce) {
     }
     local.push_back(std::move(l));
   }
-  const ExperienceIndex index(stable, local);
+  const ExperienceIndex index(stable, [&](std::size_t i) { return local[i]; });
   AdjustOptions fast, slow;
   slow.brute_force = true;
   for (const auto& q : random_signatures(20, 77)) {

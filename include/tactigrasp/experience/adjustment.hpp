@@ -9,6 +9,8 @@
 // back to its stable grasp, relative to the object (so applying it returns the stable
 // pose exactly), and s = stable value - perturbed value (the paper's "-s(G_i^l)").
 #include <Eigen/Geometry>
+#include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -34,19 +36,25 @@ struct LocalExperience {
 
 class ExperienceIndex {
  public:
-  /// `local[i]` belongs to `stable[i]`. Throws tg::Error on size mismatches.
-  ExperienceIndex(std::vector<GraspSignature> stable, std::vector<LocalExperience> local,
+  /// `local_of(i)` gives stable grasp i's local experience; each is read once, so a caller
+  /// can generate them one at a time (databases larger than their source in memory).
+  /// Throws tg::Error when a local experience has not one adjustment per signature.
+  ExperienceIndex(std::span<const GraspSignature> stable, const std::function<LocalExperience(std::size_t)>& local_of,
                   const DistanceOptions& distance = {}, int leaf_size = 16);
   const SignatureIndex& stable() const { return stable_; }
   const SignatureIndex& local(int i) const { return local_index_[i]; }
-  const Adjustment& local_adjustment(int stable, int entry) const { return local_adj_[stable][entry]; }
+  Adjustment local_adjustment(int stable, int entry) const;
   std::size_t local_size() const;  ///< perturbed grasps in all
+  std::size_t memory_bytes() const;  ///< heap bytes held by the indices and adjustments
   const DistanceOptions& distance() const { return stable_.options(); }
 
  private:
   SignatureIndex stable_;
   std::vector<SignatureIndex> local_index_;
-  std::vector<std::vector<Adjustment>> local_adj_;
+  // Per stable grasp, per entry: the motion's rotation (column-major) and translation, then
+  // the selected DOF change.
+  std::vector<std::vector<double>> local_adj_;
+  int selected_size_ = 0;
 };
 
 enum class Decision { close_enough, adjust, explore };
@@ -76,6 +84,7 @@ struct AdjustResult {
   int used = 0;                    ///< Algorithm 3's M
   double nearest_local = 0;        ///< nearest entry of the chosen neighbourhood
   Adjustment adjustment;           ///< Algorithm 3's output (identity when used == 0)
+  IndexStats stats;                ///< work of the local searches (none with brute_force)
 };
 
 /// Algorithm 3 on entries ranked by distance: M = the last i with dist_i <= stable_distance

@@ -18,8 +18,12 @@
 //           least the node's smallest share of an entry's contacts lies on pad p;
 //   spread: alpha times the distance of the query's DOF values to the node's DOF box.
 // Best-first search stops when the best remaining bound exceeds the k-th distance found,
-// so the answer is exactly brute force's (ties ordered by entry index).
+// so the answer is exactly brute force's (ties ordered by entry index). An exact distance
+// stops as soon as its partial sums (all terms are >= 0) exceed the k-th distance found;
+// there is no per-entry bound: on the perturbed grasps of a database this early exit costs
+// less than a bound would and rejects more.
 #include <Eigen/Core>
+#include <cstdint>
 #include <limits>
 #include <span>
 #include <vector>
@@ -60,52 +64,93 @@ std::vector<Neighbour> brute_force_knn(std::span<const GraspSignature> entries, 
 
 struct IndexStats {
   long nodes_visited = 0;
-  long bounds_computed = 0;    ///< entry-level bounds
-  long distances_computed = 0; ///< exact Eq. 6 evaluations
+  long distances_computed = 0; ///< Eq. 6 evaluations started (some stop early, proved too far)
 };
 
 class SignatureIndex {
+  // A query's contacts as coordinate arrays, and work space for Eq. 6.
+  struct Query {
+    explicit Query(const GraspSignature& q);
+    const GraspSignature* signature;
+    std::vector<double> coordinates, scratch;
+  };
+
  public:
-  /// Copies the entries. `leaf_size` >= 1. Throws tg::Error for negative pads or selected
-  /// DOF vectors of different sizes.
-  explicit SignatureIndex(std::vector<GraspSignature> entries, const DistanceOptions& options = {},
+  /// Copies the entries into the index's own compact storage. `leaf_size` >= 1. Throws
+  /// tg::Error for pads outside 0..255 or selected DOF vectors of different sizes.
+  explicit SignatureIndex(std::span<const GraspSignature> entries, const DistanceOptions& options = {},
                           int leaf_size = 16);
-  /// Exactly brute_force_knn(entries, query, k, options). With `abandon_sum` finite, the
-  /// search gives up (returns an empty list) as soon as the sum of the k smallest distances
-  /// provably exceeds it (Algorithm 1 only needs the neighbourhood of the smallest sum).
-  std::vector<Neighbour> knn(const GraspSignature& query, int k, IndexStats* stats = nullptr,
-                             double abandon_sum = std::numeric_limits<double>::infinity()) const;
-  const std::vector<GraspSignature>& entries() const { return entries_; }
+
+  /// A best-first k-nearest-neighbour search advanced one tree node at a time, so that a
+  /// caller comparing several searches (Algorithm 1's neighbourhoods) can advance only the
+  /// one that may still win. The index and the query must outlive it.
+  class Search {
+   public:
+    Search(const SignatureIndex& index, const GraspSignature& query, int k);
+    /// The answer is known: exactly brute_force_knn's.
+    bool done() const;
+    /// Expands the nearest open node (no-op when done()).
+    void step();
+    /// A lower bound on the sum of the k nearest distances (of all entries when there are
+    /// fewer than k); once done(), the sum of result()'s distances in ascending order.
+    double lower_sum() const;
+    /// The k nearest, ascending (distance, index). Requires done().
+    std::vector<Neighbour> result() const;
+    const IndexStats& stats() const { return stats_; }
+
+   private:
+    void offer(const Neighbour& n);
+    double worst() const;
+    const SignatureIndex* index_;
+    Query query_;
+    int k_;
+    std::vector<Neighbour> best_;                 // max-heap on (distance, index)
+    std::vector<std::pair<double, int>> open_;  // min-heap on node bounds
+    std::vector<double> colmin_;
+    IndexStats stats_;
+  };
+
+  /// Exactly brute_force_knn(entries, query, k, options).
+  std::vector<Neighbour> knn(const GraspSignature& query, int k, IndexStats* stats = nullptr) const;
+  /// The same answer by computing Eq. 6 to every stored entry (benchmarks' baseline).
+  std::vector<Neighbour> brute_force_knn(const GraspSignature& query, int k) const;
+  /// Entry `i` as it was given.
+  GraspSignature entry(int i) const;
   const DistanceOptions& options() const { return options_; }
-  std::size_t size() const { return entries_.size(); }
+  std::size_t size() const { return ids_.size(); }
+  std::size_t memory_bytes() const;  ///< heap bytes held
 
  private:
-  // Per-pad boxes (min xyz, max xyz; empty: min > max) of a node or an entry.
-  struct Bounds {
-    std::vector<double> boxes;   // pads x 6
-    std::vector<int> counts;     // contacts per pad (entries: exact; nodes: > 0 if any)
-    std::vector<double> shares;  // smallest share of an entry's contacts on each pad
-    Eigen::VectorXd sel_lo, sel_hi;
-    bool has_empty = false;      // an entry without contacts
+  // Entries are stored in the tree's leaf order ("slots"): the leaves a search visits read
+  // contiguous memory. Node bounds: per pad, the box of the node's entries' contacts on it
+  // (min xyz, max xyz), whether any entry has a contact on it, and the smallest share of an
+  // entry's contacts on it; the box of the selected DOF values.
+  struct Node {
+    int begin = 0, end = 0;  // slots
+    int left = -1, right = -1;
+    bool has_empty = false;  // an entry without contacts
     bool has_points = false;
   };
-  struct Node {
-    int begin = 0, end = 0;      // into order_
-    int left = -1, right = -1;
-    Bounds bounds;
-  };
-  int build(int begin, int end);
-  Bounds entry_bounds(int entry) const;
-  double lower_bound(const Bounds& b, const GraspSignature& q, std::vector<double>& scratch) const;
+  int build(int begin, int end, std::vector<int>& order, const std::vector<double>& entry_boxes,
+            const std::vector<std::uint8_t>& entry_has, const std::vector<double>& entry_shares,
+            std::span<const GraspSignature> entries);
+  double lower_bound(int node, const GraspSignature& q, std::vector<double>& colmin) const;
+  // Eq. 6 between the entry in `slot` and q; any value > limit once it provably exceeds it.
+  double slot_distance(int slot, Query& q, double limit) const;
 
-  std::vector<GraspSignature> entries_;
   DistanceOptions options_;
   int leaf_size_;
   int pads_ = 0;
   int selected_size_ = 0;
-  std::vector<int> order_;
-  std::vector<Bounds> entry_bounds_;
+  // Per slot: the caller's entry index, the first of its points, its selected DOF values.
+  std::vector<int> ids_;
+  std::vector<std::uint32_t> first_;   // slots + 1
+  std::vector<double> xyz_;            // 3 per point
+  std::vector<std::uint8_t> pad_;      // 1 per point
+  std::vector<double> selected_;       // selected_size_ per slot
   std::vector<Node> nodes_;
+  std::vector<double> node_boxes_, node_shares_, node_sel_lo_, node_sel_hi_;
+  std::vector<std::uint8_t> node_has_;
 };
 
 }  // namespace tg::experience

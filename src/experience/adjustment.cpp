@@ -37,8 +37,10 @@ ExperienceIndex::ExperienceIndex(std::span<const GraspSignature> stable,
       if (a.motion.matrix().row(3) != Eigen::RowVector4d(0, 0, 0, 1))
         throw Error("experience::ExperienceIndex: local experience " + std::to_string(i) +
                     ": an adjustment that is not a rigid motion");
-      adj.insert(adj.end(), a.motion.linear().data(), a.motion.linear().data() + 9);
-      adj.insert(adj.end(), a.motion.translation().data(), a.motion.translation().data() + 3);
+      const Eigen::Matrix3d rotation = a.motion.linear();  // the 4x4 matrix's block is strided
+      const Vec3 translation = a.motion.translation();
+      adj.insert(adj.end(), rotation.data(), rotation.data() + 9);
+      adj.insert(adj.end(), translation.data(), translation.data() + 3);
       adj.insert(adj.end(), a.selected.data(), a.selected.data() + selected_size_);
     }
     local_adj_.push_back(std::move(adj));

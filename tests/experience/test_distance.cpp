@@ -202,6 +202,13 @@ TEST(ComputeAdjustment, DecisionAndIndexMatchBruteForce) {
     local.push_back(std::move(l));
   }
   const ExperienceIndex index(stable, [&](std::size_t i) { return local[i]; });
+  // The index keeps every adjustment exactly.
+  for (int st : {0, 17, 29})
+    for (int e : {0, 1, 123, 199}) {
+      const Adjustment kept = index.local_adjustment(st, e);
+      EXPECT_EQ(kept.motion.matrix(), local[st].adjustments[e].motion.matrix()) << st << " " << e;
+      EXPECT_EQ(kept.selected, local[st].adjustments[e].selected);
+    }
   AdjustOptions fast, slow;
   slow.brute_force = true;
   for (const auto& q : random_signatures(20, 77)) {

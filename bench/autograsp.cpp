@@ -4,7 +4,13 @@
 //
 // Each benchmark cycles through 12 palm poses (6 directions x 2 rolls, as `grasp
 // --approach-dir`) and reports, besides Google Benchmark's mean time, the median and 90th
-// percentile of the thread CPU time per grasp (median_ms, p90_ms) and the mean FCL queries per grasp. Modes:
+// percentile of the thread CPU time per grasp (median_ms, p90_ms) and the mean FCL queries per grasp
+// (fcl/grasp; certified/grasp: queries answered by clearance bounds instead, bounds/grasp:
+// bounds searched). Every grasp is repeated, interleaved and outside Google Benchmark's
+// time, in a World with WorldOptions::certify = false (every query to FCL, the reference):
+// ref_median_ms, ref_fcl/grasp, speedup = ref_median_ms / median_ms in the same run, and
+// identical = fraction of grasps whose outcome (status, DOFs, joints, palm, contacts) is
+// bit for bit the reference's. Modes:
 //   close: from the pose the approach reached (the "open to contact" figure)
 //   full:  guarded approach from outside the object, then close
 // same_as_1mm: fraction of close-mode grasps whose final DOFs are within 5e-3 rad (a
@@ -100,18 +106,38 @@ const Case& get_case(const std::string& name) {
   return cache.emplace(name, std::move(c)).first->second;
 }
 
+// Same outcome, field by field (the bounded queries must not change a single bit).
+bool same_outcome(const sim::AutograspResult& a, const sim::AutograspResult& b) {
+  if (a.status != b.status || a.state.dofs != b.state.dofs || a.joints != b.joints ||
+      !a.T_world_palm.isApprox(b.T_world_palm, 0.0) || a.contacts.size() != b.contacts.size())
+    return false;
+  for (std::size_t i = 0; i < a.contacts.size(); ++i)
+    if (a.contacts[i].point != b.contacts[i].point || a.contacts[i].link != b.contacts[i].link ||
+        a.contacts[i].gap != b.contacts[i].gap)
+      return false;
+  return true;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
 void BM_Autograsp(benchmark::State& state, const std::string& name, bool full, double max_sweep) {
   const auto& h = barrett();
   const Case& c = get_case(name);
   collision::World w(h, c.object.mesh);
+  collision::WorldOptions plain;
+  plain.certify = false;
+  collision::World reference(h, c.object.mesh, plain);
   const auto open = h.state_from_dofs(h.default_dofs());
   sim::AutograspOptions opt;
   opt.approach = full;
   opt.max_sweep = max_sweep;
   const auto& poses = full ? c.start_poses : c.contact_poses;
-  std::vector<double> ms;
-  collision::QueryCounts q;
-  double contacts = 0, ok = 0, contact_ms = 0, agree = 0, worst = 0;
+  std::vector<double> ms, ref_ms;
+  collision::QueryCounts q, ref_q;
+  double contacts = 0, ok = 0, contact_ms = 0, agree = 0, worst = 0, identical = 0;
   std::size_t i = 0;
   for (auto _ : state) {
     const std::size_t k = i++ % poses.size();
@@ -119,8 +145,20 @@ void BM_Autograsp(benchmark::State& state, const std::string& name, bool full, d
     const auto r = sim::autograsp(h, w, poses[k], open, opt);
     ms.push_back(cpu_ms() - t0);
     benchmark::DoNotOptimize(r.joints.data());
+    // The reference (every query to FCL) on the same pose, interleaved so that both see
+    // the same machine load; excluded from Google Benchmark's time.
+    state.PauseTiming();
+    const double t1 = cpu_ms();
+    const auto ref = sim::autograsp(h, reference, poses[k], open, opt);
+    ref_ms.push_back(cpu_ms() - t1);
+    identical += same_outcome(r, ref) ? 1 : 0;
+    ref_q.collide += ref.queries.collide;
+    ref_q.contacts += ref.queries.contacts;
+    state.ResumeTiming();
     q.collide += r.queries.collide;
     q.contacts += r.queries.contacts;
+    q.certified += r.queries.certified;
+    q.bounds += r.queries.bounds;
     contacts += static_cast<double>(r.contacts.size());
     contact_ms += 1e3 * r.contact_seconds;
     ok += r.status == sim::AutograspStatus::ok ? 1 : 0;
@@ -130,13 +168,21 @@ void BM_Autograsp(benchmark::State& state, const std::string& name, bool full, d
       worst = std::max(worst, dev);
     }
   }
-  std::sort(ms.begin(), ms.end());
   const double n = static_cast<double>(ms.size());
+  std::vector<double> sorted = ms;
+  std::sort(sorted.begin(), sorted.end());
   state.counters["triangles"] = static_cast<double>(c.object.mesh.num_faces());
-  state.counters["median_ms"] = ms[ms.size() / 2];
-  state.counters["p90_ms"] = ms[std::min(ms.size() - 1, static_cast<std::size_t>(0.9 * n))];
+  state.counters["median_ms"] = median(ms);
+  state.counters["p90_ms"] = sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(0.9 * n))];
+  state.counters["ref_median_ms"] = median(ref_ms);
+  state.counters["speedup"] = median(ref_ms) / median(ms);  // reference / bounded, same run
+  state.counters["identical"] = identical / n;             // fraction with the reference's outcome
+  state.counters["fcl/grasp"] = static_cast<double>(q.total()) / n;
+  state.counters["ref_fcl/grasp"] = static_cast<double>(ref_q.total()) / n;
   state.counters["collide/grasp"] = static_cast<double>(q.collide) / n;
   state.counters["contacts_q/grasp"] = static_cast<double>(q.contacts) / n;
+  state.counters["certified/grasp"] = static_cast<double>(q.certified) / n;
+  state.counters["bounds/grasp"] = static_cast<double>(q.bounds) / n;
   state.counters["contacts/grasp"] = contacts / n;
   state.counters["ok_frac"] = ok / n;
   state.counters["contact_ms"] = contact_ms / n;  // wall time, mean

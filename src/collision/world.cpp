@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "collision/clearance.hpp"
 #include "tactigrasp/collision/shape_distance.hpp"
 #include "tactigrasp/core/error.hpp"
 
@@ -62,9 +63,48 @@ std::shared_ptr<fcl::CollisionGeometryd> make_geometry(const hand::Shape& s, dou
   return nullptr;
 }
 
+// A shape's bounding box in the shape frame (FCL's cylinders run along z): what the
+// clearance bounds see of it.
+Pose bounding_box(const hand::Shape& s, Vec3* half) {
+  Pose T = Pose::Identity();
+  switch (s.type) {
+    case hand::Shape::Type::box: *half = 0.5 * s.box_size; break;
+    case hand::Shape::Type::sphere: *half = Vec3::Constant(s.radius); break;
+    case hand::Shape::Type::cylinder: *half = Vec3(s.radius, s.radius, 0.5 * s.length); break;
+    case hand::Shape::Type::mesh: {
+      const auto bb = s.mesh.bounding_box();
+      *half = 0.5 * bb.sizes();
+      T.translation() = bb.center();
+      break;
+    }
+  }
+  return T;
+}
+
+// Clearances a bound must exceed before FCL's answer is taken from it: 10 um, ten times
+// the GJK/MPR tolerance FCL's narrow phase uses (1e-6), so a certified shape is one FCL
+// finds apart too. Bounds are searched up to kBoundReach, about four default Barrett steps
+// (bench_autograsp, homer full: 1.10 ms per grasp at 4 cm, 1.15 ms at 2 cm, 1.28 ms at
+// 5 mm: a farther reach re-uses a bound over more steps but costs more search).
+constexpr double kClearGap = 1e-5;
+constexpr double kBoundReach = 0.04;
+constexpr double kRetry = 1e-3;  // see certified_clear
+
+// "Clear of a body by `clearance` with the bounding box at (R, centre)", in the world frame.
+struct Certificate {
+  bool valid = false;
+  Mat3 R = Mat3::Identity();
+  Vec3 centre = Vec3::Zero();
+  double clearance = 0.0;
+};
+
 struct LinkShape {
   hand::Shape shape;
   std::unique_ptr<fcl::CollisionObjectd> exact, grown;
+  Pose T_shape_box = Pose::Identity();
+  Vec3 half = Vec3::Zero();
+  Pose T_world_box = Pose::Identity();
+  mutable Certificate cert[2];  // indexed by Body
 };
 
 }  // namespace
@@ -73,8 +113,11 @@ struct World::Impl {
   WorldOptions options;
   geometry::TriMesh mesh;
   Pose T_world_object = Pose::Identity();
+  std::shared_ptr<Bvh> object_bvh;
   std::unique_ptr<fcl::CollisionObjectd> object;
   std::unique_ptr<fcl::CollisionObjectd> table;
+  Vec3 table_normal = Vec3::UnitZ();
+  double table_offset = 0.0;
   std::vector<std::vector<LinkShape>> links;
   std::vector<Pose> link_poses;
   mutable QueryCounts counts;
@@ -85,6 +128,44 @@ struct World::Impl {
     fcl::CollisionResultd res;
     return fcl::collide(&a, &b, req, res) > 0;
   }
+
+  // Is shape s provably more than `need` away from body b? First from its certificate
+  // (the clearance proven at an earlier pose minus how far the box moved since), else
+  // from a new bound at the current pose, which becomes the certificate. Right after a
+  // failed bound (a touching or nearly touching shape) no new one is tried until the box
+  // has moved kRetry: near contact FCL answers anyway.
+  bool certified_clear(const LinkShape& s, Body b, double need) const {
+    if (!options.certify) return false;
+    Certificate& c = s.cert[static_cast<int>(b)];
+    const Mat3 R = s.T_world_box.linear();
+    const Vec3 centre = s.T_world_box.translation();
+    if (c.valid) {
+      const double moved = box_displacement(s.half, c.R, c.centre, R, centre);
+      if (c.clearance - moved > need) {
+        ++counts.certified;
+        return true;
+      }
+      if (c.clearance <= need && moved < kRetry) return false;
+    }
+    double clearance;
+    if (b == Body::table) {
+      clearance = box_halfspace_clearance(table_normal, table_offset, {R, centre, s.half});
+    } else {
+      ++counts.bounds;
+      const OrientedBox in_object{T_world_object.linear().transpose() * R, T_world_object.inverse() * centre,
+                                  s.half};
+      clearance = box_mesh_clearance(*object_bvh, mesh, in_object, kBoundReach, need);
+    }
+    c = {true, R, centre, clearance};
+    if (clearance <= need) return false;
+    ++counts.certified;
+    return true;
+  }
+
+  void invalidate(Body b) {
+    for (auto& shapes : links)
+      for (auto& s : shapes) s.cert[static_cast<int>(b)].valid = false;
+  }
 };
 
 World::World(const hand::HandModel& hand, const geometry::TriMesh& object, WorldOptions options)
@@ -93,7 +174,8 @@ World::World(const hand::HandModel& hand, const geometry::TriMesh& object, World
   if (object.empty()) throw Error("collision::World: the object mesh has no faces");
   impl_->options = options;
   impl_->mesh = object;
-  impl_->object = std::make_unique<fcl::CollisionObjectd>(make_bvh(object.vertices, object.faces));
+  impl_->object_bvh = make_bvh(object.vertices, object.faces);
+  impl_->object = std::make_unique<fcl::CollisionObjectd>(impl_->object_bvh);
   impl_->links.resize(hand.links.size());
   impl_->link_poses.assign(hand.links.size(), Pose::Identity());
   for (std::size_t l = 0; l < hand.links.size(); ++l) {
@@ -104,6 +186,8 @@ World::World(const hand::HandModel& hand, const geometry::TriMesh& object, World
       ls.grown = std::make_unique<fcl::CollisionObjectd>(make_geometry(s, options.contact_margin));
       ls.exact->setTransform(s.T_link_shape);
       ls.grown->setTransform(s.T_link_shape);
+      ls.T_shape_box = bounding_box(s, &ls.half);
+      ls.T_world_box = s.T_link_shape * ls.T_shape_box;
       impl_->links[l].push_back(std::move(ls));
     }
   }
@@ -118,13 +202,20 @@ void World::set_table(const Vec3& normal, double offset) {
   if (!(n > 0) || !std::isfinite(offset)) throw Error("collision::World: invalid table plane");
   impl_->table = std::make_unique<fcl::CollisionObjectd>(
       std::make_shared<fcl::Halfspaced>(normal / n, offset / n));
+  impl_->table_normal = normal / n;
+  impl_->table_offset = offset / n;
+  impl_->invalidate(Body::table);
 }
-void World::clear_table() { impl_->table.reset(); }
+void World::clear_table() {
+  impl_->table.reset();
+  impl_->invalidate(Body::table);
+}
 bool World::has_table() const { return impl_->table != nullptr; }
 
 void World::set_object_pose(const Pose& T_world_object) {
   impl_->T_world_object = T_world_object;
   impl_->object->setTransform(T_world_object);
+  impl_->invalidate(Body::object);
 }
 const Pose& World::object_pose() const { return impl_->T_world_object; }
 const geometry::TriMesh& World::object() const { return impl_->mesh; }
@@ -140,6 +231,7 @@ void World::set_link_pose(int link, const Pose& T_world_link) {
     const Pose T = T_world_link * s.shape.T_link_shape;
     s.exact->setTransform(T);
     s.grown->setTransform(T);
+    s.T_world_box = T * s.T_shape_box;
   }
 }
 
@@ -149,10 +241,12 @@ bool World::link_has_geometry(int link) const { return !impl_->links.at(link).em
 
 std::optional<Body> World::link_collision(int link) const {
   for (const auto& s : impl_->links.at(link))
-    if (impl_->overlaps(*impl_->object, *s.exact)) return Body::object;
+    if (!impl_->certified_clear(s, Body::object, kClearGap) && impl_->overlaps(*impl_->object, *s.exact))
+      return Body::object;
   if (impl_->table)
     for (const auto& s : impl_->links[link])
-      if (impl_->overlaps(*impl_->table, *s.exact)) return Body::table;
+      if (!impl_->certified_clear(s, Body::table, kClearGap) && impl_->overlaps(*impl_->table, *s.exact))
+        return Body::table;
   return std::nullopt;
 }
 
@@ -168,11 +262,15 @@ std::vector<ContactPoint> World::contacts(int link, bool grown) const {
   std::vector<ContactPoint> out;
   fcl::CollisionRequestd req(static_cast<std::size_t>(impl_->options.max_contacts), true);
   const auto& T = impl_->T_world_object;
+  // A shape clear of a body by more than its growth touches nothing there.
+  const double need = kClearGap + (grown ? impl_->options.contact_margin : 0.0);
   for (const auto& s : impl_->links.at(link)) {
     const fcl::CollisionObjectd& obj = grown ? *s.grown : *s.exact;
     fcl::CollisionResultd res;
-    ++impl_->counts.contacts;
-    fcl::collide(impl_->object.get(), &obj, req, res);
+    if (!impl_->certified_clear(s, Body::object, need)) {
+      ++impl_->counts.contacts;
+      fcl::collide(impl_->object.get(), &obj, req, res);
+    }
     for (std::size_t i = 0; i < res.numContacts(); ++i) {
       const auto& c = res.getContact(i);
       const int f = static_cast<int>(c.b1);
@@ -192,7 +290,7 @@ std::vector<ContactPoint> World::contacts(int link, bool grown) const {
       cp.depth = std::abs(c.penetration_depth);
       out.push_back(cp);
     }
-    if (impl_->table) {
+    if (impl_->table && !impl_->certified_clear(s, Body::table, need)) {
       fcl::CollisionResultd tres;
       ++impl_->counts.contacts;
       fcl::collide(impl_->table.get(), &obj, req, tres);

@@ -125,10 +125,17 @@ Eigen::VectorXd HandModel::joint_values(const HandState& state) const {
 }
 
 Kinematics HandModel::forward_kinematics(const Eigen::VectorXd& q) const {
-  check_size(q.size(), num_joints(), "HandModel::forward_kinematics: joint values");
   Kinematics k;
+  forward_kinematics(q, k);
+  return k;
+}
+
+void HandModel::forward_kinematics(const Eigen::VectorXd& q, Kinematics& k) const {
+  check_size(q.size(), num_joints(), "HandModel::forward_kinematics: joint values");
+  // Link 0 is the palm; every other entry is overwritten below.
   k.T_palm_link.resize(links.size(), Pose::Identity());
   k.T_palm_joint.resize(joints.size(), Pose::Identity());
+  if (!k.T_palm_link.empty()) k.T_palm_link.front() = Pose::Identity();
   for (int j = 0; j < num_joints(); ++j) {  // parents come first (depth-first order)
     const Joint& jt = joints[j];
     Pose motion = Pose::Identity();
@@ -139,7 +146,6 @@ Kinematics HandModel::forward_kinematics(const Eigen::VectorXd& q) const {
     k.T_palm_joint[j] = k.T_palm_link[jt.parent_link] * jt.T_parent_joint * motion;
     k.T_palm_link[jt.child_link] = k.T_palm_joint[j];
   }
-  return k;
 }
 
 Pose HandModel::cell_pose(const Kinematics& k, int cell) const {

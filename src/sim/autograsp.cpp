@@ -54,7 +54,7 @@ class Closer {
   }
 
   void place(const Pose& T_world_palm, const hand::HandState& s) {
-    kin_ = hand_.forward_kinematics(hand_.joint_values(s));
+    hand_.forward_kinematics(hand_.joint_values(s), kin_);
     world_.set_hand_pose(T_world_palm, kin_);
   }
 
@@ -211,7 +211,8 @@ AutograspResult autograsp(const hand::HandModel& hand, collision::World& world,
     }
     const collision::QueryCounts& now = world.counts();
     r.queries = {now.collide - counts0.collide, now.contacts - counts0.contacts,
-                 now.distance - counts0.distance};
+                 now.distance - counts0.distance, now.certified - counts0.certified,
+                 now.bounds - counts0.bounds};
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return r;
   };

@@ -62,9 +62,12 @@ TEST(CollisionWorld, SphereOverBoxSeparated) {
   EXPECT_NEAR(d.point_object.x(), 0.01, 1e-5);
   EXPECT_NEAR(d.point_object.y(), -0.02, 1e-5);
   EXPECT_NEAR(d.point_link.z(), kHalf + gap, 1e-6);
-  EXPECT_EQ(w.counts().collide, 3u);  // link_collides, any_collision, distance's guard
+  // 5 mm clear: link_collides, any_collision and both contacts are answered by the
+  // clearance bound, FCL sees distance's guard and the distance.
+  EXPECT_EQ(w.counts().certified, 4u);
+  EXPECT_EQ(w.counts().collide, 1u);
   EXPECT_EQ(w.counts().distance, 1u);
-  EXPECT_EQ(w.counts().contacts, 2u);
+  EXPECT_EQ(w.counts().contacts, 0u);
 }
 
 TEST(CollisionWorld, SphereIntoBoxFaceContacts) {

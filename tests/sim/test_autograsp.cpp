@@ -9,10 +9,12 @@
 #include <limits>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "tactigrasp/collision/shape_distance.hpp"
 #include "tactigrasp/collision/world.hpp"
 #include "tactigrasp/core/error.hpp"
+#include "tactigrasp/core/rng.hpp"
 #include "tactigrasp/geometry/primitives.hpp"
 #include "tactigrasp/hand/hand_model.hpp"
 #include "tactigrasp/sim/autograsp.hpp"
@@ -304,4 +306,76 @@ TEST(Autograsp, SameResultInParallelWorlds) {
     });
   for (auto& t : threads) t.join();
   for (std::size_t i = 0; i < poses.size(); ++i) EXPECT_EQ(seq[i], par[i]);
+}
+
+TEST(Autograsp, CertifiedQueriesChangeNothing) {
+  // The oracle: a World that puts every query to FCL (WorldOptions::certify = false) steps
+  // through the same configurations one by one. Random palm poses around several objects,
+  // some with a table, random spreads and start flexions, default and 1 mm steps: every
+  // field of the outcome equals the reference bit for bit, with far fewer FCL queries.
+  const auto& h = barrett();
+  collision::WorldOptions plain;
+  plain.certify = false;
+  const std::vector<geometry::TriMesh> objects = {
+      geometry::make_box(Vec3(0.06, 0.08, 0.12)), geometry::make_sphere(0.045, 3),
+      geometry::make_cylinder(0.033, 0.12, 48), geometry::make_ellipsoid(Vec3(0.05, 0.03, 0.06), 3)};
+  Rng rng(5);
+  std::uint64_t fcl_fast = 0, fcl_ref = 0;
+  int grasps = 0, touching = 0;
+  for (const auto& obj : objects) {
+    collision::World fast(h, obj), ref(h, obj, plain);
+    for (int i = 0; i < 30; ++i) {
+      const bool table = i % 3 == 0;
+      for (auto* w : {&fast, &ref}) {
+        if (table) w->set_table(Vec3::UnitZ(), -0.06);
+        else w->clear_table();
+      }
+      // Palm 25 cm out along a random direction, approaching the object's centre, rolled.
+      const Vec3 dir = Vec3(rng.normal(), rng.normal(), table ? std::abs(rng.normal()) : rng.normal()).normalized();
+      const Vec3 z = -dir;
+      const Vec3 x = z.unitOrthogonal();
+      Pose T = Pose::Identity();
+      T.linear().col(0) = x;
+      T.linear().col(1) = z.cross(x);
+      T.linear().col(2) = z;
+      T.linear() = T.linear() * Eigen::AngleAxisd(rng.uniform(-M_PI, M_PI), Vec3::UnitZ()).toRotationMatrix();
+      T.translation() = 0.25 * dir + Vec3(rng.normal(), rng.normal(), rng.normal()) * 0.01;
+      Eigen::VectorXd dofs(4);
+      dofs << rng.uniform(0, M_PI), rng.uniform(0, 0.5), rng.uniform(0, 0.5), rng.uniform(0, 0.5);
+      sim::AutograspOptions opt;
+      if (i % 5 == 4) opt.max_sweep = 0.001;
+      const auto a = sim::autograsp(h, fast, T, h.state_from_dofs(dofs), opt);
+      const auto b = sim::autograsp(h, ref, T, h.state_from_dofs(dofs), opt);
+      ++grasps;
+      touching += a.contacts.empty() ? 0 : 1;
+      ASSERT_EQ(a.status, b.status) << "grasp " << grasps;
+      EXPECT_EQ(a.message, b.message);
+      EXPECT_TRUE(a.T_world_palm.matrix() == b.T_world_palm.matrix());
+      EXPECT_EQ(a.approach_travel, b.approach_travel);
+      EXPECT_EQ(a.state.dofs, b.state.dofs);
+      for (int j = 0; j < h.num_joints(); ++j)
+        EXPECT_TRUE(a.state.frozen_joints[j] == b.state.frozen_joints[j] ||
+                    (std::isnan(a.state.frozen_joints[j]) && std::isnan(b.state.frozen_joints[j])));
+      EXPECT_EQ(a.joints, b.joints);
+      EXPECT_EQ(a.breakaway_joints, b.breakaway_joints);
+      EXPECT_EQ(a.links_in_contact, b.links_in_contact);
+      EXPECT_EQ(a.steps, b.steps);
+      EXPECT_EQ(a.collision_checks, b.collision_checks);
+      ASSERT_EQ(a.contacts.size(), b.contacts.size()) << "grasp " << grasps;
+      for (std::size_t k = 0; k < a.contacts.size(); ++k) {
+        EXPECT_EQ(a.contacts[k].link, b.contacts[k].link);
+        EXPECT_EQ(a.contacts[k].body, b.contacts[k].body);
+        EXPECT_EQ(a.contacts[k].triangle, b.contacts[k].triangle);
+        EXPECT_EQ(a.contacts[k].point, b.contacts[k].point);
+        EXPECT_EQ(a.contacts[k].object_normal, b.contacts[k].object_normal);
+        EXPECT_EQ(a.contacts[k].link_normal, b.contacts[k].link_normal);
+        EXPECT_EQ(a.contacts[k].gap, b.contacts[k].gap);
+      }
+      EXPECT_EQ(b.queries.certified, 0u);
+      fcl_fast += a.queries.total();
+      fcl_ref += b.queries.total();
+    }
+  }
+  EXPECT_GT(touching, grasps * 3 / 4);
+  EXPECT_LT(4 * fcl_fast, fcl_ref);
 }

@@ -8,6 +8,14 @@
 //   contacts        every triangle overlapping the link (or the link grown by
 //                   WorldOptions::contact_margin), one point per triangle   ~20-150 us
 //   distance        link-object distance with closest points               ~0.2-1 ms
+//
+// Boolean and contact queries are first put to a clearance bound (WorldOptions::certify):
+// a lower bound on the distance from the shape's bounding box to the object (separating-
+// axis gaps against the object's BVH) or to the table. A shape proven farther than 10 um
+// (the contact margin more for grown contacts) is answered "apart" without FCL, and the
+// bound is kept as a certificate while the box moves less than it (conservative
+// advancement: stepping and bisecting links re-use it). The answers are FCL's: only
+// shapes that FCL also finds apart are skipped.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -44,7 +52,9 @@ struct QueryCounts {
   std::uint64_t collide = 0;   ///< boolean link-body collide calls (per link shape)
   std::uint64_t contacts = 0;  ///< contact-returning collide calls (per link shape)
   std::uint64_t distance = 0;  ///< distance calls (per link shape)
-  std::uint64_t total() const { return collide + contacts + distance; }
+  std::uint64_t certified = 0;  ///< boolean or contact queries answered by a clearance bound, not FCL
+  std::uint64_t bounds = 0;     ///< clearance bounds searched in the object's BVH
+  std::uint64_t total() const { return collide + contacts + distance; }  ///< FCL queries
 };
 
 struct WorldOptions {
@@ -53,6 +63,10 @@ struct WorldOptions {
   double contact_margin = 2e-4;
   /// Cap on triangles reported by one contacts() call per link shape.
   int max_contacts = 2000;
+  /// Answer boolean and contact queries from clearance bounds where they prove a shape
+  /// apart (see above). false: every query goes to FCL, the reference the bounded path is
+  /// tested against (same answers) and benchmarked against (bench_autograsp).
+  bool certify = true;
   void validate() const;  ///< throws tg::Error
 };
 

@@ -158,6 +158,8 @@ class HandModel {
   /// Links are ordered so that joint j moves link j + 1 and every parent comes first;
   /// T_palm_link[child] = T_palm_link[parent] * T_parent_joint * motion(q_j).
   Kinematics forward_kinematics(const Eigen::VectorXd& joint_values) const;
+  /// The same into a workspace `out` (kept between calls: no allocation once sized).
+  void forward_kinematics(const Eigen::VectorXd& joint_values, Kinematics& out) const;
   Kinematics forward_kinematics(const HandState& state) const {
     return forward_kinematics(joint_values(state));
   }

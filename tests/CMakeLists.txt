@@ -43,6 +43,11 @@ add_test(NAME viz_serve COMMAND ${TG_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/viz/ser
   --cli $<TARGET_FILE:tactigrasp_cli> --out ${CMAKE_CURRENT_BINARY_DIR}/viz_serve)
 set_tests_properties(viz_serve PROPERTIES TIMEOUT 120)
 
+# `stability eval --json` against scikit-learn and SciPy (skipped, exit 77, without them).
+add_test(NAME learning_metrics_sklearn COMMAND ${TG_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/learning/metrics_sklearn_test.py
+  --cli $<TARGET_FILE:tactigrasp_cli> --out ${CMAKE_CURRENT_BINARY_DIR}/metrics_sklearn)
+set_tests_properties(learning_metrics_sklearn PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # The CLI tests run the tactigrasp binary.
 if(TARGET test_cli)
   add_dependencies(test_cli tactigrasp_cli)

@@ -27,20 +27,77 @@ namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-json confusion_json(const learning::Confusion& c) {
-  return {{"grasps", c.total()},
-          {"accuracy", c.accuracy()},
-          {"false_positive_rate", c.false_positive_rate()},
-          {"false_negative_rate", c.false_negative_rate()},
-          {"confusion", {{"true_stable", {{"predicted_stable", c.tp}, {"predicted_unstable", c.fn}}},
-                         {"true_unstable", {{"predicted_stable", c.fp}, {"predicted_unstable", c.tn}}}}}};
+json interval_json(const learning::Interval& i) { return json::array({i.low, i.high}); }
+
+// The paper's prior: its planner-made test grasps were 48 % stable (Table 2).
+constexpr double kPaperStableShare = 0.48;
+
+// The operating point and how it was chosen (what train_stability_model does).
+json operating_point_json() {
+  return {{"decision_value_threshold", 0.0},
+          {"chosen",
+           "fixed at 0 (the SVM's sign), not tuned; C, gamma and the negative weight were chosen by k-fold "
+           "cross-validation on a stratified subsample of the training split's grasps (folds by grasp, so fold "
+           "objects are also training objects): best CV accuracy with CV false-positive rate <= "
+           "grid_search.max_false_positive_rate (in the model's report.json). The test split is used for no choice."}};
 }
 
-json metrics_json(const learning::Metrics& m) {
-  json j = confusion_json(m.overall);
+// `w`: the stable share the re-weighted figures assume.
+json confusion_json(const learning::Confusion& c, const learning::RocAuc& auc, double w) {
+  const double fpr = c.false_positive_rate(), fnr = c.false_negative_rate();
+  const learning::Interval fpr_i = learning::wilson_interval(c.fp, c.negatives());
+  const learning::Interval fnr_i = learning::wilson_interval(c.fn, c.positives());
+  auto scaled = [](const learning::Interval& i, double k) { return learning::Interval{k * i.low, k * i.high}; };
+  return {{"grasps", c.total()},
+          {"accuracy", c.accuracy()},
+          {"false_positive_rate", fpr},
+          {"false_negative_rate", fnr},
+          {"confusion", {{"true_stable", {{"predicted_stable", c.tp}, {"predicted_unstable", c.fn}}},
+                         {"true_unstable", {{"predicted_stable", c.fp}, {"predicted_unstable", c.tn}}}}},
+          {"stable_share", c.stable_share()},
+          {"balanced_accuracy", c.weighted_accuracy(0.5)},
+          {"roc_auc", auc.defined() ? json(auc.value) : json(nullptr)},
+          {"false_positives_of_all", c.false_positives_of_all()},
+          {"false_negatives_of_all", c.false_negatives_of_all()},
+          {"interval_95",
+           {{"accuracy", interval_json(learning::wilson_interval(c.tp + c.tn, c.total()))},
+            {"balanced_accuracy", interval_json(c.weighted_accuracy_interval(0.5))},
+            {"roc_auc", auc.defined() ? interval_json(auc.interval) : json(nullptr)},
+            {"false_positive_rate", interval_json(fpr_i)},
+            {"false_negative_rate", interval_json(fnr_i)},
+            {"false_positives_of_all", interval_json(learning::wilson_interval(c.fp, c.total()))},
+            {"false_negatives_of_all", interval_json(learning::wilson_interval(c.fn, c.total()))}}},
+          {"reweighted",
+           {{"stable_share", w},
+            {"accuracy", c.weighted_accuracy(w)},
+            {"false_positives_of_all", (1 - w) * fpr},
+            {"false_negatives_of_all", w * fnr},
+            {"interval_95",
+             {{"accuracy", interval_json(c.weighted_accuracy_interval(w))},
+              {"false_positives_of_all", interval_json(scaled(fpr_i, 1 - w))},
+              {"false_negatives_of_all", interval_json(scaled(fnr_i, w))}}}}}};
+}
+
+void check_stable_share(double w) {
+  if (!(w > 0 && w < 1)) throw Error("--stable-share: expected a share in (0, 1), got " + std::to_string(w));
+}
+
+json metrics_json(const learning::Metrics& m, double w) {
+  auto auc_of = [&m](const std::string& name) {
+    const auto it = m.per_family_auc.find(name);
+    return it == m.per_family_auc.end() ? learning::RocAuc{} : it->second;
+  };
+  json j = confusion_json(m.overall, m.overall_auc, w);
   json fam = json::object();
-  for (const auto& [name, c] : m.per_family) fam[name] = confusion_json(c);
+  for (const auto& [name, c] : m.per_family) fam[name] = confusion_json(c, auc_of(name), w);
   j["per_family"] = fam;
+  j["operating_point"] = operating_point_json();
+  j["interval_methods"] = {
+      {"proportions", "Wilson score (accuracy, FPR, FNR, FP/all, FN/all; re-weighted FP/all and FN/all: the "
+                      "scaled FPR and FNR intervals)"},
+      {"balanced_and_reweighted_accuracy", "normal approximation over the independent TPR and TNR"},
+      {"roc_auc", "Hanley & McNeil (1982)"},
+      {"level", 0.95}};
   return j;
 }
 
@@ -95,9 +152,11 @@ struct TrainArgs {
   std::string feature = "bag_of_words";
   bool no_standardize = false;
   bool all = false;
+  double stable_share = kPaperStableShare;
 };
 
-json report_json(const learning::TrainReport& r, const learning::TrainOptions& o, const std::string& data) {
+json report_json(const learning::TrainReport& r, const learning::TrainOptions& o, const std::string& data,
+                 double stable_share) {
   json grid = json::array();
   for (const auto& g : r.grid.grid)
     grid.push_back({{"C", g.C}, {"gamma", g.gamma}, {"negative_weight", g.negative_weight}, {"cv_accuracy", g.accuracy}, {"cv_false_positive_rate", g.false_positive_rate}});
@@ -116,9 +175,9 @@ json report_json(const learning::TrainReport& r, const learning::TrainOptions& o
             {"grid_search", {{"folds", o.grid.folds}, {"samples", r.grid.samples},
                              {"max_false_positive_rate", o.grid.max_false_positive_rate}, {"best_cv_accuracy", r.grid.best_accuracy},
                              {"grid", grid}}},
-            {"train_metrics", metrics_json(r.train_metrics)},
+            {"train_metrics", metrics_json(r.train_metrics, stable_share)},
             {"seconds", {{"dictionary", r.seconds_dictionary}, {"grid_search", r.seconds_grid}, {"train", r.seconds_train}}}};
-  if (r.test_grasps) j["test_metrics"] = metrics_json(r.test_metrics);
+  if (r.test_grasps) j["test_metrics"] = metrics_json(r.test_metrics, stable_share);
   return j;
 }
 
@@ -137,6 +196,7 @@ void run_train(const TrainArgs& a) {
   o.feature = learning::feature_kind_from_string(a.feature);
   o.standardize = !a.no_standardize;
   o.validate();
+  check_stable_share(a.stable_share);
   const learning::GraspStore store(a.data, false);
   const auto grasps = store.grasps();
   if (grasps.empty()) throw Error(a.data + ": the dataset holds no grasps");
@@ -146,7 +206,7 @@ void run_train(const TrainArgs& a) {
   const auto meta = store.metadata();
   if (meta.count("hand")) m.hand = meta.at("hand");
   m.save(a.out);
-  const json j = report_json(r, o, a.data);
+  const json j = report_json(r, o, a.data, a.stable_share);
   const std::string path = (fs::path(a.out) / "report.json").string();
   std::ofstream f(path);
   f << j.dump(2) << "\n";
@@ -157,11 +217,13 @@ void run_train(const TrainArgs& a) {
 // ---- stability eval --------------------------------------------------------------------
 
 struct EvalArgs {
-  std::string model = kDefaultStabilityModel.path(), data, subset = "test", plot;
+  std::string model = kDefaultStabilityModel.path(), data, subset = "test", plot, predictions;
+  double stable_share = kPaperStableShare;
   bool json_out = false;
 };
 
 void run_eval(const EvalArgs& a) {
+  check_stable_share(a.stable_share);
   const learning::StabilityModel m = learning::StabilityModel::load(a.model);
   const learning::GraspStore store(a.data, false);
   std::vector<learning::GraspRecord> grasps = store.grasps();
@@ -197,9 +259,19 @@ void run_eval(const EvalArgs& a) {
   }
   if (grasps.empty()) throw Error(a.data + ": no grasps to evaluate");
   const auto t0 = std::chrono::steady_clock::now();
-  const learning::Metrics met = learning::evaluate_model(m, grasps);
+  std::vector<double> dv;
+  const learning::Metrics met = learning::evaluate_model(m, grasps, &dv);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  json j = metrics_json(met);
+  if (!a.predictions.empty()) {
+    std::ofstream f(a.predictions);
+    f.precision(17);
+    f << "object,family,grasp_index,label,decision_value,predicted\n";
+    for (std::size_t i = 0; i < grasps.size(); ++i)
+      f << grasps[i].object << ',' << grasps[i].family << ',' << grasps[i].grasp_index << ',' << grasps[i].label << ','
+        << dv[i] << ',' << (dv[i] > 0 ? 1 : -1) << '\n';
+    if (!f) throw Error(a.predictions + ": cannot write");
+  }
+  json j = metrics_json(met, a.stable_share);
   j["model"] = a.model;
   j["data"] = a.data;
   j["subset"] = a.subset;
@@ -217,13 +289,36 @@ void run_eval(const EvalArgs& a) {
     std::cout << j.dump(2) << "\n";
     return;
   }
-  std::printf("%-12s %7s %9s %7s %7s\n", "family", "grasps", "accuracy", "FPR", "FNR");
-  auto row = [](const std::string& n, const learning::Confusion& c) {
-    std::printf("%-12s %7zu %8.1f%% %6.1f%% %6.1f%%\n", n.c_str(), c.total(), 100 * c.accuracy(),
-                100 * c.false_positive_rate(), 100 * c.false_negative_rate());
+  const double w = a.stable_share;
+  std::printf("%-12s %7s %7s %9s %9s %6s %7s %7s %7s %7s | %9s %7s\n", "family", "grasps", "stable", "accuracy",
+              "balanced", "AUC", "FP/all", "FP/neg", "FN/all", "FN/pos", "accuracy", "FP/all");
+  auto row = [w](const std::string& n, const learning::Confusion& c, const learning::RocAuc& auc) {
+    char auc_s[16] = "-";
+    if (auc.defined()) std::snprintf(auc_s, sizeof auc_s, "%.3f", auc.value);
+    std::printf("%-12s %7zu %6.1f%% %8.1f%% %8.1f%% %6s %6.1f%% %6.1f%% %6.1f%% %6.1f%% | %8.1f%% %6.1f%%\n", n.c_str(),
+                c.total(), 100 * c.stable_share(), 100 * c.accuracy(), 100 * c.weighted_accuracy(0.5), auc_s,
+                100 * c.false_positives_of_all(), 100 * c.false_positive_rate(), 100 * c.false_negatives_of_all(),
+                100 * c.false_negative_rate(), 100 * c.weighted_accuracy(w), 100 * (1 - w) * c.false_positive_rate());
   };
-  for (const auto& [n, c] : met.per_family) row(n, c);
-  row("all", met.overall);
+  for (const auto& [n, c] : met.per_family) row(n, c, met.per_family_auc.at(n));
+  row("all", met.overall, met.overall_auc);
+  const learning::Confusion& c = met.overall;
+  auto pct = [](const learning::Interval& i) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%.1f-%.1f %%", 100 * i.low, 100 * i.high);
+    return std::string(b);
+  };
+  std::printf("right of |: re-weighted to %.0f %% stable. Threshold: decision value > 0.\n", 100 * w);
+  char auc_i[40] = "-";
+  if (met.overall_auc.defined())
+    std::snprintf(auc_i, sizeof auc_i, "%.3f-%.3f", met.overall_auc.interval.low, met.overall_auc.interval.high);
+  std::printf("95 %% intervals (all): accuracy %s, balanced %s, AUC %s, FP/all %s, FP/neg %s, FN/all %s, FN/pos %s\n",
+              pct(learning::wilson_interval(c.tp + c.tn, c.total())).c_str(), pct(c.weighted_accuracy_interval(0.5)).c_str(),
+              auc_i,
+              pct(learning::wilson_interval(c.fp, c.total())).c_str(),
+              pct(learning::wilson_interval(c.fp, c.negatives())).c_str(),
+              pct(learning::wilson_interval(c.fn, c.total())).c_str(),
+              pct(learning::wilson_interval(c.fn, c.positives())).c_str());
 }
 
 // ---- stability predict -----------------------------------------------------------------
@@ -318,15 +413,23 @@ void add_stability_commands(CLI::App& app) {
   train->add_flag("--no-standardize", ta->no_standardize,
                   "Feed the raw features to the SVM (default: zero mean, unit variance per dimension)");
   train->add_flag("--all", ta->all, "Train on every grasp (no held-out set)");
+  train->add_option("--stable-share", ta->stable_share,
+                    "Stable share the report's re-weighted figures assume (default: the paper's 48 %)")
+      ->capture_default_str();
   train->callback([ta] { run_train(*ta); });
 
   auto ea = std::make_shared<EvalArgs>();
-  auto* ev = stab->add_subcommand("eval", "Accuracy, FPR, FNR, confusion matrix and per-family table");
+  auto* ev = stab->add_subcommand("eval", "Accuracy, balanced accuracy, ROC AUC, FP and FN rates (of all grasps and of their class), 95 % intervals, re-weighted figures, per family");
   ev->add_option("--model", ea->model, "Model folder")->default_str(kDefaultStabilityModel.shown());
   ev->add_option("--data", ea->data, "Dataset SQLite file")->required();
   ev->add_option("--subset", ea->subset, "test or train (the model's split, from report.json) or all")
       ->capture_default_str();
   ev->add_option("--plot", ea->plot, "Write a per-family bar chart PNG (<data>/scripts/plot_stability.py)");
+  ev->add_option("--stable-share", ea->stable_share,
+                 "Stable share the re-weighted figures assume (default: the paper's 48 %)")
+      ->capture_default_str();
+  ev->add_option("--predictions", ea->predictions,
+                 "Write every grasp's label, decision value and prediction to this CSV file");
   ev->add_flag("--json", ea->json_out, "JSON on stdout");
   ev->callback([ea] { run_eval(*ea); });
 

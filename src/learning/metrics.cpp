@@ -13,22 +13,84 @@ namespace {
 double ratio(std::size_t a, std::size_t b) { return b ? static_cast<double>(a) / static_cast<double>(b) : 0.0; }
 }  // namespace
 
+Interval wilson_interval(std::size_t successes, std::size_t n, double z) {
+  if (n == 0) return {0, 1};
+  const double nn = static_cast<double>(n), p = static_cast<double>(successes) / nn, z2 = z * z;
+  const double d = 1 + z2 / nn;
+  const double centre = (p + z2 / (2 * nn)) / d;
+  const double half = z / d * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn));
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
 double Confusion::accuracy() const { return ratio(tp + tn, total()); }
 double Confusion::false_positive_rate() const { return ratio(fp, fp + tn); }
 double Confusion::false_negative_rate() const { return ratio(fn, fn + tp); }
+double Confusion::false_positives_of_all() const { return ratio(fp, total()); }
+double Confusion::false_negatives_of_all() const { return ratio(fn, total()); }
+double Confusion::stable_share() const { return ratio(positives(), total()); }
+double Confusion::weighted_accuracy(double w) const {
+  return w * ratio(tp, positives()) + (1 - w) * ratio(tn, negatives());
+}
+Interval Confusion::weighted_accuracy_interval(double w, double z) const {
+  auto var = [](std::size_t k, std::size_t n) {
+    if (n == 0) return 0.25;  // an empty class: the widest a proportion's variance gets
+    const double p = ratio(k, n);
+    return p * (1 - p) / static_cast<double>(n);
+  };
+  const double a = weighted_accuracy(w);
+  const double half = z * std::sqrt(w * w * var(tp, positives()) + (1 - w) * (1 - w) * var(tn, negatives()));
+  return {std::max(0.0, a - half), std::min(1.0, a + half)};
+}
 void Confusion::add(int truth, int predicted) {
   if (truth > 0) (predicted > 0 ? tp : fn)++;
   else (predicted > 0 ? fp : tn)++;
 }
 
+RocAuc roc_auc(const std::vector<int>& truth, const std::vector<double>& score, double z) {
+  if (truth.size() != score.size()) throw Error("roc auc: truth and scores differ in number");
+  std::vector<std::size_t> order(score.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return score[a] < score[b]; });
+  // Sum of the positives' mid-ranks (1-based; a run of equal scores shares its mean rank).
+  RocAuc r;
+  double rank_sum = 0;
+  for (std::size_t i = 0; i < order.size();) {
+    std::size_t j = i;
+    while (j < order.size() && score[order[j]] == score[order[i]]) ++j;
+    const double mid = 0.5 * static_cast<double>(i + 1 + j);
+    for (std::size_t k = i; k < j; ++k)
+      if (truth[order[k]] > 0) rank_sum += mid;
+    i = j;
+  }
+  for (int t : truth) (t > 0 ? r.positives : r.negatives)++;
+  if (!r.defined()) return r;
+  const double np = static_cast<double>(r.positives), nn = static_cast<double>(r.negatives);
+  const double a = (rank_sum - np * (np + 1) / 2) / (np * nn);
+  r.value = a;
+  // Hanley & McNeil (1982), Eq. 2 with their exponential-model Q1, Q2.
+  const double q1 = a / (2 - a), q2 = 2 * a * a / (1 + a);
+  const double se = std::sqrt(std::max(0.0, (a * (1 - a) + (np - 1) * (q1 - a * a) + (nn - 1) * (q2 - a * a)) / (np * nn)));
+  r.interval = {std::max(0.0, a - z * se), std::min(1.0, a + z * se)};
+  return r;
+}
+
 Metrics compute_metrics(const std::vector<int>& truth, const std::vector<int>& predicted,
-                        const std::vector<std::string>& family) {
-  if (truth.size() != predicted.size() || truth.size() != family.size())
-    throw Error("metrics: truth, predictions and families differ in number");
+                        const std::vector<std::string>& family, const std::vector<double>& score) {
+  if (truth.size() != predicted.size() || truth.size() != family.size() || (!score.empty() && score.size() != truth.size()))
+    throw Error("metrics: truth, predictions, families and scores differ in number");
   Metrics m;
+  std::map<std::string, std::pair<std::vector<int>, std::vector<double>>> by_family;
   for (std::size_t i = 0; i < truth.size(); ++i) {
     m.overall.add(truth[i], predicted[i]);
     m.per_family[family[i]].add(truth[i], predicted[i]);
+    if (!score.empty()) {
+      by_family[family[i]].first.push_back(truth[i]);
+      by_family[family[i]].second.push_back(score[i]);
+    }
+  }
+  if (!score.empty()) {
+    m.overall_auc = roc_auc(truth, score);
+    for (const auto& [name, ts] : by_family) m.per_family_auc[name] = roc_auc(ts.first, ts.second);
   }
   return m;
 }

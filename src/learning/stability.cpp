@@ -228,12 +228,14 @@ StabilityModel train_stability_model(const std::vector<GraspRecord>& grasps, con
   auto metrics = [&](const std::vector<const GraspRecord*>& set, const FeatureMatrix& F) {
     std::vector<int> truth, pred;
     std::vector<std::string> fam;
+    std::vector<double> dv;
     for (std::size_t i = 0; i < set.size(); ++i) {
       truth.push_back(set[i]->label);
-      pred.push_back(model.svm.predict(F.row(static_cast<Eigen::Index>(i)).transpose()));
+      dv.push_back(model.svm.decision_value(F.row(static_cast<Eigen::Index>(i)).transpose()));
+      pred.push_back(dv.back() > 0 ? 1 : -1);  // SvmClassifier::predict
       fam.push_back(set[i]->family);
     }
-    return compute_metrics(truth, pred, fam);
+    return compute_metrics(truth, pred, fam, dv);
   };
   report.train_metrics = metrics(train_set, X);
   if (!test_set.empty())
@@ -254,8 +256,9 @@ Metrics evaluate_model(const StabilityModel& model, const std::vector<GraspRecor
     fam[i] = grasps[i].family;
     dv[i] = p.decision_value;
   }
+  Metrics m = compute_metrics(truth, pred, fam, dv);
   if (decision_values) *decision_values = std::move(dv);
-  return compute_metrics(truth, pred, fam);
+  return m;
 }
 
 }  // namespace tg::learning

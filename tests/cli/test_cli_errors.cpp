@@ -380,6 +380,13 @@ TEST_F(Cli, OutOfRangeOptionValuesAreRejected) {
   expect_input_error(run({lift, hand, kBarrett, object, "cylinder", "--spread", "7"}), {"spread", "outside"});
   expect_input_error(run({lift, hand, kBarrett, object, "cylinder", "--mu", "-1"}), {"mu"});
   expect_input_error(run({lift, hand, kBarrett, object, "cylinder", "--mu", "nan"}), {"mu"});
+  // The stable share of the re-weighted figures is a share strictly between 0 and 1.
+  const std::string db = file("none.sqlite", "").string();
+  for (const char* w : {"0", "1", "nan"}) {
+    expect_input_error(run({"stability", "eval", "--data", db, "--stable-share", w}), {"--stable-share"});
+    expect_input_error(run({"stability", "train", "--data", db, "--out", file("m", "").string(), "--stable-share", w}),
+                       {"--stable-share"});
+  }
 }
 
 // ---------------------------------------------------------------- command line

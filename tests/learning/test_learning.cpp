@@ -361,6 +361,111 @@ TEST(Metrics, ConfusionAndRates) {
   EXPECT_DOUBLE_EQ(m.per_family.at("b").false_positive_rate(), 1.0 / 3.0);
 }
 
+// A hand-computed confusion with unequal classes: 50 stable, 20 unstable.
+TEST(Metrics, PaperAndClassRates) {
+  Confusion c;
+  c.tp = 40, c.fn = 10, c.fp = 5, c.tn = 15;
+  EXPECT_EQ(c.positives(), 50u);
+  EXPECT_EQ(c.negatives(), 20u);
+  EXPECT_DOUBLE_EQ(c.accuracy(), 55.0 / 70);
+  EXPECT_DOUBLE_EQ(c.false_positive_rate(), 0.25);        // FP / negatives
+  EXPECT_DOUBLE_EQ(c.false_positives_of_all(), 5.0 / 70);  // the paper's FP (Table 2)
+  EXPECT_DOUBLE_EQ(c.false_negative_rate(), 0.2);
+  EXPECT_DOUBLE_EQ(c.false_negatives_of_all(), 10.0 / 70);
+  EXPECT_DOUBLE_EQ(c.stable_share(), 50.0 / 70);
+  // The error splits into the two shares, as the paper's 19 % = 8.6 % + 10.4 %.
+  EXPECT_DOUBLE_EQ(1 - c.accuracy(), c.false_positives_of_all() + c.false_negatives_of_all());
+  EXPECT_DOUBLE_EQ(c.weighted_accuracy(0.5), (0.8 + 0.75) / 2);  // balanced accuracy
+  EXPECT_NEAR(c.weighted_accuracy(0.48), 0.48 * 0.8 + 0.52 * 0.75, 1e-15);
+  // At the confusion's own stable share the re-weighted accuracy is the accuracy.
+  EXPECT_NEAR(c.weighted_accuracy(c.stable_share()), c.accuracy(), 1e-15);
+  const Interval b = c.weighted_accuracy_interval(0.5);  // 0.775 -+ 1.96 sqrt(.25 (.0032 + .009375))
+  EXPECT_NEAR(b.low, 0.665106478, 1e-8);
+  EXPECT_NEAR(b.high, 0.884893522, 1e-8);
+  const Interval r = c.weighted_accuracy_interval(0.48);
+  EXPECT_NEAR(r.low, 0.661882522, 1e-8);
+  EXPECT_NEAR(r.high, 0.886117478, 1e-8);
+  const Confusion empty;
+  EXPECT_EQ(empty.false_positives_of_all(), 0.0);
+  EXPECT_EQ(empty.weighted_accuracy(0.48), 0.0);
+}
+
+// Newcombe (1998), Table I, method 3 (score interval without continuity correction).
+TEST(Metrics, WilsonIntervalMatchesPublishedValues) {
+  struct Case {
+    std::size_t k, n;
+    double low, high;
+  };
+  for (const Case& c : {Case{8, 10, 0.4902, 0.9433}, Case{81, 263, 0.2553, 0.3662}, Case{15, 148, 0.0624, 0.1605},
+                        Case{0, 20, 0.0, 0.1611}, Case{1, 29, 0.0061, 0.1718}, Case{29, 29, 0.8830, 1.0}}) {
+    const Interval i = wilson_interval(c.k, c.n);
+    EXPECT_NEAR(i.low, c.low, 5e-5) << c.k << "/" << c.n;
+    EXPECT_NEAR(i.high, c.high, 5e-5) << c.k << "/" << c.n;
+  }
+  const Interval none = wilson_interval(0, 0);
+  EXPECT_EQ(none.low, 0.0);
+  EXPECT_EQ(none.high, 1.0);
+}
+
+TEST(Metrics, RocAucByHandAndHanleyMcNeil) {
+  // Pairs (stable, unstable): 0.9>0.5, 0.9>0.1, 0.5=0.5 (half), 0.5>0.1: 3.5 of 4.
+  const RocAuc a = roc_auc({1, 1, -1, -1}, {0.9, 0.5, 0.5, 0.1});
+  ASSERT_TRUE(a.defined());
+  EXPECT_DOUBLE_EQ(a.value, 0.875);
+  // Hanley & McNeil: Q1 = A/(2-A), Q2 = 2A^2/(1+A), SE^2 = (A(1-A) + (Q1-A^2) + (Q2-A^2)) / 4.
+  EXPECT_NEAR(a.interval.low, 0.467900990, 1e-8);
+  EXPECT_EQ(a.interval.high, 1.0);
+  EXPECT_DOUBLE_EQ(roc_auc({1, -1}, {0.0, 1.0}).value, 0.0);  // perfectly wrong
+  EXPECT_DOUBLE_EQ(roc_auc({1, -1, 1, -1}, {2, 2, 2, 2}).value, 0.5);  // all tied
+  EXPECT_FALSE(roc_auc({1, 1}, {0.1, 0.2}).defined());
+  EXPECT_THROW(roc_auc({1, -1}, {0.1}), Error);
+}
+
+TEST(Metrics, RocAucEqualsTheBruteForcePairCount) {
+  Rng rng(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<int> truth;
+    std::vector<double> score;
+    const std::size_t n = 5 + rng.below(200);
+    for (std::size_t i = 0; i < n; ++i) {
+      const int t = rng.uniform() < 0.7 ? 1 : -1;
+      truth.push_back(t);
+      // Quantised scores (many ties), shifted up for stable grasps.
+      score.push_back(std::floor(10 * rng.uniform() + (t > 0 ? 3 : 0)) / 4);
+    }
+    double wins = 0, pairs = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j)
+        if (truth[i] > 0 && truth[j] < 0) {
+          pairs += 1;
+          wins += score[i] > score[j] ? 1.0 : score[i] == score[j] ? 0.5 : 0.0;
+        }
+    const RocAuc a = roc_auc(truth, score);
+    if (pairs == 0) {
+      EXPECT_FALSE(a.defined());
+      continue;
+    }
+    EXPECT_NEAR(a.value, wins / pairs, 1e-12) << "trial " << trial;
+    EXPECT_LE(a.interval.low, a.value);
+    EXPECT_GE(a.interval.high, a.value);
+  }
+}
+
+TEST(Metrics, PerFamilyAucFromScores) {
+  const std::vector<int> truth{1, -1, 1, -1, 1, -1};
+  const std::vector<int> pred{1, -1, -1, 1, 1, 1};
+  const std::vector<std::string> fam{"a", "a", "b", "b", "b", "b"};
+  const std::vector<double> score{2, -1, -0.5, 0.5, 1, 3};
+  const Metrics m = compute_metrics(truth, pred, fam, score);
+  EXPECT_DOUBLE_EQ(m.per_family_auc.at("a").value, 1.0);
+  // b: stable {-0.5, 1} vs unstable {0.5, 3}: only 1 > 0.5 wins, 1 of 4.
+  EXPECT_DOUBLE_EQ(m.per_family_auc.at("b").value, 0.25);
+  // all: stable {2, -0.5, 1} vs unstable {-1, 0.5, 3}: 2 beats 2, -0.5 beats 1, 1 beats 2: 5 of 9.
+  EXPECT_DOUBLE_EQ(m.overall_auc.value, 5.0 / 9);
+  EXPECT_FALSE(compute_metrics(truth, pred, fam).overall_auc.defined());
+  EXPECT_THROW(compute_metrics(truth, pred, fam, {1.0}), Error);
+}
+
 TEST(Split, ObjectSplitIsObjectDisjointAndPerFamily) {
   std::vector<std::string> obj, fam;
   for (int f = 0; f < 3; ++f)

@@ -7,24 +7,64 @@
 
 namespace tg::learning {
 
-/// Positive = stable (+1).
+/// A two-sided confidence interval.
+struct Interval {
+  double low = 0, high = 0;
+};
+
+/// z of a two-sided 95 % normal interval.
+inline constexpr double kZ95 = 1.959963984540054;
+
+/// Wilson score interval of the proportion successes / n (n = 0: [0, 1]). Unlike the
+/// normal approximation it stays inside [0, 1] and keeps its coverage near 0 and 1.
+Interval wilson_interval(std::size_t successes, std::size_t n, double z = kZ95);
+
+/// Positive = stable (+1). Rates are 0 when their denominator is empty.
 struct Confusion {
   std::size_t tp = 0, fp = 0, tn = 0, fn = 0;
   std::size_t total() const { return tp + fp + tn + fn; }
+  std::size_t positives() const { return tp + fn; }
+  std::size_t negatives() const { return fp + tn; }
   double accuracy() const;             ///< (tp + tn) / total; 0 when empty
   double false_positive_rate() const;  ///< fp / (fp + tn): unstable grasps called stable
   double false_negative_rate() const;  ///< fn / (fn + tp)
+  /// fp / total: the paper's "false positive prediction" (Fig. 7, Table 2: 8.6 % of all
+  /// test grasps, which with 10.4 % false negatives makes its 19 % error).
+  double false_positives_of_all() const;
+  double false_negatives_of_all() const;  ///< fn / total
+  double stable_share() const;            ///< (tp + fn) / total
+  /// The accuracy on a test set whose stable share is w, at this confusion's TPR and TNR:
+  /// w TPR + (1 - w) TNR. w = 0.5: the balanced accuracy.
+  double weighted_accuracy(double w) const;
+  /// Normal-approximation interval of weighted_accuracy(w): TPR and TNR are independent
+  /// binomials, so the variance is w^2 TPR(1-TPR)/positives + (1-w)^2 TNR(1-TNR)/negatives.
+  Interval weighted_accuracy_interval(double w, double z = kZ95) const;
   void add(int truth, int predicted);
 };
+
+/// ROC AUC from decision values: the probability that a stable grasp scores above an
+/// unstable one, ties counted half (the Mann-Whitney rank statistic).
+struct RocAuc {
+  double value = 0;
+  Interval interval;  ///< Hanley & McNeil (1982)
+  std::size_t positives = 0, negatives = 0;
+  bool defined() const { return positives > 0 && negatives > 0; }
+};
+/// truth: +1/-1; score: larger = more stable. Not defined (value 0) without both classes.
+RocAuc roc_auc(const std::vector<int>& truth, const std::vector<double>& score, double z = kZ95);
 
 struct Metrics {
   Confusion overall;
   std::map<std::string, Confusion> per_family;
+  /// From the decision values; not defined when compute_metrics had none.
+  RocAuc overall_auc;
+  std::map<std::string, RocAuc> per_family_auc;
 };
 
-/// truth, predicted: +1/-1; family: one name per item.
+/// truth, predicted: +1/-1; family: one name per item; score: the decision values the
+/// predictions threshold (empty: no AUC).
 Metrics compute_metrics(const std::vector<int>& truth, const std::vector<int>& predicted,
-                        const std::vector<std::string>& family);
+                        const std::vector<std::string>& family, const std::vector<double>& score = {});
 
 enum class SplitKind {
   object,  ///< no test object has a grasp in training (each family split by objects)

@@ -26,6 +26,7 @@ packages=(
   python3-numpy python3-pytest               # its arrays and its tests
   libjs-three            # three.js r111 + OrbitControls, inlined into `tactigrasp view` pages
   chromium               # headless browser of the viewer tests (tests/viz)
+  python3-sklearn python3-scipy  # oracle of the stability metrics (tests/learning/metrics_sklearn_test.py)
 )
 
 missing=()

@@ -262,8 +262,10 @@ std::vector<ContactPoint> World::contacts(int link, bool grown) const {
   std::vector<ContactPoint> out;
   fcl::CollisionRequestd req(static_cast<std::size_t>(impl_->options.max_contacts), true);
   const auto& T = impl_->T_world_object;
-  // A shape clear of a body by more than its growth touches nothing there.
-  const double need = kClearGap + (grown ? impl_->options.contact_margin : 0.0);
+  // A shape clear of a body by more than its growth's reach touches nothing there. Boxes and
+  // cylinders grow by the margin per side, so their corners reach sqrt(3) (sqrt(2)) margins
+  // beyond the exact shape; grown spheres and meshes reach one margin.
+  const double need = kClearGap + (grown ? std::sqrt(3.0) * impl_->options.contact_margin : 0.0);
   for (const auto& s : impl_->links.at(link)) {
     const fcl::CollisionObjectd& obj = grown ? *s.grown : *s.exact;
     fcl::CollisionResultd res;

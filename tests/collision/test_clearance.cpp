@@ -232,3 +232,33 @@ TEST(CertifiedWorld, AnswersAsEveryQueryToFcl) {
   EXPECT_GT(certified, fcl_certified);
   EXPECT_LT(2 * fcl_certified, fcl_plain);
 }
+
+TEST(CertifiedWorld, GrownBoxCornerReachesBeyondOneMargin) {
+  // A box grown by the contact margin m per side reaches sqrt(3) m beyond the exact box at
+  // its corners. A box whose corner points at the object's face from between m and
+  // sqrt(3) m away has grown contacts there, and the certified World must see them.
+  const hand::HandModel hand = one_link_hand(link_shapes()[0]);
+  const auto mesh = geometry::make_box(Vec3(0.08, 0.05, 0.12));  // the face x = 0.04
+  collision::WorldOptions plain;
+  plain.certify = false;
+  const double m = collision::WorldOptions{}.contact_margin;
+  const Vec3 diagonal = Vec3(1, 1, 1).normalized();
+  const Mat3 R = Eigen::Quaterniond::FromTwoVectors(diagonal, -Vec3::UnitX()).toRotationMatrix();
+  const Vec3 half = link_shapes()[0].box_size / 2;
+  int touching = 0;
+  for (double gap : {1.2 * m, 1.4 * m, 1.6 * m}) {
+    collision::World fast(hand, mesh), ref(hand, mesh, plain);
+    // The corner (+,+,+) of the box, turned to point along -x, sits `gap` off the face; the
+    // box is small enough near that corner for no other part to come closer.
+    Pose T = Pose::Identity();
+    T.linear() = R;
+    T.translation() = Vec3(0.04 + gap, 0, 0) - R * half;
+    fast.set_link_pose(0, T);
+    ref.set_link_pose(0, T);
+    EXPECT_FALSE(ref.link_collision(0).has_value());
+    const auto ca = fast.contacts(0, true), cb = ref.contacts(0, true);
+    EXPECT_EQ(ca.size(), cb.size()) << "gap " << gap / m << " margins";
+    touching += cb.empty() ? 0 : 1;
+  }
+  EXPECT_GT(touching, 0);  // the grown corner does reach the face
+}

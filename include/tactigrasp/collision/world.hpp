@@ -12,9 +12,9 @@
 // Boolean and contact queries are first put to a clearance bound (WorldOptions::certify):
 // a lower bound on the distance from the shape's bounding box to the object (separating-
 // axis gaps against the object's BVH) or to the table. A shape proven farther than 10 um
-// (the contact margin more for grown contacts) is answered "apart" without FCL, and the
-// bound is kept as a certificate while the box moves less than it (conservative
-// advancement: stepping and bisecting links re-use it). The answers are FCL's: only
+// (sqrt(3) contact margins more for grown contacts: a grown box's corner reach) is
+// answered "apart" without FCL, and the bound is kept as a certificate while the box moves
+// less than it (conservative advancement: stepping and bisecting links re-use it). The answers are FCL's: only
 // shapes that FCL also finds apart are skipped.
 #include <cstdint>
 #include <memory>

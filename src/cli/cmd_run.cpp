@@ -48,22 +48,33 @@ struct RunArgs {
   bool quiet = false, json_out = false, no_plot = false, fresh = false;
 };
 
+}  // namespace
+
+xp::ClosedLoopRunRequest closed_loop_run_request(const std::string& problem, const std::vector<std::string>& sets,
+                                                 const std::string& out, const std::string& db,
+                                                 const std::string& model, int trials, std::uint64_t seed) {
+  xp::ClosedLoopRunRequest r;
+  r.problem = problem;
+  r.sets = sets;
+  r.out = out;
+  r.db = db;
+  r.model = model;
+  r.default_hand = kDefaultHand.path();
+  r.default_catalog = kDefaultCatalog.path();
+  r.default_model = kDefaultStabilityModel.path();
+  r.options.trials_override = trials;
+  r.options.seed_override = seed;
+  return r;
+}
+
+namespace {
+
 void run(const RunArgs& a) {
   if (a.jobs < 0) throw Error("--jobs: expected >= 0");
   if (a.trials < 0) throw Error("--trials: expected >= 1");
-  xp::ClosedLoopRunRequest request;
-  request.problem = a.problem;
-  request.sets = a.sets;
-  request.out = a.out;
-  request.db = a.db;
-  request.model = a.model;
-  request.default_hand = kDefaultHand.path();
-  request.default_catalog = kDefaultCatalog.path();
-  request.default_model = kDefaultStabilityModel.path();
+  xp::ClosedLoopRunRequest request = closed_loop_run_request(a.problem, a.sets, a.out, a.db, a.model, a.trials, a.seed);
   request.options.threads = a.jobs;
   request.options.progress = !a.quiet;
-  request.options.trials_override = a.trials;
-  request.options.seed_override = a.seed;
   request.build_id = build_fingerprint();
   request.fresh = a.fresh;
   request.plots = !a.no_plot;

@@ -175,17 +175,8 @@ struct TrialViewArgs {
 };
 
 viz::Page trial_view(const TrialViewArgs& a) {
-  experiments::ClosedLoopRunRequest r;
-  r.problem = a.problem;
-  r.sets = a.sets;
-  r.out = a.run;
-  r.db = a.db;
-  r.model = a.model;
-  r.default_hand = kDefaultHand.path();
-  r.default_catalog = kDefaultCatalog.path();
-  r.default_model = kDefaultStabilityModel.path();
-  r.options.trials_override = a.trials;
-  r.options.seed_override = a.seed;
+  const experiments::ClosedLoopRunRequest r =
+      closed_loop_run_request(a.problem, a.sets, a.run, a.db, a.model, a.trials, a.seed);
   experiments::ReplayRequest q;
   q.object = a.object;
   q.trial = a.trial;

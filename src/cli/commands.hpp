@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "tactigrasp/core/error.hpp"
+#include "tactigrasp/experiments/closed_loop_run.hpp"
 
 namespace tg::cli {
 
@@ -27,6 +28,14 @@ inline void renamed_flag(CLI::App& cmd, const std::string& old_flag, const std::
 
 /// The whole command line: every command below, the --help-all flag and the footer
 /// (main.cpp).
+/// The closed-loop run a command line names (`run`, `view trial`): its problem, `--set`s,
+/// output folder, database, classifier and trial/seed overrides (0: the problem's), with
+/// the shipped hand, catalog and classifier as defaults. Defined in cmd_run.cpp.
+experiments::ClosedLoopRunRequest closed_loop_run_request(const std::string& problem,
+                                                          const std::vector<std::string>& sets,
+                                                          const std::string& out, const std::string& db,
+                                                          const std::string& model, int trials, std::uint64_t seed);
+
 void add_all_commands(CLI::App& app);
 
 void add_hand_commands(CLI::App& app);

@@ -168,9 +168,11 @@ AdjustResult compute_adjustment(const ExperienceIndex& index, const GraspSignatu
     for (;;) {
       std::size_t next = search.size();
       double next_bound = inf;
-      for (std::size_t i = 0; i < search.size(); ++i)
-        if (search[i] && !search[i]->done() && search[i]->lower_sum() < next_bound)
-          next = i, next_bound = search[i]->lower_sum();
+      for (std::size_t i = 0; i < search.size(); ++i) {
+        if (!search[i] || search[i]->done()) continue;
+        const double bound = search[i]->lower_sum();
+        if (bound < next_bound) next = i, next_bound = bound;
+      }
       if (next == search.size() || next_bound > smallest * (1 + 1e-12)) break;
       search[next]->step();
       if (search[next]->done()) {

@@ -275,19 +275,6 @@ int SignatureIndex::build(int begin, int end, std::vector<int>& order, const std
   return id;
 }
 
-GraspSignature SignatureIndex::entry(int i) const {
-  const auto slot = std::find(ids_.begin(), ids_.end(), i);
-  if (slot == ids_.end()) throw Error("experience::SignatureIndex::entry: no entry " + std::to_string(i));
-  const std::size_t s = static_cast<std::size_t>(slot - ids_.begin());
-  GraspSignature g;
-  for (std::uint32_t m = first_[s]; m < first_[s + 1]; ++m) {
-    g.points.emplace_back(xyz_[3 * m], xyz_[3 * m + 1], xyz_[3 * m + 2]);
-    g.pads.push_back(pad_[m]);
-  }
-  g.selected = Eigen::Map<const Eigen::VectorXd>(&selected_[s * selected_size_], selected_size_);
-  return g;
-}
-
 std::size_t SignatureIndex::memory_bytes() const {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return bytes(ids_) + bytes(first_) + bytes(xyz_) + bytes(pad_) + bytes(selected_) + bytes(nodes_) +

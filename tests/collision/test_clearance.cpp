@@ -17,11 +17,14 @@
 #include "tactigrasp/collision/world.hpp"
 #include "tactigrasp/core/rng.hpp"
 #include "tactigrasp/geometry/primitives.hpp"
+#include "test_models.hpp"
 
 using namespace tg;
 using tg::collision::OrientedBox;
 
 namespace {
+
+using tg::test::one_link_hand;
 
 std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> bvh_of(const geometry::TriMesh& m) {
   auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
@@ -66,16 +69,6 @@ Mat3 random_rotation(Rng& rng) {
 std::vector<geometry::TriMesh> objects() {
   return {geometry::make_box(Vec3(0.08, 0.05, 0.12)), geometry::make_sphere(0.045, 2),
           geometry::make_ellipsoid(Vec3(0.06, 0.03, 0.04), 2), geometry::make_cylinder(0.03, 0.1, 24)};
-}
-
-hand::HandModel one_link_hand(const hand::Shape& shape) {
-  hand::HandModel h;
-  h.name = "probe";
-  hand::Link palm;
-  palm.name = "palm";
-  palm.collision.push_back(shape);
-  h.links.push_back(palm);
-  return h;
 }
 
 std::vector<hand::Shape> link_shapes() {

@@ -9,6 +9,7 @@
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/rng.hpp"
 #include "tactigrasp/geometry/primitives.hpp"
+#include "test_models.hpp"
 
 using namespace tg;
 using tg::collision::Body;
@@ -16,15 +17,7 @@ using tg::collision::World;
 
 namespace {
 
-hand::HandModel one_link_hand(const hand::Shape& shape) {
-  hand::HandModel h;
-  h.name = "probe";
-  hand::Link palm;
-  palm.name = "palm";
-  palm.collision.push_back(shape);
-  h.links.push_back(palm);
-  return h;
-}
+using tg::test::one_link_hand;
 
 hand::Shape sphere_shape(double r) {
   hand::Shape s;

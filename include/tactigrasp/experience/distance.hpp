@@ -114,8 +114,6 @@ class SignatureIndex {
   std::vector<Neighbour> knn(const GraspSignature& query, int k, IndexStats* stats = nullptr) const;
   /// The same answer by computing Eq. 6 to every stored entry (benchmarks' baseline).
   std::vector<Neighbour> brute_force_knn(const GraspSignature& query, int k) const;
-  /// Entry `i` as it was given.
-  GraspSignature entry(int i) const;
   const DistanceOptions& options() const { return options_; }
   std::size_t size() const { return ids_.size(); }
   std::size_t memory_bytes() const;  ///< heap bytes held

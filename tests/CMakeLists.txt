@@ -31,6 +31,7 @@ tg_module_tests(pipeline)
 tg_module_tests(experiments)
 tg_module_tests(cli)
 tg_module_tests(viz)
+tg_module_tests(limits)
 
 # The viewer's pages in headless Chromium (tests/viz/browser_test.py; skipped, exit 77, when
 # chromium is missing: cmake/install-deps.sh installs it).

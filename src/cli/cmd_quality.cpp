@@ -63,6 +63,8 @@ void run_wrench_quality(const WrenchQualityArgs& a) {
       std::printf("%s: points %zu  epsilon %.10g  volume %s  status %s  facets %zu  seconds %.6f\n",
                   a.files[i].c_str(), r.points, r.epsilon, volume, quality::to_string(r.status),
                   r.facets, seconds);
+      if (r.status != quality::QualityStatus::ok && !r.message.empty())
+        std::printf("%s: %s\n", a.files[i].c_str(), r.message.c_str());
     }
   }
   if (a.json) std::cout << all.dump(2) << '\n';

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "physics/ode_scene.hpp"
@@ -153,6 +154,10 @@ LiftObject make_lift_object(const geometry::TriMesh& mesh, double mass_kg, doubl
 
 namespace detail {
 
+// m; the deepest an object may start below the table plane (ODE's contacts rest within
+// about 0.1 mm of it).
+constexpr double kTablePenetrationTolerance = 1e-3;
+
 void check_inputs(const hand::HandModel& hand, const LiftObject& object, const hand::HandState& state,
                   const LiftOptions& opt) {
   opt.validate();
@@ -168,6 +173,16 @@ void check_inputs(const hand::HandModel& hand, const LiftObject& object, const h
   if (object.mesh.empty()) throw Error("lift test: the object mesh has no faces");
   if (!(object.mass.mass > 0) || !std::isfinite(object.mass.mass))
     throw Error("lift test: the object's mass must be positive (got " + std::to_string(object.mass.mass) + " kg)");
+  if (opt.table) {
+    // An object starting inside the table would be thrown out of it by the contact's
+    // error correction; the grasp was executed with the object resting on it.
+    double lowest = std::numeric_limits<double>::infinity();
+    for (const Vec3& v : object.mesh.vertices) lowest = std::min(lowest, (object.T_world_object * v).z());
+    if (lowest < opt.table_height - kTablePenetrationTolerance)
+      throw Error("lift options: table_height: the table plane z = " + std::to_string(opt.table_height) +
+                  " m is above the object's lowest point (z = " + std::to_string(lowest) +
+                  " m); the object must rest on or above the table");
+  }
 }
 
 }  // namespace detail

@@ -310,8 +310,8 @@ struct LiftTally {
 
 /// Runs the protocol on an executed grasp: T_world_palm and `state` as sim::autograsp left
 /// them (state.dofs sized num_dofs; frozen joints respected). Throws tg::Error only for
-/// invalid options, a state of the wrong size or an object without positive mass; every
-/// simulation failure is a status.
+/// invalid options, a state of the wrong size, an object without positive mass or one
+/// starting more than 1 mm below the table plane; every simulation failure is a status.
 LiftResult run_lift_test(const hand::HandModel& hand, const LiftObject& object, const Pose& T_world_palm,
                          const hand::HandState& state, const LiftOptions& options = {});
 

@@ -6,7 +6,7 @@
 #  - TG_BUILD_TESTS: bin/fuzz_replay_<name> and the ctest test fuzz_replay_<name>, which
 #    runs the committed seeds and every input that ever failed through the same code.
 set(TG_FUZZ_TARGETS mesh:tg_geometry hand:tg_hand wrench:tg_quality grasp:tg_sim patches:tg_planning
-  sqlite:tg_experience spec:tg_experiments)
+  sqlite:tg_experience spec:tg_experiments cli:tg_cli)
 if(TG_BUILD_FUZZ)
   add_custom_target(fuzz_all)
 endif()

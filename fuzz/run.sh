@@ -8,7 +8,7 @@ build=$1 seconds=$2
 shift 2
 src="$(cd "$(dirname "$0")" && pwd)"
 targets=("$@")
-if [ ${#targets[@]} -eq 0 ]; then targets=(mesh hand spec grasp patches wrench sqlite); fi
+if [ ${#targets[@]} -eq 0 ]; then targets=(mesh hand spec grasp patches wrench sqlite cli); fi
 export UBSAN_OPTIONS=print_stacktrace=1:${UBSAN_OPTIONS:-}
 failed=()
 for t in "${targets[@]}"; do

@@ -21,22 +21,13 @@
 #include "tactigrasp/sim/grasp_quality.hpp"
 #include "tactigrasp/sim/grasp_request.hpp"
 #include "tactigrasp/sim/scene.hpp"
+#include "test_lift_options.hpp"
 #include "test_models.hpp"
 
 namespace tg {
 namespace {
 
-// A short lift protocol: the same phases, a fraction of the time.
-physics::LiftOptions quick_lift() {
-  physics::LiftOptions o;
-  o.settle_time = 0.05;
-  o.squeeze_time = 0.2;
-  o.lift_height = 0.05;
-  o.lift_time = 0.3;
-  o.shake_time = 0.5;
-  o.hold_time = 0.1;
-  return o;
-}
+using test::quick_lift;
 
 bool finite(const physics::LiftResult& r) {
   return std::isfinite(r.peak_slip_distance) && std::isfinite(r.peak_slip_angle) && std::isfinite(r.rise) &&

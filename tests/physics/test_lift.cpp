@@ -14,6 +14,7 @@
 #include "tactigrasp/physics/pinch.hpp"
 #include "tactigrasp/sim/autograsp.hpp"
 #include "tactigrasp/sim/placement.hpp"
+#include "test_lift_options.hpp"
 #include "test_models.hpp"
 
 namespace tg::physics {
@@ -26,17 +27,7 @@ const hand::HandModel& gripper() {
   return h;
 }
 
-// A short protocol: the same phases, a fraction of the time.
-LiftOptions quick() {
-  LiftOptions o;
-  o.settle_time = 0.05;
-  o.squeeze_time = 0.2;
-  o.lift_height = 0.05;
-  o.lift_time = 0.3;
-  o.shake_time = 0.5;
-  o.hold_time = 0.1;
-  return o;
-}
+using ::tg::test::quick_lift;
 
 // Drives every joint with its motor for a while (no object contact: the hand is far from
 // it) and checks ODE's link poses against forward kinematics of ODE's joint readings.
@@ -96,7 +87,7 @@ TEST(LiftTest, BarrettOnCatalogObjectsStaysFinite) {
                                                  Vec3::UnitX(), 0.0);
     const sim::AutograspResult ag = sim::autograsp(barrett(), world, T, start);
     if (ag.status != sim::AutograspStatus::ok) continue;
-    LiftOptions o = quick();
+    LiftOptions o = quick_lift();
     o.mu = info.friction;
     const LiftResult r = run_lift_test(barrett(), {obj.mesh, obj.mass, Pose::Identity()}, ag.T_world_palm, ag.state, o);
     EXPECT_EQ(r.status, LiftStatus::ok) << info.name << ": " << r.message;
@@ -125,7 +116,7 @@ TEST(LiftTest, BarrettWrapHoldsSingleFingerFalls) {
     const sim::AutograspResult ag = sim::autograsp(h, world, T, start);
     EXPECT_EQ(ag.status, sim::AutograspStatus::ok) << ag.message;
     links = ag.links_in_contact;
-    return run_lift_test(h, {obj.mesh, obj.mass, Pose::Identity()}, ag.T_world_palm, ag.state, quick());
+    return run_lift_test(h, {obj.mesh, obj.mass, Pose::Identity()}, ag.T_world_palm, ag.state, quick_lift());
   };
   std::vector<int> links;
   const LiftResult wrap = lift_from(Vec3(0, 0, 0.06), links);
@@ -143,7 +134,7 @@ TEST(LiftTest, BarrettWrapHoldsSingleFingerFalls) {
 
 TEST(LiftTest, IsolatedRunMatchesInProcess) {
   const PinchSetup s = make_pinch(gripper(), pinch_cube(), kPinchMass);
-  LiftOptions o = quick();
+  LiftOptions o = quick_lift();
   o.mu = 0.5;
   o.squeeze_force = 3.0;
   o.record_interval = 0.02;
@@ -163,12 +154,12 @@ TEST(LiftTest, OdeErrorBecomesAStatus) {
   hand::HandModel broken = gripper();
   broken.links[1].collision.front().box_size.x() = -0.01;
   const PinchSetup s = make_pinch(gripper(), pinch_cube(), kPinchMass);
-  const LiftResult r = run_lift_test(broken, s.object, s.T_world_palm, s.state, quick());
+  const LiftResult r = run_lift_test(broken, s.object, s.T_world_palm, s.state, quick_lift());
   EXPECT_EQ(r.status, LiftStatus::ode_error);
   EXPECT_NE(r.message.find("ODE"), std::string::npos) << r.message;
   EXPECT_EQ(r.score, 0.0);
   // ODE is usable afterwards.
-  EXPECT_EQ(run_lift_test(gripper(), s.object, s.T_world_palm, s.state, quick()).status, LiftStatus::ok);
+  EXPECT_EQ(run_lift_test(gripper(), s.object, s.T_world_palm, s.state, quick_lift()).status, LiftStatus::ok);
 }
 
 TEST(LiftTest, BadInputIsAnError) {

@@ -343,6 +343,22 @@ void OdeScene::add_contact(const dContactGeom& g, dGeomID a, dGeomID b, bool tab
 }
 
 void OdeScene::step() {
+  effort_frames_.resize(joints_.size());
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    const JointDrive& d = joints_[j];
+    EffortFrame& f = effort_frames_[j];
+    dVector3 v;
+    if (d.prismatic) {
+      dJointGetSliderAxis(d.id, v);
+      f.axis = vec(v);
+    } else {
+      dJointGetHingeAxis(d.id, v);
+      f.axis = vec(v);
+      dJointGetHingeAnchor(d.id, v);
+      f.anchor = vec(v);
+      f.com = vec(dBodyGetPosition(dJointGetBody(d.id, 0)));
+    }
+  }
   hand_contacts_ = 0;
   dSpaceCollide(space_, this, &near_callback);
   if (opt_.exact_solver)
@@ -366,19 +382,11 @@ double OdeScene::joint_rate(int j) const {
 }
 
 double OdeScene::joint_effort(int j) const {
-  const JointDrive& d = joints_[j];
   const dJointFeedback& fb = joint_feedback_[j];
-  dVector3 axis;
-  if (d.prismatic) {
-    dJointGetSliderAxis(d.id, axis);
-    return vec(axis).dot(vec(fb.f1));
-  }
+  const EffortFrame& f = effort_frames_[j];
+  if (joints_[j].prismatic) return f.axis.dot(vec(fb.f1));
   // Torque on the child about the joint axis through the anchor.
-  dVector3 anchor;
-  dJointGetHingeAxis(d.id, axis);
-  dJointGetHingeAnchor(d.id, anchor);
-  const Vec3 c = vec(dBodyGetPosition(dJointGetBody(d.id, 0)));
-  return vec(axis).dot(vec(fb.t1) + (c - vec(anchor)).cross(vec(fb.f1)));
+  return f.axis.dot(vec(fb.t1) + (f.com - f.anchor).cross(vec(fb.f1)));
 }
 
 void OdeScene::set_drive(int j, double velocity, double limit, double cfm) {

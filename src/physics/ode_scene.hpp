@@ -52,7 +52,8 @@ class OdeScene {
 
   double joint_value(int j) const;       ///< HandModel convention (q0 + ODE's reading)
   double joint_rate(int j) const;
-  /// Motor torque (revolute) or force (prismatic) the joint delivered in the last step.
+  /// Motor torque (revolute) or force (prismatic) the joint delivered in the last step,
+  /// about its axis and anchor as they were when the step began (ODE's feedback frame).
   double joint_effort(int j) const;
   /// The joint's one drive row (ODE's hinge or slider motor): reach `velocity` in this step
   /// with at most `limit` of torque (force) either way; `cfm` softens the row (a spring
@@ -98,6 +99,12 @@ class OdeScene {
   std::vector<std::unique_ptr<GeomTag>> tags_;
   std::vector<JointDrive> joints_;         ///< per HandModel joint
   std::vector<dJointFeedback> joint_feedback_;
+  // Per joint, its axis, anchor and child's centre of mass when the last step began: the
+  // frame its feedback was computed in.
+  struct EffortFrame {
+    Vec3 axis = Vec3::Zero(), anchor = Vec3::Zero(), com = Vec3::Zero();
+  };
+  std::vector<EffortFrame> effort_frames_;
   std::vector<dJointFeedback> contact_feedback_;
   std::vector<int> contact_link_;
   std::vector<Vec3> contact_normal_;

@@ -51,7 +51,9 @@ add_test(NAME learning_metrics_sklearn COMMAND ${TG_PYTHON} ${CMAKE_CURRENT_SOUR
 set_tests_properties(learning_metrics_sklearn PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # The batch commands as 2 and 3 MPI ranks (oversubscribed on 2 cores) write what one process
-# writes, also after resuming (tests/mpi/ranks_test.py); only in a build with MPI.
+# writes, also after resuming (tests/mpi/ranks_test.py); the benchmark and the experiments,
+# which have nothing to resume, the same (tests/cli/determinism_test.py --ranks); only in a
+# build with MPI.
 if(TG_WITH_MPI)
   foreach(command dataset experience lift-batch run)
     foreach(np 2 3)
@@ -62,7 +64,25 @@ if(TG_WITH_MPI)
       set_tests_properties(mpi_${command}_np${np} PROPERTIES TIMEOUT 300 LABELS mpi)
     endforeach()
   endforeach()
+  foreach(command bench-planners adjust patches lift-vs-quality)
+    foreach(np 2 3)
+      add_test(NAME mpi_${command}_np${np}
+        COMMAND ${TG_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/determinism_test.py ${command} --ranks ${np}
+                --mpirun ${MPIEXEC_EXECUTABLE} --cli $<TARGET_FILE:tactigrasp_cli> --source ${PROJECT_SOURCE_DIR}
+                --out ${CMAKE_CURRENT_BINARY_DIR}/mpi)
+      set_tests_properties(mpi_${command}_np${np} PROPERTIES TIMEOUT 300 LABELS mpi)
+    endforeach()
+  endforeach()
 endif()
+
+# Every batch, benchmark and experiment command writes the same files at 1 and 2 threads,
+# but for its declared wall-time fields (tests/cli/determinism_test.py, one table of them).
+foreach(command dataset experience lift-batch run bench-planners adjust patches lift-vs-quality)
+  add_test(NAME determinism_${command}
+    COMMAND ${TG_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/determinism_test.py ${command}
+            --cli $<TARGET_FILE:tactigrasp_cli> --source ${PROJECT_SOURCE_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/determinism)
+  set_tests_properties(determinism_${command} PROPERTIES TIMEOUT 300 LABELS determinism)
+endforeach()
 
 # Batch jobs killed (SIGKILL) at 20 moments and resumed, and run into a full disk, end with
 # the files of an uninterrupted run.

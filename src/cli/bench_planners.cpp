@@ -32,14 +32,18 @@ void run_bench(const BenchArgs& a) {
     spec.repeats = *a.repeats;
   }
   if (a.jobs < 0) throw Error("--jobs: expected >= 0");
-  fs::create_directories(a.out);
-  if (!fs::is_directory(a.out)) throw Error("--out: cannot create directory '" + a.out + "'");
-  const hand::HandModel hand = hand::HandModel::load(a.hand);
   xp::ExperimentOptions eo;
   eo.threads = a.jobs;
   eo.progress = !a.quiet;
+  eo.ranks = Ranks::of_job();
+  // Every rank extracts the libcgal-demo meshes it needs into its own OUT/meshes (the same
+  // folder where the ranks share one file system).
+  fs::create_directories(a.out);
+  if (!fs::is_directory(a.out)) throw Error("--out: cannot create directory '" + a.out + "'");
+  const hand::HandModel hand = hand::HandModel::load(a.hand);
   const xp::PlannerBenchmarkResult r =
       xp::run_planner_benchmark(spec, hand, a.catalog, (fs::path(a.out) / "meshes").string(), eo);
+  if (!eo.ranks.root()) return;
   xp::write_planner_benchmark_files(a.out, a.spec, spec, r);
   std::fprintf(stderr, "wrote %s/{runs,traces,summary}.csv and summary.json (%zu runs)\n", a.out.c_str(),
                r.runs.size());

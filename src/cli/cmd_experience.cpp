@@ -218,18 +218,24 @@ void run_adjust(const AdjustArgs& a) {
   if (spec.experience_spec.empty() && a.db.empty())
     throw Error(a.spec + ": no experience_spec and no --db: nothing says which database to use");
   const ex::ExperienceSpec espec = spec.experience_spec.empty() ? ex::ExperienceSpec{} : ex::load_experience_spec(spec.experience_spec);
-  fs::create_directories(a.out);
   const hand::HandModel hand = hand::HandModel::load(hand_of(espec));
-  const std::string db =
-      xp::ensure_experience_db({"experiment adjust", a.db, a.out, spec.experience_spec, catalog_of(espec), a.jobs, a.quiet},
-                               espec, hand);
-  const ex::ExperienceData data = ex::load_experience(db);
   xp::ExperimentOptions eo;
   eo.threads = a.jobs;
   eo.progress = !a.quiet;
   eo.trials_override = a.trials;
   eo.seed_override = a.seed;
+  eo.ranks = Ranks::of_job();
+  // A database to build is built by rank 0 alone (`experience build` under mpirun shares it).
+  std::string db;
+  if (eo.ranks.root()) {
+    fs::create_directories(a.out);
+    db = xp::ensure_experience_db(
+        {"experiment adjust", a.db, a.out, spec.experience_spec, catalog_of(espec), a.jobs, a.quiet}, espec, hand);
+  }
+  db = eo.ranks.broadcast(db);
+  const ex::ExperienceData data = ex::load_experience(db);
   const xp::AdjustExperimentResult r = xp::run_adjust_experiment(spec, data, hand, catalog_of(espec), eo);
+  if (!eo.ranks.root()) return;
   const int steps = static_cast<int>(r.overall.fraction_stable.size()) - 1;
 
   json j = xp::write_adjust_experiment_files(a.out, a.spec, db, data.spec, r);

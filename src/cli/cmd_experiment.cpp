@@ -31,7 +31,9 @@ void run_lift_vs_quality(const LiftVsQualityArgs& a) {
   const hand::HandModel hand = hand::HandModel::load(a.hand);
   xp::ExperimentOptions eo;
   eo.threads = a.jobs;
+  eo.ranks = Ranks::of_job();
   const xp::LiftVsQualityResult r = xp::run_lift_vs_quality(a.spec, hand, a.catalog, eo);
+  if (!eo.ranks.root()) return;
   std::cout << xp::write_lift_vs_quality_files(a.out, a.spec, hand, r, a.jobs).dump(2) << '\n';
 }
 

@@ -248,6 +248,7 @@ struct PatchesArgs {
   std::optional<std::uint64_t> seed;
   std::optional<int> trials;
   std::string out;
+  int jobs = 0;
   bool json = false;
 };
 
@@ -256,8 +257,13 @@ void run_patches_experiment(const PatchesArgs& a) {
   if (a.seed) s.seed = *a.seed;
   if (a.trials) s.trials = *a.trials;
   if (s.trials < 1) throw Error("--trials: expected at least 1");
+  if (a.jobs < 0) throw Error("--jobs: expected >= 0");
   const hand::HandModel hand = hand::HandModel::load(a.hand);
-  const xp::PatchesExperimentResult r = xp::run_patches_experiment(s, hand, a.catalog);
+  xp::ExperimentOptions eo;
+  eo.threads = a.jobs;
+  eo.ranks = Ranks::of_job();
+  const xp::PatchesExperimentResult r = xp::run_patches_experiment(s, hand, a.catalog, eo);
+  if (!eo.ranks.root()) return;
   const json out = a.out.empty() ? xp::patches_experiment_json(a.spec, s, r)
                                  : xp::write_patches_experiment_files(a.out, a.spec, s, r);
   if (a.json) {
@@ -306,6 +312,8 @@ void add_explore_commands(CLI::App& app) {
   patches_cmd->add_option("--out", xa->out, "Output folder (CSV, JSON, the first trial's patches and meshes)");
   patches_cmd->add_option("--hand", xa->hand, "Hand directory")->default_str(kDefaultHand.shown());
   patches_cmd->add_option("--catalog", xa->catalog, "Object catalog YAML")->default_str(kDefaultCatalog.shown());
+  patches_cmd->add_option("--jobs", xa->jobs, "OpenMP threads of the exploration and the planners (0: all)")
+      ->capture_default_str();
   patches_cmd->add_flag("--json", xa->json, "JSON summary on stdout");
   patches_cmd->callback([xa] { run_patches_experiment(*xa); });
 }

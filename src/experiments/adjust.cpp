@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "experiments/spec_yaml.hpp"
+#include "experiments/wire.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/file.hpp"
 #include "tactigrasp/core/progress.hpp"
@@ -122,14 +123,19 @@ AdjustExperimentResult run_adjust_experiment(const AdjustExperimentSpec& spec_in
   const sim::TactileSensor sensor(hand);
   const int n_obj = static_cast<int>(scenes.size());
   res.trials.resize(static_cast<std::size_t>(n_obj) * spec.trials);
+  const Ranks& ranks = options.ranks;
+  std::vector<std::size_t> mine;  // this rank's trials (Ranks::owns)
+  for (std::size_t j = 0; j < res.trials.size(); ++j)
+    if (ranks.owns(j)) mine.push_back(j);
   ProgressOptions popt;
-  popt.enabled = options.progress;
-  Progress progress("adjust", res.trials.size(), popt);
+  popt.enabled = options.progress && ranks.root();
+  Progress progress("adjust", mine.size(), popt);
 #pragma omp parallel num_threads(threads)
   {
     std::vector<std::optional<sim::Scene>> own(scenes.size());  // this thread's copies
 #pragma omp for schedule(dynamic)
-    for (std::size_t j = 0; j < res.trials.size(); ++j) {
+    for (std::size_t m = 0; m < mine.size(); ++m) {
+      const std::size_t j = mine[m];
       const int o = static_cast<int>(j / spec.trials), t = static_cast<int>(j % spec.trials);
       if (!own[o]) own[o].emplace(scenes[o]);
       sim::Scene& sc = *own[o];
@@ -189,6 +195,8 @@ AdjustExperimentResult run_adjust_experiment(const AdjustExperimentSpec& spec_in
     }
   }
   progress.finish();
+  gather_items(ranks, res.trials);
+  if (!ranks.root()) return {};
   for (int o = 0; o < n_obj; ++o) {
     std::vector<const AdjustTrial*> ts;
     for (const auto& t : res.trials)

@@ -198,14 +198,6 @@ void open_database(ExperienceStore& store, const ExperienceSpec& spec, const han
   }
 }
 
-// Rank 0's value of `v`, on every rank.
-template <class T>
-void share(const Ranks& ranks, T& v) {
-  ByteWriter w;
-  w(v);
-  ByteReader(ranks.broadcast(w.take()))(v);
-}
-
 }  // namespace
 
 BuildSummary build_experience(const ExperienceSpec& spec, const hand::HandModel& hand, const std::string& catalog,

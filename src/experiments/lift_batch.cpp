@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <sstream>
 
-#include "tactigrasp/core/bytes.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/file.hpp"
 #include "tactigrasp/core/json.hpp"
@@ -203,15 +202,8 @@ LiftBatchResult run_lift_batch(const LiftBatchSpec& spec, const hand::HandModel&
                                                     item.grasp.T_world_palm, item.grasp.state, item.options);
       progress.advance();
     }
-    ByteWriter w;
-    for (std::size_t i : own_runs) w(res.items[i].lift);
-    const std::vector<std::string> lifts = ranks.gather(w.take());
+    gather_items(ranks, res.items, [](auto& archive, LiftBatchItem& item) { archive(item.lift); });
     if (!ranks.root()) return {};
-    // Rank r ran runs r, r + N, ... (Ranks::owns).
-    for (std::size_t r = 1; r < lifts.size(); ++r) {
-      ByteReader in{lifts[r]};
-      for (std::size_t i = r; i < spec.runs.size(); i += lifts.size()) in(res.items[i].lift);
-    }
   }
   double score_sum = 0;
   for (const auto& item : res.items)

@@ -17,6 +17,7 @@
 #include "tactigrasp/sim/grasp_quality.hpp"
 #include "tactigrasp/sim/placement.hpp"
 #include "tactigrasp/sim/scene.hpp"
+#include "experiments/wire.hpp"
 
 namespace tg::experiments {
 
@@ -66,8 +67,9 @@ LiftVsQualityResult run_lift_vs_quality(const LiftVsQualitySpec& spec, const han
   samples.resize(spec.grasps);
   std::vector<std::uint64_t> next_candidate(scenes.size(), 0);
   const std::uint64_t max_candidates = 50;  // per kept grasp
+  const Ranks& ranks = options.ranks;
   ProgressOptions popt;
-  popt.enabled = options.progress;
+  popt.enabled = options.progress && ranks.root();
   {
     Progress progress("autograsp + quality", samples.size(), popt);
     for (int k = 0; k < spec.grasps; ++k) {
@@ -104,20 +106,28 @@ LiftVsQualityResult run_lift_vs_quality(const LiftVsQualitySpec& spec, const han
       progress.advance();
     }
   }
+  // Every rank draws and executes the grasps (cheap, and each draw depends on the skips
+  // before it); the lift tests are shared round robin.
   {
-    Progress progress("lift", samples.size(), popt);
+    std::vector<int> own;  // this rank's lift tests
+    for (int k = 0; k < spec.grasps; ++k)
+      if (ranks.owns(static_cast<std::size_t>(k))) own.push_back(k);
+    Progress progress("lift", own.size(), popt);
 #pragma omp parallel for schedule(dynamic) num_threads(jobs)
-    for (int k = 0; k < spec.grasps; ++k) {
+    for (std::size_t m = 0; m < own.size(); ++m) {
+      const int k = own[m];
       const sim::Scene& sc = scenes[samples[k].object];
       physics::LiftOptions lo;
       lo.mu = 1.0;
-      lo.seed = spec.seed + static_cast<std::uint64_t>(k);  // independent of the job count
+      lo.seed = spec.seed + static_cast<std::uint64_t>(k);  // independent of the job and rank counts
       samples[k].lift = physics::run_lift_test_isolated(
           hand, {sc.mesh(), sc.object().mass, sc.nominal_object_pose()}, samples[k].grasp.T_world_palm,
           samples[k].grasp.state, lo);
       progress.advance();
     }
   }
+  gather_items(ranks, samples, [](auto& archive, LiftVsQualitySample& s) { archive(s.lift); });
+  if (!ranks.root()) return {};
   for (const auto& s : samples) {
     const bool predicted = s.grasp_quality.epsilon > spec.epsilon_threshold && s.grasp_quality.volume > spec.volume_threshold;
     const bool lifted = s.lift.score >= 0.5;
@@ -152,6 +162,7 @@ json write_lift_vs_quality_files(const std::string& out, const LiftVsQualitySpec
     b[2] += q.volume;
   }
   if (!csv) throw Error(csv_path + ": write failed");
+  write_file(csv_path, csv.str());
   physics::LiftTally tally;
   for (const auto& s : r.samples) tally.add(s.lift);
   json per_score = json::array();
@@ -185,7 +196,6 @@ json write_lift_vs_quality_files(const std::string& out, const LiftVsQualitySpec
           {"by_score", per_score},
           {"by_object", per_object},
           {"lift_tally", physics::to_json(tally)}};
-  write_file(csv_path, csv.str());
 }
 
 }  // namespace tg::experiments

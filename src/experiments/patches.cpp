@@ -17,6 +17,7 @@
 #include "tactigrasp/core/yaml.hpp"
 #include "tactigrasp/geometry/mesh_io.hpp"
 #include "tactigrasp/sim/scene.hpp"
+#include "experiments/wire.hpp"
 
 namespace tg::experiments {
 
@@ -220,6 +221,117 @@ PatchesExperimentSpec load_patches_experiment_spec(const std::string& path, cons
   return load_problem_file(patches_experiment_spec_schema(), path, overrides);
 }
 
+namespace {
+
+// One object's set-up: its scene on the table and the initial grasp (nominal pose).
+struct PatchesObject {
+  sim::Scene scene;
+  sim::GraspSpec start;
+};
+
+PatchesObject patches_object(const PatchesExperimentSpec& s, const hand::HandModel& hand, const std::string& catalog,
+                             std::size_t o) {
+  geometry::ResolveOptions ro;
+  ro.catalog_path = fs::exists(catalog) ? catalog : "";
+  PatchesObject po{sim::Scene::on_table(hand, sim::load_object(s.objects[o], ro)), {}};
+  const auto& obj = po.scene.object();
+  const auto it = s.approach_for.find(s.objects[o]);
+  const InitialApproach& ap = it == s.approach_for.end() ? s.approach : it->second;
+  const std::optional<int> spread = hand.dof_with_role(hand::DofRole::spread);
+  po.start.dofs = hand.default_dofs();
+  if (spread)
+    po.start.dofs[*spread] = ap.spread;
+  else if (ap.spread != 0)
+    throw Error("initial_grasp.spread: hand '" + hand.name + "' has no DOF with role 'spread'");
+  po.start.T_object_palm = sim::palm_pose_from_direction(hand, hand.state_from_dofs(po.start.dofs), obj.mesh,
+                                                         obj.mass.center_of_mass, ap.direction, ap.roll);
+  return po;
+}
+
+// A trial's row and, for the first trial of an object that found patches, its picture.
+struct PatchesOutcome {
+  PatchesTrial row;
+  std::optional<PatchesPicture> picture;
+};
+
+template <class A>
+void visit(A& a, PatchesOutcome& t) {
+  a(t.row, t.picture);
+}
+
+// Trial k of object o: its own pose error and planner seed, so it does not depend on the
+// trials run before it.
+PatchesOutcome patches_trial(const PatchesExperimentSpec& s, const hand::HandModel& hand, PatchesObject& po,
+                             std::size_t o, int k) {
+  sim::Scene& scene = po.scene;
+  const auto& obj = scene.object();
+  Rng rng = Rng::for_item(s.seed, (static_cast<std::uint64_t>(o) << 32) | static_cast<std::uint64_t>(k));
+  PatchesOutcome out;
+  PatchesTrial& row = out.row;
+  row.object = s.objects[o];
+  row.trial = k;
+  row.error.x = rng.uniform(-s.error_x, s.error_x);
+  row.error.y = rng.uniform(-s.error_y, s.error_y);
+  row.error.theta = rng.uniform(-s.error_theta, s.error_theta);
+  const Pose T_world_object = sim::apply_pose_error(scene.nominal_object_pose(), row.error, scene.nominal_com());
+  scene.set_object_pose(T_world_object);
+  const sim::AutograspResult initial = sim::execute_grasp(scene, po.start);
+  row.eps_initial =
+      planning::evaluate_on_object(initial, obj.mesh, obj.mass.center_of_mass, T_world_object, obj.info.friction)
+          .quality.epsilon;
+  if (initial.status == sim::AutograspStatus::in_collision_at_start) return out;
+  planning::AdjustmentPlanOptions plan = s.plan;
+  plan.planner.seed = s.seed + static_cast<std::uint64_t>(k);
+  const planning::ExplorePlanResult p =
+      planning::explore_and_plan(scene, initial.T_world_palm, initial.state.dofs, s.explore, s.fit, plan);
+  for (const auto& g : p.exploration.groups) row.points += static_cast<int>(g.points.size());
+  for (const auto& q : p.set.patches) row.patches += q.status == planning::PatchStatus::ok;
+  if (row.patches > 0) {
+    const planning::PatchSetError err = planning::patch_set_error(p.set, scene);
+    row.mesh_rms = err.mesh.rms;
+    row.points_rms = err.points.rms;
+  }
+  row.patch_found = p.plan.found;
+  row.eps_patches = p.plan.epsilon;
+  if (p.plan.found)
+    row.eps_patch_plan =
+        planning::evaluate_on_object(sim::execute_adjustment(hand, scene.world(),
+                                                             p.set.T_world_frame * p.plan.T_frame_goal,
+                                                             p.plan.goal_dofs),
+                                     obj.mesh, obj.mass.center_of_mass, T_world_object, obj.info.friction)
+            .quality.epsilon;
+  row.explore_s = p.explore_seconds, row.fit_s = p.fit_seconds, row.plan_s = p.plan_seconds;
+  if (k == 0 && row.patches > 0) {
+    geometry::TriMesh truth = obj.mesh;
+    truth.transform(p.set.T_world_frame.inverse() * T_world_object);
+    out.picture = PatchesPicture{row.object, p.set, std::move(truth)};
+  }
+
+  // Upper bound: the same local planner on the true mesh (known pose), same budget.
+  const Pose T_object_palm = T_world_object.inverse() * initial.T_world_palm;
+  planning::AdjustmentPlanOptions to = plan;
+  to.objective.mu = obj.info.friction;
+  to.objective.use_table = true;
+  to.objective.table_normal =
+      planning::half_space_in_frame(T_world_object, Vec3::UnitZ(), 0.0, to.objective.table_offset);
+  const auto t0 = Clock::now();
+  const planning::AdjustmentPlan tp =
+      planning::plan_adjustment(hand, obj.mesh, obj.mass.center_of_mass, T_object_palm, initial.state.dofs, to);
+  row.true_plan_s = since(t0);
+  row.true_found = tp.found;
+  if (tp.found) {
+    sim::Scene fresh = scene;  // a new world, as the true-mesh replay always had
+    row.eps_true_plan =
+        planning::evaluate_on_object(
+            sim::execute_adjustment(hand, fresh.world(), T_world_object * tp.T_frame_goal, tp.goal_dofs), obj.mesh,
+            obj.mass.center_of_mass, T_world_object, obj.info.friction)
+            .quality.epsilon;
+  }
+  return out;
+}
+
+}  // namespace
+
 PatchesExperimentResult run_patches_experiment(const PatchesExperimentSpec& spec, const hand::HandModel& hand,
                                                const std::string& catalog, const ExperimentOptions& options) {
   PatchesExperimentSpec s = spec;
@@ -229,96 +341,34 @@ PatchesExperimentResult run_patches_experiment(const PatchesExperimentSpec& spec
   if (options.threads < 0) throw Error("experiments::ExperimentOptions.threads: expected >= 0");
   s.explore.threads = options.threads;
   s.plan.planner.threads = options.threads;
-  const std::optional<int> spread = hand.dof_with_role(hand::DofRole::spread);
   const auto t_start = Clock::now();
+  const Ranks& ranks = options.ranks;
   PatchesExperimentResult res;
+  res.threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+  // Trial k of object o is item o * trials + k; this rank runs those it owns, in order.
+  const auto trials = static_cast<std::size_t>(s.trials);
+  std::vector<PatchesOutcome> outcomes(s.objects.size() * trials);
+  std::size_t own = 0;
+  for (std::size_t j = 0; j < outcomes.size(); ++j) own += ranks.owns(j);
   ProgressOptions popt;
-  popt.enabled = options.progress;
-  Progress progress("experiment patches", static_cast<std::uint64_t>(s.objects.size()) * s.trials, popt);
+  popt.enabled = options.progress && ranks.root();
+  Progress progress("experiment patches", own, popt);
   for (std::size_t o = 0; o < s.objects.size(); ++o) {
-    geometry::ResolveOptions ro;
-    ro.catalog_path = fs::exists(catalog) ? catalog : "";
-    sim::Scene scene = sim::Scene::on_table(hand, sim::load_object(s.objects[o], ro));
-    const auto& obj = scene.object();
-    const auto it = s.approach_for.find(s.objects[o]);
-    const InitialApproach& ap = it == s.approach_for.end() ? s.approach : it->second;
-    sim::GraspSpec start;
-    start.dofs = hand.default_dofs();
-    if (spread)
-      start.dofs[*spread] = ap.spread;
-    else if (ap.spread != 0)
-      throw Error("initial_grasp.spread: hand '" + hand.name + "' has no DOF with role 'spread'");
-    start.T_object_palm = sim::palm_pose_from_direction(hand, hand.state_from_dofs(start.dofs), obj.mesh,
-                                                        obj.mass.center_of_mass, ap.direction, ap.roll);
-    for (int k = 0; k < s.trials; ++k) {
-      Rng rng = Rng::for_item(s.seed, (static_cast<std::uint64_t>(o) << 32) | static_cast<std::uint64_t>(k));
-      PatchesTrial row;
-      row.object = s.objects[o];
-      row.trial = k;
-      row.error.x = rng.uniform(-s.error_x, s.error_x);
-      row.error.y = rng.uniform(-s.error_y, s.error_y);
-      row.error.theta = rng.uniform(-s.error_theta, s.error_theta);
-      const Pose T_world_object =
-          sim::apply_pose_error(scene.nominal_object_pose(), row.error, scene.nominal_com());
-      scene.set_object_pose(T_world_object);
-      const sim::AutograspResult initial = sim::execute_grasp(scene, start);
-      row.eps_initial =
-          planning::evaluate_on_object(initial, obj.mesh, obj.mass.center_of_mass, T_world_object, obj.info.friction)
-              .quality.epsilon;
-      planning::AdjustmentPlanOptions po = s.plan;
-      po.planner.seed = s.seed + static_cast<std::uint64_t>(k);
-      if (initial.status != sim::AutograspStatus::in_collision_at_start) {
-        const planning::ExplorePlanResult p =
-            planning::explore_and_plan(scene, initial.T_world_palm, initial.state.dofs, s.explore, s.fit, po);
-        for (const auto& g : p.exploration.groups) row.points += static_cast<int>(g.points.size());
-        for (const auto& q : p.set.patches) row.patches += q.status == planning::PatchStatus::ok;
-        if (row.patches > 0) {
-          const planning::PatchSetError err = planning::patch_set_error(p.set, scene);
-          row.mesh_rms = err.mesh.rms;
-          row.points_rms = err.points.rms;
-        }
-        row.patch_found = p.plan.found;
-        row.eps_patches = p.plan.epsilon;
-        if (p.plan.found)
-          row.eps_patch_plan =
-              planning::evaluate_on_object(sim::execute_adjustment(hand, scene.world(),
-                                                                   p.set.T_world_frame * p.plan.T_frame_goal,
-                                                                   p.plan.goal_dofs),
-                                           obj.mesh, obj.mass.center_of_mass, T_world_object, obj.info.friction)
-                  .quality.epsilon;
-        row.explore_s = p.explore_seconds, row.fit_s = p.fit_seconds, row.plan_s = p.plan_seconds;
-        if (k == 0 && row.patches > 0) {
-          geometry::TriMesh truth = obj.mesh;
-          truth.transform(p.set.T_world_frame.inverse() * T_world_object);
-          res.pictures.push_back({row.object, p.set, std::move(truth)});
-        }
-
-        // Upper bound: the same local planner on the true mesh (known pose), same budget.
-        const Pose T_object_palm = T_world_object.inverse() * initial.T_world_palm;
-        planning::AdjustmentPlanOptions to = po;
-        to.objective.mu = obj.info.friction;
-        to.objective.use_table = true;
-        to.objective.table_normal =
-            planning::half_space_in_frame(T_world_object, Vec3::UnitZ(), 0.0, to.objective.table_offset);
-        const auto t0 = Clock::now();
-        const planning::AdjustmentPlan tp = planning::plan_adjustment(hand, obj.mesh, obj.mass.center_of_mass,
-                                                                      T_object_palm, initial.state.dofs, to);
-        row.true_plan_s = since(t0);
-        row.true_found = tp.found;
-        if (tp.found) {
-          sim::Scene fresh = scene;  // a new world, as the true-mesh replay always had
-          row.eps_true_plan = planning::evaluate_on_object(
-                                  sim::execute_adjustment(hand, fresh.world(), T_world_object * tp.T_frame_goal,
-                                                          tp.goal_dofs),
-                                  obj.mesh, obj.mass.center_of_mass, T_world_object, obj.info.friction)
-                                  .quality.epsilon;
-        }
-      }
-      res.trials.push_back(row);
+    std::optional<PatchesObject> po;  // loaded when this rank has one of its trials
+    for (std::size_t k = 0; k < trials; ++k) {
+      if (!ranks.owns(o * trials + k)) continue;
+      if (!po) po.emplace(patches_object(s, hand, catalog, o));
+      outcomes[o * trials + k] = patches_trial(s, hand, *po, o, static_cast<int>(k));
       progress.advance();
     }
   }
   progress.finish();
+  gather_items(ranks, outcomes);
+  if (!ranks.root()) return {};
+  for (auto& t : outcomes) {
+    res.trials.push_back(t.row);
+    if (t.picture) res.pictures.push_back(std::move(*t.picture));
+  }
   for (const auto& name : s.objects) res.per_object.push_back(summarise(res.trials, name, s.epsilon_threshold));
   res.all = summarise(res.trials, "all", s.epsilon_threshold);
   res.seconds = since(t_start);
@@ -335,7 +385,7 @@ json patches_experiment_json(const std::string& spec_path, const PatchesExperime
           {"seed", spec.seed},
           {"trials_per_object", spec.trials},
           {"epsilon_threshold", spec.epsilon_threshold},
-          {"threads", omp_get_max_threads()},
+          {"threads", result.threads},
           {"fractions", "of trials with epsilon > threshold on the true object"},
           {"by_object", per_object},
           {"all", summary_json(result.all)}};

@@ -2,6 +2,7 @@
 #include "tactigrasp/experiments/planner_benchmark.hpp"
 
 #include <omp.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -11,6 +12,7 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "tactigrasp/core/error.hpp"
@@ -23,6 +25,7 @@
 #include "tactigrasp/planning/search_space.hpp"
 #include "tactigrasp/sim/placement.hpp"
 #include "tactigrasp/sim/scene.hpp"
+#include "experiments/wire.hpp"
 
 namespace tg::experiments {
 
@@ -55,6 +58,17 @@ std::string unknown_algorithm(const std::string& name) {
   std::string known;
   for (const auto& n : planning::PlannerRegistry::builtin().names()) known += (known.empty() ? "" : ", ") + n;
   return "unknown algorithm '" + name + "' (registered: " + known + ")";
+}
+
+// A problem's stable grasp for the warm runs, as its rank planned it.
+struct ReferencePlan {
+  std::optional<planning::PlannedGrasp> stable;
+  long evaluations = 0;
+};
+
+template <class A>
+void visit(A& a, ReferencePlan& r) {
+  a(r.stable, r.evaluations);
 }
 
 // A problem ready to run: its object, objective and reference grasp.
@@ -193,6 +207,7 @@ PlannerBenchmarkResult run_planner_benchmark(const PlannerBenchmarkSpec& spec_in
   if (options.seed_override > 0) spec.seed = options.seed_override;
   if (options.threads < 0) throw Error("experiments::ExperimentOptions.threads: expected >= 0");
   const int jobs = options.threads > 0 ? options.threads : omp_get_max_threads();
+  const Ranks& ranks = options.ranks;
   PlannerBenchmarkResult res;
   res.threads = jobs;
 
@@ -209,14 +224,21 @@ PlannerBenchmarkResult run_planner_benchmark(const PlannerBenchmarkSpec& spec_in
       const fs::path dir = mesh_dir;
       const fs::path file = dir / "data" / "meshes" / p.cgal_mesh;
       if (!fs::exists(file) && fs::exists(kCgalData)) {
-        fs::create_directories(dir);
-        const std::string cmd = std::string("tar -xzf ") + kCgalData + " -C '" + dir.string() + "' 'data/meshes/" +
+        // Extracted beside the destination and renamed over it, so that ranks sharing the
+        // folder never read a half-written mesh.
+        const fs::path part = dir / ("extracting." + std::to_string(getpid()));
+        fs::create_directories(part);
+        const std::string cmd = std::string("tar -xzf ") + kCgalData + " -C '" + part.string() + "' 'data/meshes/" +
                                 p.cgal_mesh + "' 2>/dev/null";
-        if (std::system(cmd.c_str()) != 0) fs::remove(file);
+        if (std::system(cmd.c_str()) == 0) {
+          fs::create_directories(file.parent_path());
+          fs::rename(part / "data" / "meshes" / p.cgal_mesh, file);
+        }
+        fs::remove_all(part);
       }
       if (!fs::exists(file)) {
         pr.skipped = "mesh " + p.cgal_mesh + " not available (" + kCgalData + " missing or without it)";
-        std::fprintf(stderr, "skipping problem %s: %s\n", p.name.c_str(), pr.skipped.c_str());
+        if (ranks.root()) std::fprintf(stderr, "skipping problem %s: %s\n", p.name.c_str(), pr.skipped.c_str());
         continue;
       }
       object = file.string();
@@ -226,7 +248,8 @@ PlannerBenchmarkResult run_planner_benchmark(const PlannerBenchmarkSpec& spec_in
     ro.scale_to = p.scale_to;
     ro.recentre = p.scale_to > 0;
     lp.object = sim::load_object(object, ro);
-    for (const auto& w : lp.object->warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    if (ranks.root())
+      for (const auto& w : lp.object->warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     const auto& obj = *lp.object;
     pr.triangles = obj.mesh.num_faces();
     planning::ObjectiveOptions oo;
@@ -238,10 +261,12 @@ PlannerBenchmarkResult run_planner_benchmark(const PlannerBenchmarkSpec& spec_in
         sim::palm_pose_from_direction(hand, open, obj.mesh, obj.mass.center_of_mass, p.approach, p.roll);
   }
 
-  // Stable grasps for the warm runs: planned once per problem from the reference.
+  // Stable grasps for the warm runs: planned once per problem from the reference, problem i
+  // by rank i mod N, and shared with every rank.
   if (!spec.warm_algorithms.empty()) {
+    std::vector<ReferencePlan> refs(problems.size());
     for (std::size_t i = 0; i < problems.size(); ++i) {
-      if (!res.problems[i].skipped.empty()) continue;
+      if (!res.problems[i].skipped.empty() || !ranks.owns(i)) continue;
       const LoadedProblem& lp = problems[i];
       planning::PlannerOptions po;
       po.algorithm = spec.reference_algorithm;
@@ -253,9 +278,17 @@ PlannerBenchmarkResult run_planner_benchmark(const PlannerBenchmarkSpec& spec_in
       const planning::SearchSpace space = planning::make_search_space(
           hand, lp.reference.T_object_palm, lp.reference.dofs, lp.object->mass.center_of_mass);
       const auto r = planning::plan(*lp.objective, std::span(&space, 1), po);
-      if (!r.best.empty()) res.problems[i].stable = r.best[0];
-      std::fprintf(stderr, "%s: stable grasp epsilon %.4f (%ld evaluations)\n", spec.problems[i].name.c_str(),
-                   r.best.empty() ? 0.0 : r.best[0].evaluation.epsilon, r.evaluations);
+      if (!r.best.empty()) refs[i].stable = r.best[0];
+      refs[i].evaluations = r.evaluations;
+    }
+    gather_items(ranks, refs);
+    share(ranks, refs);
+    for (std::size_t i = 0; i < problems.size(); ++i) {
+      if (!res.problems[i].skipped.empty()) continue;
+      res.problems[i].stable = refs[i].stable;
+      if (ranks.root())
+        std::fprintf(stderr, "%s: stable grasp epsilon %.4f (%ld evaluations)\n", spec.problems[i].name.c_str(),
+                     refs[i].stable ? refs[i].stable->evaluation.epsilon : 0.0, refs[i].evaluations);
     }
   }
 
@@ -269,10 +302,14 @@ PlannerBenchmarkResult run_planner_benchmark(const PlannerBenchmarkSpec& spec_in
         for (int r = 0; r < spec.repeats; ++r) runs.push_back({p, "warm", alg, r, {}, 0, 0, 0});
   }
 
-  Progress progress("bench planners", runs.size(), ProgressOptions{options.progress, 5.0});
-  std::vector<std::exception_ptr> errors(runs.size());
+  std::vector<std::size_t> mine;  // this rank's runs (Ranks::owns)
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    if (ranks.owns(i)) mine.push_back(i);
+  Progress progress("bench planners", mine.size(), ProgressOptions{options.progress && ranks.root(), 5.0});
+  std::vector<std::exception_ptr> errors(mine.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(jobs)
-  for (std::size_t i = 0; i < runs.size(); ++i) {
+  for (std::size_t m = 0; m < mine.size(); ++m) {
+    const std::size_t i = mine[m];
     try {
       PlannerBenchmarkRun& run = runs[i];
       const LoadedProblem& lp = problems[run.problem];
@@ -306,13 +343,17 @@ PlannerBenchmarkResult run_planner_benchmark(const PlannerBenchmarkSpec& spec_in
       run.best_epsilon = r.starts[0].best_epsilon;
       run.evaluations_per_second = r.evaluations_per_second;
     } catch (...) {
-      errors[i] = std::current_exception();
+      errors[m] = std::current_exception();
     }
     progress.advance();
   }
   progress.finish();
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
+  gather_items(ranks, runs, [](auto& archive, PlannerBenchmarkRun& run) {
+    archive(run.start, run.start_epsilon, run.best_epsilon, run.evaluations_per_second);
+  });
+  if (!ranks.root()) return {};
 
   double total_evals = 0, total_seconds = 0;
   for (int p = 0; p < static_cast<int>(problems.size()); ++p) {

@@ -1,9 +1,20 @@
 #pragma once
 // The layouts in which the batch commands' results travel between ranks (core/bytes.hpp):
-// every field, so that rank 0 writes what one process would have written.
+// every field, so that rank 0 writes what one process would have written; and the two
+// exchanges the commands share (share, gather_items).
+#include <cstddef>
+#include <vector>
+
+#include "tactigrasp/core/bytes.hpp"
+#include "tactigrasp/core/ranks.hpp"
 #include "tactigrasp/experience/database.hpp"
+#include "tactigrasp/experiments/adjust.hpp"
+#include "tactigrasp/experiments/patches.hpp"
+#include "tactigrasp/geometry/trimesh.hpp"
 #include "tactigrasp/learning/store.hpp"
 #include "tactigrasp/physics/lift_test.hpp"
+#include "tactigrasp/planning/patches.hpp"
+#include "tactigrasp/planning/planner.hpp"
 
 namespace tg::sim {
 template <class A>
@@ -15,6 +26,20 @@ void visit(A& a, PoseError& e) {
   a(e.x, e.y, e.z, e.roll, e.pitch, e.theta);
 }
 }  // namespace tg::sim
+
+namespace tg::sim {
+template <class A>
+void visit(A& a, GraspSpec& g) {
+  a(g.T_object_palm, g.dofs);
+}
+}  // namespace tg::sim
+
+namespace tg::geometry {
+template <class A>
+void visit(A& a, TriMesh& m) {
+  a(m.vertices, m.faces);
+}
+}  // namespace tg::geometry
 
 namespace tg::learning {
 template <class A>
@@ -60,3 +85,89 @@ void visit(A& a, ExperienceRecord& e) {
     e.adj.selected, e.dofs, e.joints, e.selected, e.frame, e.contacts);
 }
 }  // namespace tg::experience
+
+namespace tg::planning {
+template <class A>
+void visit(A& a, TracePoint& t) {
+  a(t.evaluation, t.seconds, t.best_energy, t.best_epsilon);
+}
+template <class A>
+void visit(A& a, StartResult& s) {
+  a(s.start, s.space, s.evaluations, s.seconds, s.best_energy, s.best_epsilon, s.first_target_evaluation,
+    s.first_target_seconds, s.stop, s.trace);
+}
+template <class A>
+void visit(A& a, Evaluation& e) {
+  a(e.status, e.energy, e.epsilon, e.volume, e.volume_computed, e.contact_energy, e.grasp_status, e.contacts);
+}
+template <class A>
+void visit(A& a, PlannedGrasp& g) {
+  a(g.grasp, g.x, g.start, g.space, g.evaluation, g.yaml);
+}
+template <class A>
+void visit(A& a, PatchFitOptions& o) {
+  a(o.loss, o.loss_scale, o.outlier_distance, o.ridge, o.max_iterations, o.min_points, o.mesh_margin, o.mesh_cells);
+}
+template <class A>
+void visit(A& a, Patch& p) {
+  a(p.name, p.link, p.points, p.pad_normals, p.status, p.T_ref_patch, p.coefficients, p.extent, p.rms, p.rms_all,
+    p.outliers);
+}
+template <class A>
+void visit(A& a, PatchSet& s) {
+  a(s.hand, s.T_frame_palm, s.dofs, s.dof_names, s.has_table, s.table_normal, s.table_offset, s.T_world_frame, s.fit,
+    s.patches);
+}
+}  // namespace tg::planning
+
+namespace tg::experiments {
+template <class A>
+void visit(A& a, AdjustStep& s) {
+  a(s.epsilon, s.distance, s.decision, s.status, s.contacts);
+}
+template <class A>
+void visit(A& a, AdjustTrial& t) {
+  a(t.object, t.trial, t.error.error, t.error.spread, t.steps);
+}
+template <class A>
+void visit(A& a, PatchesTrial& t) {
+  a(t.object, t.trial, t.error, t.eps_initial, t.eps_patches, t.eps_patch_plan, t.eps_true_plan, t.patch_found,
+    t.true_found, t.points, t.patches, t.mesh_rms, t.points_rms, t.explore_s, t.fit_s, t.plan_s, t.true_plan_s);
+}
+template <class A>
+void visit(A& a, PatchesPicture& p) {
+  a(p.object, p.set, p.truth);
+}
+
+/// Rank 0's value of `v`, on every rank (every rank calls it).
+template <class T>
+void share(const Ranks& ranks, T& v) {
+  if (ranks.size() == 1) return;
+  ByteWriter w;
+  w(v);
+  ByteReader(ranks.broadcast(w.take()))(v);
+}
+
+/// Work items computed round robin (rank r computed items r, r + N, ...: Ranks::owns) put
+/// together on rank 0: `fields(archive, item)` names what of an item travels (its result).
+/// Every rank calls it; the other ranks' items are left as they were.
+template <class T, class Fields>
+void gather_items(const Ranks& ranks, std::vector<T>& items, Fields fields) {
+  if (ranks.size() == 1) return;
+  const auto n = static_cast<std::size_t>(ranks.size());
+  ByteWriter w;
+  for (std::size_t i = static_cast<std::size_t>(ranks.rank()); i < items.size(); i += n) fields(w, items[i]);
+  const std::vector<std::string> shares = ranks.gather(w.take());
+  for (std::size_t r = 1; r < shares.size(); ++r) {
+    ByteReader in{shares[r]};
+    for (std::size_t i = r; i < items.size(); i += n) fields(in, items[i]);
+    if (!in.at_end()) throw Error("message from another rank: longer than its items");
+  }
+}
+
+/// The same, for items that travel whole (their visit layout).
+template <class T>
+void gather_items(const Ranks& ranks, std::vector<T>& items) {
+  gather_items(ranks, items, [](auto& archive, T& item) { archive(item); });
+}
+}  // namespace tg::experiments

@@ -2,9 +2,11 @@
 // ranks); a truncated message is an error, not garbage. One process is rank 0 of 1.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "tactigrasp/core/bytes.hpp"
 #include "tactigrasp/core/pose.hpp"
@@ -20,11 +22,13 @@ struct Sample {
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   Eigen::VectorXd dofs;
   tg::Vec3 p = tg::Vec3::Zero();
+  std::vector<std::array<int, 3>> faces;
+  std::optional<double> maybe;
 };
 
 template <class A>
 void visit(A& a, Sample& s) {
-  a(s.id, s.name, s.values, s.pose, s.q, s.dofs, s.p);
+  a(s.id, s.name, s.values, s.pose, s.q, s.dofs, s.p, s.faces, s.maybe);
 }
 
 std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
@@ -40,9 +44,12 @@ TEST(Bytes, RoundTripKeepsEveryBit) {
   in[0].q = Eigen::Quaterniond(0.5, -0.5, 0.5, 0.5);
   in[0].dofs = Eigen::VectorXd::LinSpaced(5, 0.0, 1.0 / 3.0);
   in[0].p = {1.0 / 7.0, 2.0, 3.0};
+  in[0].faces = {{0, -1, 2}, {7, 8, 2147483647}};
+  in[0].maybe = -1.0 / 3.0;
   tg::ByteWriter w;
   w(in, std::uint64_t{42});
-  std::vector<Sample> out;
+  std::vector<Sample> out(2);
+  out[1].maybe = 5.0;
   std::uint64_t tail = 0;
   const std::string bytes = w.take();
   tg::ByteReader r{bytes};
@@ -58,6 +65,10 @@ TEST(Bytes, RoundTripKeepsEveryBit) {
   EXPECT_EQ(out[0].q.coeffs(), in[0].q.coeffs());
   EXPECT_EQ(out[0].dofs, in[0].dofs);
   EXPECT_EQ(out[0].p, in[0].p);
+  EXPECT_EQ(out[0].faces, in[0].faces);
+  ASSERT_TRUE(out[0].maybe);
+  EXPECT_EQ(bits(*out[0].maybe), bits(*in[0].maybe));
+  EXPECT_FALSE(out[1].maybe) << "an empty optional is sent as empty and replaces the reader's value";
   EXPECT_EQ(out[1].dofs.size(), 0);
   EXPECT_TRUE(out[1].values.empty());
 }

@@ -130,6 +130,10 @@ TEST(LiftVsQuality, SameNumbersAtOneAndTwoProcessesAndTheConfusionCountsTheGrasp
   const json j = write_lift_vs_quality_files(temp_file("lvq"), spec, test::barrett(), a, 1);
   EXPECT_EQ(j["by_object"].size(), 2u);
   EXPECT_EQ(j["by_object"][0]["grasps"].get<int>() + j["by_object"][1]["grasps"].get<int>(), 4);
+  std::ifstream csv(j["csv"].get<std::string>());
+  int lines = 0;
+  for (std::string l; std::getline(csv, l);) ++lines;
+  EXPECT_EQ(lines, 5) << "the CSV the summary names: a header and a row per grasp";
 }
 
 TEST(PlannerBenchmark, SameRunsAtOneAndTwoThreadsAndSummaryCountsThem) {

@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -43,7 +44,10 @@ class ByteWriter {
       put(v.coeffs());
     } else if constexpr (requires { v.matrix().data(); }) {  // Eigen::Transform (Pose)
       put(v.matrix());
-    } else if constexpr (requires { v.begin(); v.size(); }) {  // std::vector
+    } else if constexpr (requires { v.has_value(); }) {  // std::optional: whether, then the value
+      put(v.has_value());
+      if (v) put(*v);
+    } else if constexpr (requires { v.begin(); v.size(); }) {  // std::vector, std::array
       put(static_cast<std::uint64_t>(v.size()));
       for (const auto& e : v) put(e);
     } else {
@@ -94,8 +98,15 @@ class ByteReader {
       get(v.coeffs());
     } else if constexpr (requires { v.matrix().data(); }) {
       get(v.matrix());
+    } else if constexpr (requires { v.has_value(); }) {
+      bool has = false;
+      get(has);
+      if (has) get(v.emplace());
+      else v.reset();
     } else if constexpr (requires { v.begin(); v.size(); }) {
-      v.resize(count());
+      const std::size_t n = count();
+      if constexpr (requires { v.resize(n); }) v.resize(n);
+      else if (n != v.size()) throw Error("message from another rank: bad array size");
       for (auto& e : v) get(e);
     } else {
       visit(*this, v);

@@ -76,6 +76,8 @@ struct AdjustExperimentResult {
 
 /// Runs the experiment on the database's objects. AdjustTrial t of object o draws its pose
 /// error from Rng::for_item(seed, o * 2^32 + t): results do not depend on the thread count.
+/// Several ranks (options.ranks): trial j (object-major) runs on rank j mod N, rank 0
+/// gathers them and summarises; the other ranks return an empty result.
 AdjustExperimentResult run_adjust_experiment(const AdjustExperimentSpec& spec, const experience::ExperienceData& data,
                                        const hand::HandModel& hand, const std::string& catalog,
                                        const ExperimentOptions& options = {});

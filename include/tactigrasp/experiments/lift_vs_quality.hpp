@@ -49,7 +49,9 @@ struct LiftVsQualityResult {
 
 /// Runs the experiment with `hand` (a hand with a spread DOF also draws the spread);
 /// options.threads lift tests at
-/// once in forked processes (0: the cores). Results do not depend on the thread count.
+/// once in forked processes (0: the cores). Several ranks (options.ranks) each execute every
+/// grasp and lift k mod N of them; rank 0 gathers the lifts, the others return an empty
+/// result. Results do not depend on the thread or rank count.
 LiftVsQualityResult run_lift_vs_quality(const LiftVsQualitySpec& spec, const hand::HandModel& hand,
                                         const std::string& catalog, const ExperimentOptions& options = {});
 

@@ -87,11 +87,14 @@ struct PatchesExperimentResult {
   PatchesSummary all;
   std::vector<PatchesPicture> pictures;
   double seconds = 0;
+  int threads = 0;  ///< the exploration's and the planners' threads, as run
 };
 
 /// Runs the experiment. Trial k of object o draws its pose error from
 /// Rng::for_item(seed, o * 2^32 + k) and plans with seed + k; the exploration and the
-/// planners run with options.threads threads, and results do not depend on them.
+/// planners run with options.threads threads, and results do not depend on them. Several
+/// ranks (options.ranks): trial k of object o (item o * trials + k) runs on the rank that
+/// owns the item; rank 0 gathers the trials, the others return an empty result.
 PatchesExperimentResult run_patches_experiment(const PatchesExperimentSpec& spec, const hand::HandModel& hand,
                                                const std::string& catalog, const ExperimentOptions& options = {});
 

@@ -9,7 +9,10 @@
 //         the unperturbed reference) moved by a smaller pose error (warm.position,
 //         warm.angle_deg), warm-start bounds.
 // The pose error of repeat r is the same for every algorithm. Runs are spread over the
-// threads (one plan() per thread), so results do not depend on their number.
+// threads (one plan() per thread), so results do not depend on their number. Several ranks
+// (ExperimentOptions::ranks): problem i's stable grasp is planned by rank i mod N and
+// shared, run k (problem-, mode-, algorithm-, repeat-major) runs on rank k mod N, and rank 0
+// gathers the runs and summarises them.
 //
 // Spec YAML: problems/planning/convergence.yaml; every key, its unit and default in
 // docs/reference/planner-benchmark-spec.md (planner_benchmark_spec_schema()).
@@ -93,7 +96,8 @@ struct PlannerBenchmarkResult {
 
 /// Runs the benchmark with `hand`; catalog objects come from `catalog`, libcgal-demo
 /// meshes are extracted into `mesh_dir` (a problem whose mesh is not available is
-/// skipped, with the reason). options.trials_override replaces the repeats.
+/// skipped, with the reason). options.trials_override replaces the repeats. Ranks other
+/// than 0 return an empty result.
 PlannerBenchmarkResult run_planner_benchmark(const PlannerBenchmarkSpec& spec, const hand::HandModel& hand,
                                              const std::string& catalog, const std::string& mesh_dir,
                                              const ExperimentOptions& options = {});

@@ -77,7 +77,7 @@ endif()
 
 # Every batch, benchmark and experiment command writes the same files at 1 and 2 threads,
 # but for its declared wall-time fields (tests/cli/determinism_test.py, one table of them).
-foreach(command dataset experience lift-batch run bench-planners adjust patches lift-vs-quality)
+foreach(command dataset experience lift-batch run bench-planners adjust patches lift-vs-quality stability-train)
   add_test(NAME determinism_${command}
     COMMAND ${TG_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/determinism_test.py ${command}
             --cli $<TARGET_FILE:tactigrasp_cli> --source ${PROJECT_SOURCE_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/determinism)

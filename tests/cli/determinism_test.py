@@ -25,36 +25,49 @@ import subprocess
 import sys
 from pathlib import Path
 
-# A tiny experience database for the commands that read one: 2 objects, 27 perturbations each.
+# A tiny experience database (2 objects, 27 perturbations each), built or read, and a tiny
+# stability dataset to generate (4 objects, 3 grasps each).
 SMALL_DATABASE = ["--set", "objects=[box, cup]", "--set", "planner.max_evaluations=120", "--set",
                   "planner.candidates=2", "--set", "space.x_mm=[-10, 10, 10]", "--set", "space.y_mm=[-10, 10, 10]",
                   "--set", "space.theta_deg=[-10, 10, 10]", "--set", "batch=10"]
+SMALL_DATASET = ["--set", "families=[cylinder, box, cup, cone]", "--set", "objects_per_family=1", "--set",
+                 "grasps_per_object=3", "--set", "max_attempts_per_object=12"]
 
 
-def command_table(src, out, db):
-    """name -> (argv writing into `out`, its thread option, whether it reads `db`, the names of
-    its wall-time fields: CSV columns, JSON keys, SQLite columns and files alike). A command
-    prints a JSON report or nothing."""
+def inputs(src, file):
+    """What builds each input a command may read, into `file`."""
+    return {
+        "experience": ["experience", "build", "--spec", src / "problems/paper/experience.yaml", "--out", file,
+                       *SMALL_DATABASE, "--quiet", "--jobs", "2"],
+        # The whole catalog of families (17 objects, 6 grasps each): enough for a held-out split.
+        "dataset": ["dataset", "generate", "--spec", src / "problems/stability/dataset.yaml", "--out", file,
+                    "--set", "objects_per_family=1", "--set", "grasps_per_object=6", "--quiet", "--threads", "2"],
+    }
+
+
+def command_table(src, out, given):
+    """name -> (argv writing into `out`, its thread option, the input it reads from `given`
+    (see inputs) or None, the names of its wall-time fields: CSV columns, JSON keys, SQLite
+    columns and files alike). A command prints a JSON report or nothing."""
     problems = src / "problems"
     return {
         # 4 objects, uneven over 2 and 3 ranks and threads.
         "dataset": ([
             "dataset", "generate", "--spec", problems / "stability/dataset.yaml", "--out", out / "dataset.sqlite",
-            "--set", "families=[cylinder, box, cup, cone]", "--set", "objects_per_family=1", "--set",
-            "grasps_per_object=3", "--set", "max_attempts_per_object=12", "--quiet"], "--threads", False,
+            *SMALL_DATASET, "--quiet"], "--threads", None,
             {"seconds", "attempt_seconds_per_attempt", "created_utc"}),
         "experience": ([
             "experience", "build", "--spec", problems / "paper/experience.yaml", "--out", out / "experience.sqlite",
-            *SMALL_DATABASE, "--quiet"], "--jobs", False,
+            *SMALL_DATABASE, "--quiet"], "--jobs", None,
             {"seconds", "plan_seconds", "experience_seconds", "created_utc"}),
         # 6 runs, 3 of them lifted.
         "lift-batch": ([
             "lift-batch", "--spec", src / "tests/physics/lift_batch_example.yaml", "--csv", out / "lifts.csv"],
-            "--jobs", False, {"wall_time", "seconds", "contact_seconds"}),
+            "--jobs", None, {"wall_time", "seconds", "contact_seconds"}),
         # 2 objects, one trial each: 4 runs of the closed loop.
         "run": ([
-            "run", problems / "paper/pipeline.yaml", "--db", db, "--trials", "1", "--set", "objects=[box, cup]",
-            "--no-plot", "--quiet", "--json", "--out", out], "--jobs", True,
+            "run", problems / "paper/pipeline.yaml", "--db", given, "--trials", "1", "--set", "objects=[box, cup]",
+            "--no-plot", "--quiet", "--json", "--out", out], "--jobs", "experience",
             {"seconds", "baseline_seconds", "mean_seconds", "baseline_mean_seconds", "stage_seconds",
              # REPORT.md's: a sentence, a column and a section.
              "Wall time", "s / trial", "Time per trial by stage",
@@ -68,22 +81,25 @@ def command_table(src, out, db):
                      "{name: cup, object: cup, approach_dir: [1, 0, 0.3]}]",
             "--set", "algorithms=[LN_SBPLX, SA]", "--set", "max_evaluations=150", "--set", "warm.algorithms=[SA]",
             "--set", "warm.reference_max_evaluations=100", "--set", "warm.max_evaluations=60", "--quiet"], "--jobs",
-            False, {"seconds", "first_target_seconds", "evaluations_per_second", "median_seconds_to_target",
+            None, {"seconds", "first_target_seconds", "evaluations_per_second", "median_seconds_to_target",
                     "single_thread_evaluations_per_second"}),
         # 2 objects x 3 pose errors, 5 adjustments each.
         "adjust": ([
-            "experiment", "adjust", "--spec", problems / "paper/simulation.yaml", "--db", db, "--trials", "3",
-            "--out", out, "--no-plot", "--quiet", "--json"], "--jobs", True, {"seconds"}),
+            "experiment", "adjust", "--spec", problems / "paper/simulation.yaml", "--db", given, "--trials", "3",
+            "--out", out, "--no-plot", "--quiet", "--json"], "--jobs", "experience", {"seconds"}),
         # 2 objects x 2 pose errors on a coarse exploration grid.
         "patches": ([
             "experiment", "patches", "--spec", problems / "paper/patches.yaml", "--trials", "2", "--set",
             "objects=[box, cup]", "--set", "exploration.step=0.0125", "--set", "planner.max_evaluations=100",
-            "--out", out, "--json"], "--jobs", False,
+            "--out", out, "--json"], "--jobs", None,
             {"explore_s", "fit_s", "plan_s", "true_plan_s", "mean_explore_fit_plan_s", "max_explore_fit_plan_s",
              "mean_true_plan_s"}),
         # 7 grasps round robin over the five objects.
-        "lift-vs-quality": (["experiment", "lift-vs-quality", "--grasps", "7", "--out", out], "--jobs", False,
+        "lift-vs-quality": (["experiment", "lift-vs-quality", "--grasps", "7", "--out", out], "--jobs", None,
                             set()),
+        # Gradient-boosted trees on the object-disjoint split (the SVM has no threads).
+        "stability-train": (["stability", "train", "--data", given, "--out", out, "--classifier", "gbt", "--trees",
+                             "20"], "--threads", "dataset", {"seconds"}),
     }
 
 
@@ -98,15 +114,15 @@ a = p.parse_args()
 work = Path(a.out) / (f"{a.command}_np{a.ranks}" if a.ranks else a.command)
 shutil.rmtree(work, ignore_errors=True)
 work.mkdir(parents=True)
-out, db = work / "out", work / "db.sqlite"
-table = command_table(Path(a.source), out, db)
+out, given = work / "out", work / "input.sqlite"
+table = command_table(Path(a.source), out, given)
 if a.command not in table:
     sys.exit(f"unknown command {a.command}; known: {', '.join(table)}")
-args, thread_option, reads_db, wall_time = table[a.command]
+args, thread_option, reads, wall_time = table[a.command]
 if a.ranks and not a.mpirun:
     sys.exit("--ranks needs --mpirun")
 
-env = dict(os.environ, OMP_NUM_THREADS="1",
+env = dict(os.environ, OMP_NUM_THREADS="1", OMP_WAIT_POLICY="passive",  # idle threads sleep on a busy machine
            # Open MPI refuses root without these (CI runs as root).
            OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
            # One machine, no network: shared memory between the ranks.
@@ -119,9 +135,8 @@ def run(argv):
     return r.stdout
 
 
-if reads_db:
-    run([a.cli, "experience", "build", "--spec", Path(a.source) / "problems/paper/experience.yaml", "--out", db,
-         *SMALL_DATABASE, "--quiet", "--jobs", "2"])
+if reads:
+    run([a.cli, *inputs(Path(a.source), given)[reads]])
 
 
 def without(value, names):

@@ -124,9 +124,7 @@ AdjustExperimentResult run_adjust_experiment(const AdjustExperimentSpec& spec_in
   const int n_obj = static_cast<int>(scenes.size());
   res.trials.resize(static_cast<std::size_t>(n_obj) * spec.trials);
   const Ranks& ranks = options.ranks;
-  std::vector<std::size_t> mine;  // this rank's trials (Ranks::owns)
-  for (std::size_t j = 0; j < res.trials.size(); ++j)
-    if (ranks.owns(j)) mine.push_back(j);
+  const std::vector<std::size_t> mine = ranks.own_items(res.trials.size());
   ProgressOptions popt;
   popt.enabled = options.progress && ranks.root();
   Progress progress("adjust", mine.size(), popt);

@@ -189,9 +189,7 @@ LiftBatchResult run_lift_batch(const LiftBatchSpec& spec, const hand::HandModel&
   }
   const Ranks& ranks = options.ranks;
   {
-    std::vector<std::size_t> own_runs;  // of this rank
-    for (std::size_t i = 0; i < spec.runs.size(); ++i)
-      if (ranks.owns(i)) own_runs.push_back(i);
+    const std::vector<std::size_t> own_runs = ranks.own_items(spec.runs.size());
     Progress progress("lift", own_runs.size(), popt);
 #pragma omp parallel for schedule(dynamic) num_threads(jobs)
     for (std::size_t m = 0; m < own_runs.size(); ++m) {

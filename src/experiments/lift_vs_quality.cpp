@@ -109,17 +109,15 @@ LiftVsQualityResult run_lift_vs_quality(const LiftVsQualitySpec& spec, const han
   // Every rank draws and executes the grasps (cheap, and each draw depends on the skips
   // before it); the lift tests are shared round robin.
   {
-    std::vector<int> own;  // this rank's lift tests
-    for (int k = 0; k < spec.grasps; ++k)
-      if (ranks.owns(static_cast<std::size_t>(k))) own.push_back(k);
+    const std::vector<std::size_t> own = ranks.own_items(samples.size());
     Progress progress("lift", own.size(), popt);
 #pragma omp parallel for schedule(dynamic) num_threads(jobs)
     for (std::size_t m = 0; m < own.size(); ++m) {
-      const int k = own[m];
+      const std::size_t k = own[m];
       const sim::Scene& sc = scenes[samples[k].object];
       physics::LiftOptions lo;
       lo.mu = 1.0;
-      lo.seed = spec.seed + static_cast<std::uint64_t>(k);  // independent of the job and rank counts
+      lo.seed = spec.seed + k;  // independent of the job and rank counts
       samples[k].lift = physics::run_lift_test_isolated(
           hand, {sc.mesh(), sc.object().mass, sc.nominal_object_pose()}, samples[k].grasp.T_world_palm,
           samples[k].grasp.state, lo);

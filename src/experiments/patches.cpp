@@ -348,11 +348,9 @@ PatchesExperimentResult run_patches_experiment(const PatchesExperimentSpec& spec
   // Trial k of object o is item o * trials + k; this rank runs those it owns, in order.
   const auto trials = static_cast<std::size_t>(s.trials);
   std::vector<PatchesOutcome> outcomes(s.objects.size() * trials);
-  std::size_t own = 0;
-  for (std::size_t j = 0; j < outcomes.size(); ++j) own += ranks.owns(j);
   ProgressOptions popt;
   popt.enabled = options.progress && ranks.root();
-  Progress progress("experiment patches", own, popt);
+  Progress progress("experiment patches", ranks.own_items(outcomes.size()).size(), popt);
   for (std::size_t o = 0; o < s.objects.size(); ++o) {
     std::optional<PatchesObject> po;  // loaded when this rank has one of its trials
     for (std::size_t k = 0; k < trials; ++k) {

@@ -302,9 +302,7 @@ PlannerBenchmarkResult run_planner_benchmark(const PlannerBenchmarkSpec& spec_in
         for (int r = 0; r < spec.repeats; ++r) runs.push_back({p, "warm", alg, r, {}, 0, 0, 0});
   }
 
-  std::vector<std::size_t> mine;  // this rank's runs (Ranks::owns)
-  for (std::size_t i = 0; i < runs.size(); ++i)
-    if (ranks.owns(i)) mine.push_back(i);
+  const std::vector<std::size_t> mine = ranks.own_items(runs.size());
   Progress progress("bench planners", mine.size(), ProgressOptions{options.progress && ranks.root(), 5.0});
   std::vector<std::exception_ptr> errors(mine.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(jobs)

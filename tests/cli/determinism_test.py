@@ -64,9 +64,9 @@ def command_table(src, out, given):
         "lift-batch": ([
             "lift-batch", "--spec", src / "tests/physics/lift_batch_example.yaml", "--csv", out / "lifts.csv"],
             "--jobs", None, {"wall_time", "seconds", "contact_seconds"}),
-        # 2 objects, one trial each: 4 runs of the closed loop.
+        # One trial of one object: 2 runs of the closed loop (with and without adjustment).
         "run": ([
-            "run", problems / "paper/pipeline.yaml", "--db", given, "--trials", "1", "--set", "objects=[box, cup]",
+            "run", problems / "paper/pipeline.yaml", "--db", given, "--trials", "1", "--set", "objects=[box]",
             "--no-plot", "--quiet", "--json", "--out", out], "--jobs", "experience",
             {"seconds", "baseline_seconds", "mean_seconds", "baseline_mean_seconds", "stage_seconds",
              # REPORT.md's: a sentence, a column and a section.

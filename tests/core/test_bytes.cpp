@@ -92,6 +92,7 @@ TEST(Ranks, OneProcessIsRankZeroOfOne) {
   EXPECT_EQ(r.rank(), 0);
   EXPECT_EQ(r.size(), 1);
   for (std::size_t k = 0; k < 5; ++k) EXPECT_TRUE(r.owns(k));
+  EXPECT_EQ(r.own_items(3), (std::vector<std::size_t>{0, 1, 2}));
   EXPECT_EQ(r.broadcast("x"), "x");
   EXPECT_EQ(r.gather("y"), std::vector<std::string>{"y"});
 }

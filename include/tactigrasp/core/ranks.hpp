@@ -28,6 +28,12 @@ class Ranks {
   /// Whether this rank computes work item `item` (round robin, so that every rank's
   /// items are spread over the list and costly stretches of it are shared).
   bool owns(std::size_t item) const { return item % static_cast<std::size_t>(size_) == static_cast<std::size_t>(rank_); }
+  /// The items of 0 .. n - 1 this rank computes (owns), in order.
+  std::vector<std::size_t> own_items(std::size_t n) const {
+    std::vector<std::size_t> items;
+    for (auto i = static_cast<std::size_t>(rank_); i < n; i += static_cast<std::size_t>(size_)) items.push_back(i);
+    return items;
+  }
   /// Rank 0's bytes, on every rank (every rank calls it).
   std::string broadcast(std::string bytes) const;
   /// Every rank's bytes in rank order on rank 0, empty elsewhere (every rank calls it).

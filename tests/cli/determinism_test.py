@@ -224,18 +224,17 @@ def first_difference(x, y, at="") -> str:
 
 
 if a.ranks:
-    layouts = [("one process", [], ["1"]), (f"{a.ranks} ranks", [a.mpirun, "-np", str(a.ranks), "--oversubscribe"],
-                                            ["1"])]
+    layouts = [("one process", [], "1"), (f"{a.ranks} ranks", [a.mpirun, "-np", str(a.ranks), "--oversubscribe"], "1")]
     ignored = wall_time
 else:
-    layouts = [("1 thread", [], ["1"]), ("2 threads", [], ["2"])]
+    layouts = [("1 thread", [], "1"), ("2 threads", [], "2")]
     ignored = wall_time | {"jobs", "threads"}  # the thread count, as the command echoes it
 
 results = []
 for name, launcher, threads in layouts:
     shutil.rmtree(out, ignore_errors=True)
     out.mkdir()
-    report = run([*launcher, a.cli, *args, thread_option, *threads])
+    report = run([*launcher, a.cli, *args, thread_option, threads])
     kept = work / name.replace(" ", "_")
     out.rename(kept)
     results.append(outputs(kept, report, ignored))

@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <sstream>
 
-#include "tactigrasp/core/bytes.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/file.hpp"
 #include "tactigrasp/core/json.hpp"
@@ -190,9 +189,7 @@ LiftBatchResult run_lift_batch(const LiftBatchSpec& spec, const hand::HandModel&
   }
   const Ranks& ranks = options.ranks;
   {
-    std::vector<std::size_t> own_runs;  // of this rank
-    for (std::size_t i = 0; i < spec.runs.size(); ++i)
-      if (ranks.owns(i)) own_runs.push_back(i);
+    const std::vector<std::size_t> own_runs = ranks.own_items(spec.runs.size());
     Progress progress("lift", own_runs.size(), popt);
 #pragma omp parallel for schedule(dynamic) num_threads(jobs)
     for (std::size_t m = 0; m < own_runs.size(); ++m) {
@@ -203,15 +200,8 @@ LiftBatchResult run_lift_batch(const LiftBatchSpec& spec, const hand::HandModel&
                                                     item.grasp.T_world_palm, item.grasp.state, item.options);
       progress.advance();
     }
-    ByteWriter w;
-    for (std::size_t i : own_runs) w(res.items[i].lift);
-    const std::vector<std::string> lifts = ranks.gather(w.take());
+    gather_items(ranks, res.items, [](auto& archive, LiftBatchItem& item) { archive(item.lift); });
     if (!ranks.root()) return {};
-    // Rank r ran runs r, r + N, ... (Ranks::owns).
-    for (std::size_t r = 1; r < lifts.size(); ++r) {
-      ByteReader in{lifts[r]};
-      for (std::size_t i = r; i < spec.runs.size(); i += lifts.size()) in(res.items[i].lift);
-    }
   }
   double score_sum = 0;
   for (const auto& item : res.items)

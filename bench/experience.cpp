@@ -10,11 +10,15 @@
 // real/index, real/brute: the database as built. synthetic/*: every stable grasp and its
 // local experience copied TG_COPIES times (100: 500 stable grasps, 2.28 M perturbed grasps;
 // 1096: 25 M), each copy shifted rigidly by N(0, 5 mm) per axis plus N(0, 0.5 mm) per contact.
-// Counters: median_us and p90_us over the individual queries; distances, Eq. 6 evaluations
-// started per query by the index (brute force: every entry of the 20 neighbourhoods and
-// the stable grasps); MB held by the index;
+// Counters: median_us and p90_us over the individual queries (wall clock), median_cpu_us
+// (the thread's CPU time, less sensitive to a loaded machine); per query in the local
+// searches, distances (entries considered, bounded in single precision first), exact (Eq. 6
+// evaluations started in double), completed (not stopped early) and nodes (visited); MB held by the index,
+// B_per_entry (those bytes per perturbed grasp) and peak_RSS_MB (the process's so far);
 // build_s, the synthetic index's build time.
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -123,23 +127,42 @@ void run(benchmark::State& state, bool synthetic, bool brute) {
   const ExperienceIndex& index = synthetic ? *s.synthetic : *s.real;
   AdjustOptions o;
   o.brute_force = brute;
-  std::vector<double> us;
-  double distances = 0;
+  std::vector<double> us, cpu_us;
+  auto thread_cpu_us = [] {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return 1e6 * static_cast<double>(t.tv_sec) + 1e-3 * static_cast<double>(t.tv_nsec);
+  };
+  IndexStats stats;
   std::size_t q = 0;
   for (auto _ : state) {
+    const double c0 = thread_cpu_us();
     const auto t0 = std::chrono::steady_clock::now();
     const AdjustResult r = compute_adjustment(index, s.queries[q++ % s.queries.size()], o);
     us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
-    distances += static_cast<double>(r.stats.distances_computed);
+    cpu_us.push_back(thread_cpu_us() - c0);
+    stats += r.stats;
     benchmark::DoNotOptimize(r.adjustment.motion.data());
   }
   std::sort(us.begin(), us.end());
   state.counters["median_us"] = us[us.size() / 2];
-  if (!brute) state.counters["distances"] = distances / static_cast<double>(us.size());
+  std::sort(cpu_us.begin(), cpu_us.end());
+  state.counters["median_cpu_us"] = cpu_us[cpu_us.size() / 2];
+  if (!brute) {
+    const double n = static_cast<double>(us.size());
+    state.counters["distances"] = static_cast<double>(stats.distances_computed) / n;
+    state.counters["exact"] = static_cast<double>(stats.exact_distances) / n;
+    state.counters["completed"] = static_cast<double>(stats.completed_distances) / n;
+    state.counters["nodes"] = static_cast<double>(stats.nodes_visited) / n;
+  }
   state.counters["p90_us"] = us[us.size() * 9 / 10];
   state.counters["stable"] = static_cast<double>(index.stable().size());
   state.counters["perturbed"] = static_cast<double>(index.local_size());
   state.counters["MB"] = static_cast<double>(index.memory_bytes()) / 1e6;
+  state.counters["B_per_entry"] = static_cast<double>(index.memory_bytes()) / static_cast<double>(index.local_size());
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  state.counters["peak_RSS_MB"] = static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux: KiB
   if (synthetic) state.counters["build_s"] = s.synthetic_build_s;
 }
 

@@ -181,10 +181,7 @@ AdjustResult compute_adjustment(const ExperienceIndex& index, const GraspSignatu
       }
     }
     for (const auto& s : search)
-      if (s) {
-        r.stats.nodes_visited += s->stats().nodes_visited;
-        r.stats.distances_computed += s->stats().distances_computed;
-      }
+      if (s) r.stats += s->stats();
   }
   for (std::size_t i = 0; i < r.stable.size(); ++i) {
     const int want = std::min<int>(options.local, static_cast<int>(index.local(r.stable[i].index).size()));

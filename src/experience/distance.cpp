@@ -21,11 +21,17 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // full one is, so a partial value in the final expression's order never exceeds the final
 // value: once one exceeds `limit` the pair is returned as that partial value (> limit).
 // `scratch` holds 2 nb doubles.
-double eq6(const double* a, std::size_t na, const double* bx, const double* by, const double* bz, std::size_t nb,
-           const double* sa, const double* sb, int ns, double alpha, double limit, double* scratch) {
+// Eq. 6's selected-DOF term.
+double spread_term(const double* sa, const double* sb, int ns, double alpha) {
   double ds = 0;
   for (int d = 0; d < ns; ++d) ds += (sa[d] - sb[d]) * (sa[d] - sb[d]);
-  const double spread = alpha * std::sqrt(ds);
+  return alpha * std::sqrt(ds);
+}
+
+double eq6(const double* a, std::size_t na, const double* bx, const double* by, const double* bz, std::size_t nb,
+           const double* sa, const double* sb, int ns, double alpha, double limit, double* scratch,
+           long* completed = nullptr) {
+  const double spread = spread_term(sa, sb, ns, alpha);
   if (spread > limit) return spread;
   using Array = Eigen::Array<double, Eigen::Dynamic, 1>;
   const Eigen::Map<const Array> X(bx, static_cast<Eigen::Index>(nb)), Y(by, X.size()), Z(bz, X.size());
@@ -42,7 +48,68 @@ double eq6(const double* a, std::size_t na, const double* bx, const double* by, 
   double sum2 = 0;
   for (std::size_t j = 0; j < nb; ++j) sum2 += std::sqrt(col[static_cast<Eigen::Index>(j)]);
   const double h2 = 0.5 * (sum2 / static_cast<double>(nb));
+  if (completed) ++*completed;
   return h1 + h2 + spread;
+}
+
+// The single-precision lower bound on Eq. 6 (SignatureIndex's prefilter). Contacts are
+// rounded to float, each moving by at most its `rounding` (kUnitRoundoff times its norm);
+// their squared distances are computed in float (5 roundings: at most 3.0e-7 relative, so
+// 1.5e-7 on a distance; minima are exact), square roots and means in double. So every
+// nearest distance m of Eq. 6 satisfies m >= m~ (1 - kBoundMargin) - (entry's rounding +
+// query's rounding), and so do their means. kBoundMargin (9.5e-7) also covers double's own
+// rounding of Eq. 6 (< 1e-11 relative), and both add the same spread term last (rounding is
+// monotone): the bound never exceeds the double evaluation. Coordinates up to kFloatRange
+// keep squared differences far inside float's range, where the far points padding the
+// query's blocks never win a minimum against a real contact.
+constexpr double kUnitRoundoff = 0x1p-24;
+constexpr double kBoundMargin = 0x1p-20;
+constexpr double kFloatRange = 1e15;
+constexpr float kFarPad = 1e18f;
+// Float underflow (subnormal squares) moves a distance by less than this (metres).
+constexpr double kUnderflowSlack = 1e-20;
+
+// kUnitRoundoff times the largest contact norm (plus underflow's share), or -1 when a
+// coordinate is not finite or beyond kFloatRange.
+double float_rounding(const Vec3* points, std::size_t n) {
+  double norm = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(points[i].cwiseAbs().maxCoeff() <= kFloatRange)) return -1;
+    norm = std::max(norm, points[i].norm());
+  }
+  return kUnitRoundoff * norm * (1 + 1e-6) + kUnderflowSlack;
+}
+
+// The bound between the entry contacts `a` (xyz triples) and the query's `nb` contacts in
+// float blocks (x, y, z of 4 contacts each), given Eq. 6's spread term and the sum of both
+// roundings; any value > limit once a partial bound exceeds it. `col` holds one block of
+// column minima per query block.
+double eq6_float_bound(const double* a, std::size_t na, const Eigen::Array4f* blocks, std::size_t nblocks,
+                       std::size_t nb, Eigen::Array4f* col, double spread, double rounding, double limit) {
+  constexpr float inf = std::numeric_limits<float>::infinity();
+  constexpr double shrink = 1 - kBoundMargin;
+  for (std::size_t b = 0; b < nblocks; ++b) col[b].setConstant(inf);
+  double sum = 0, h1 = 0;
+  for (std::size_t i = 0; i < na; ++i) {
+    const Eigen::Array4f x = Eigen::Array4f::Constant(static_cast<float>(a[3 * i])),
+                         y = Eigen::Array4f::Constant(static_cast<float>(a[3 * i + 1])),
+                         z = Eigen::Array4f::Constant(static_cast<float>(a[3 * i + 2]));
+    Eigen::Array4f row = Eigen::Array4f::Constant(inf);
+    for (std::size_t b = 0; b < nblocks; ++b) {
+      const Eigen::Array4f d2 =
+          (x - blocks[3 * b]).square() + (y - blocks[3 * b + 1]).square() + (z - blocks[3 * b + 2]).square();
+      col[b] = col[b].min(d2);
+      row = row.min(d2);
+    }
+    sum += std::sqrt(static_cast<double>(row.minCoeff()));
+    h1 = 0.5 * (sum / static_cast<double>(na));
+    const double bound = (h1 * shrink - rounding) + spread;
+    if (bound > limit) return bound;
+  }
+  double sum2 = 0;
+  for (std::size_t j = 0; j < nb; ++j) sum2 += std::sqrt(static_cast<double>(col[j / 4](static_cast<Eigen::Index>(j % 4))));
+  const double h2 = 0.5 * (sum2 / static_cast<double>(nb));
+  return ((h1 + h2) * shrink - rounding) + spread;
 }
 
 // A contact set as coordinate arrays (x..., y..., z...).
@@ -52,16 +119,6 @@ std::vector<double> coordinates(const std::vector<Vec3>& points) {
   for (std::size_t i = 0; i < n; ++i)
     for (int k = 0; k < 3; ++k) c[k * n + i] = points[i][k];
   return c;
-}
-
-// Squared distance from p to the box (min xyz, max xyz) at `box`.
-double box_distance2(const Vec3& p, const double* box) {
-  double s = 0;
-  for (int i = 0; i < 3; ++i) {
-    const double d = std::max({box[i] - p[i], 0.0, p[i] - box[3 + i]});
-    s += d * d;
-  }
-  return s;
 }
 
 bool before(const Neighbour& a, const Neighbour& b) {
@@ -90,6 +147,14 @@ std::vector<Neighbour> sorted(std::vector<Neighbour> heap) {
 bool pruned(double bound, double worst) { return bound > worst * (1 + 1e-12); }
 
 }  // namespace
+
+IndexStats& IndexStats::operator+=(const IndexStats& o) {
+  nodes_visited += o.nodes_visited;
+  distances_computed += o.distances_computed;
+  exact_distances += o.exact_distances;
+  completed_distances += o.completed_distances;
+  return *this;
+}
 
 void DistanceOptions::validate() const {
   if (!(alpha >= 0 && std::isfinite(alpha))) throw Error("experience::DistanceOptions.alpha: expected a finite value >= 0");
@@ -132,7 +197,9 @@ std::vector<Neighbour> SignatureIndex::brute_force_knn(const GraspSignature& que
   if (k < 1) throw Error("experience::SignatureIndex::brute_force_knn: k must be >= 1");
   std::vector<Neighbour> best;
   Query q(query);
-  for (int slot = 0; slot < static_cast<int>(ids_.size()); ++slot) offer(best, k, {ids_[slot], slot_distance(slot, q, kInf)});
+  IndexStats stats;
+  for (int slot = 0; slot < static_cast<int>(ids_.size()); ++slot)
+    offer(best, k, {ids_[slot], slot_distance(slot, q, kInf, stats)});
   return sorted(std::move(best));
 }
 
@@ -142,7 +209,10 @@ SignatureIndex::SignatureIndex(std::span<const GraspSignature> entries, const Di
   if (leaf_size_ < 1) throw Error("experience::SignatureIndex: leaf_size must be >= 1");
   if (!entries.empty()) selected_size_ = static_cast<int>(entries[0].selected.size());
   std::size_t points = 0;
+  rounding_ = 0;
   for (const auto& e : entries) {
+    const double r = float_rounding(e.points.data(), e.points.size());
+    rounding_ = (r < 0 || rounding_ < 0) ? -1 : std::max(rounding_, r);
     if (static_cast<int>(e.selected.size()) != selected_size_)
       throw Error("experience::SignatureIndex: entries with different numbers of selected DOFs");
     if (e.pads.size() != e.points.size()) throw Error("experience::SignatureIndex: one pad per contact point expected");
@@ -281,21 +351,39 @@ std::size_t SignatureIndex::memory_bytes() const {
          bytes(node_boxes_) + bytes(node_shares_) + bytes(node_sel_lo_) + bytes(node_sel_hi_) + bytes(node_has_);
 }
 
-SignatureIndex::Query::Query(const GraspSignature& q) : signature(&q), coordinates(tg::experience::coordinates(q.points)) {
-  scratch.resize(2 * q.points.size());
+SignatureIndex::Query::Query(const GraspSignature& q)
+    : signature(&q), coordinates(tg::experience::coordinates(q.points)), rounding(float_rounding(q.points.data(), q.points.size())) {
+  const std::size_t n = q.points.size(), nblocks = (n + 3) / 4;
+  scratch.resize(2 * n);
+  blocks.assign(3 * nblocks, Eigen::Array4f::Constant(kFarPad));
+  colmin.resize(nblocks);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) blocks[3 * (i / 4) + c](static_cast<Eigen::Index>(i % 4)) = static_cast<float>(q.points[i][c]);
 }
 
-double SignatureIndex::slot_distance(int slot, Query& q, double limit) const {
+double SignatureIndex::slot_distance(int slot, Query& q, double limit, IndexStats& stats) const {
   const std::uint32_t b = first_[slot], e = first_[slot + 1];
   const std::size_t n = q.signature->points.size();
+  ++stats.distances_computed;
   if (b == e || n == 0) return options_.empty_distance;
-  return eq6(&xyz_[3 * b], e - b, &q.coordinates[0], &q.coordinates[n], &q.coordinates[2 * n], n,
-             selected_.data() + static_cast<std::size_t>(slot) * selected_size_, q.signature->selected.data(),
-             selected_size_, options_.alpha, limit, q.scratch.data());
+  const double* selected = selected_.data() + static_cast<std::size_t>(slot) * selected_size_;
+  // Most entries of a visited leaf are proved too far by the bound, in half the arithmetic.
+  if (limit < kInf && rounding_ >= 0 && q.rounding >= 0) {
+    const double spread = spread_term(selected, q.signature->selected.data(), selected_size_, options_.alpha);
+    if (spread > limit) return spread;
+    const double bound = eq6_float_bound(&xyz_[3 * b], e - b, q.blocks.data(), q.colmin.size(), n, q.colmin.data(),
+                                         spread, rounding_ + q.rounding, limit);
+    if (bound > limit) return bound;
+  }
+  ++stats.exact_distances;
+  return eq6(&xyz_[3 * b], e - b, &q.coordinates[0], &q.coordinates[n], &q.coordinates[2 * n], n, selected,
+             q.signature->selected.data(), selected_size_, options_.alpha, limit, q.scratch.data(),
+             &stats.completed_distances);
 }
 
-double SignatureIndex::lower_bound(int id, const GraspSignature& q, std::vector<double>& colmin) const {
+double SignatureIndex::lower_bound(int id, Query& query, std::vector<double>& colmin) const {
   const Node& n = nodes_[id];
+  const GraspSignature& q = *query.signature;
   if (q.points.empty() || !n.has_points) return options_.empty_distance;
   const std::size_t P = static_cast<std::size_t>(pads_), S = static_cast<std::size_t>(selected_size_);
   const double* boxes = &node_boxes_[id * P * 6];
@@ -308,18 +396,24 @@ double SignatureIndex::lower_bound(int id, const GraspSignature& q, std::vector<
     const double g = std::max({sel_lo[d] - q.selected[d], 0.0, q.selected[d] - sel_hi[d]});
     spread += g * g;
   }
+  // Per pad, the squared distances of all query contacts to its box (vectorised over the
+  // contacts); per contact, the nearest box (term 1); per pad, the nearest contact (term 2).
+  using Array = Eigen::Array<double, Eigen::Dynamic, 1>;
+  const Eigen::Index m = static_cast<Eigen::Index>(q.points.size());
+  const double* c = query.coordinates.data();
+  const Eigen::Map<const Array> X(c, m), Y(c + m, m), Z(c + 2 * m, m);
+  Eigen::Map<Array> row(query.scratch.data(), m), d2(query.scratch.data() + m, m);
+  row.setConstant(kInf);
   colmin.assign(pads_, kInf);
-  double term1 = 0;
-  for (const Vec3& p : q.points) {
-    double row = kInf;
-    for (int pad = 0; pad < pads_; ++pad) {
-      if (!has[pad]) continue;
-      const double d2 = box_distance2(p, &boxes[pad * 6]);
-      row = std::min(row, d2);
-      colmin[pad] = std::min(colmin[pad], d2);
-    }
-    term1 += std::sqrt(row);
+  for (int pad = 0; pad < pads_; ++pad) {
+    if (!has[pad]) continue;
+    const double* box = &boxes[pad * 6];
+    d2 = (box[0] - X).max(X - box[3]).max(0.0).square() + (box[1] - Y).max(Y - box[4]).max(0.0).square() +
+         (box[2] - Z).max(Z - box[5]).max(0.0).square();
+    row = row.min(d2);
+    colmin[pad] = d2.minCoeff();
   }
+  double term1 = row.sqrt().sum();
   term1 /= static_cast<double>(q.points.size());
   // Term 2: at least shares[p] of every entry's contacts are on pad p (entries: exactly).
   double term2 = 0, nearest = kInf, share = 0;
@@ -343,7 +437,8 @@ SignatureIndex::Search::Search(const SignatureIndex& index, const GraspSignature
   if (query.selected.size() != index.selected_size_)
     throw Error("experience::SignatureIndex::knn: the query has " + std::to_string(query.selected.size()) +
                 " selected DOFs, the entries " + std::to_string(index.selected_size_));
-  open_.push_back({index.lower_bound(0, query, colmin_), 0});
+  open_.push_back({index.lower_bound(0, query_, colmin_), 0});
+  lower_sum_ = compute_lower_sum();
 }
 
 double SignatureIndex::Search::worst() const {
@@ -363,24 +458,24 @@ void SignatureIndex::Search::step() {
   const Node& n = index_->nodes_[id];
   if (n.left < 0) {
     for (int slot = n.begin; slot < n.end; ++slot) {
-      ++stats_.distances_computed;
       // A distance above the k-th found (with pruned()'s slack) would not enter the list.
       const double limit = worst() * (1 + 1e-12);
-      const double d = index_->slot_distance(slot, query_, limit);
+      const double d = index_->slot_distance(slot, query_, limit, stats_);
       if (d <= limit) offer({index_->ids_[slot], d});
     }
-    return;
-  }
-  for (int child : {n.left, n.right}) {
-    const double b = index_->lower_bound(child, *query_.signature, colmin_);
-    if (!pruned(b, worst())) {
-      open_.push_back({b, child});
-      std::push_heap(open_.begin(), open_.end(), std::greater<>());
+  } else {
+    for (int child : {n.left, n.right}) {
+      const double b = index_->lower_bound(child, query_, colmin_);
+      if (!pruned(b, worst())) {
+        open_.push_back({b, child});
+        std::push_heap(open_.begin(), open_.end(), std::greater<>());
+      }
     }
   }
+  lower_sum_ = compute_lower_sum();
 }
 
-double SignatureIndex::Search::lower_sum() const {
+double SignatureIndex::Search::compute_lower_sum() const {
   if (done()) {
     double sum = 0;
     for (const auto& n : result()) sum += n.distance;
@@ -405,10 +500,7 @@ std::vector<Neighbour> SignatureIndex::Search::result() const {
 std::vector<Neighbour> SignatureIndex::knn(const GraspSignature& query, int k, IndexStats* stats) const {
   Search search(*this, query, k);
   while (!search.done()) search.step();
-  if (stats) {
-    stats->nodes_visited += search.stats().nodes_visited;
-    stats->distances_computed += search.stats().distances_computed;
-  }
+  if (stats) *stats += search.stats();
   return search.result();
 }
 

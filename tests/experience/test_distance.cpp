@@ -147,6 +147,91 @@ TEST(SignatureIndex, EqualsBruteForceOnRandomData) {
             3u);
 }
 
+// Every answer of `index` equals brute force's over `entries`, ties and all.
+void expect_brute_force(const SignatureIndex& index, const std::vector<GraspSignature>& entries,
+                        const GraspSignature& q, int k, const char* what) {
+  const auto fast = index.knn(q, k);
+  const auto slow = brute_force_knn(entries, q, k, index.options());
+  ASSERT_EQ(fast.size(), slow.size()) << what;
+  for (std::size_t i = 0; i < fast.size(); ++i) {
+    EXPECT_EQ(fast[i].index, slow[i].index) << what << " k " << k << " rank " << i;
+    EXPECT_EQ(fast[i].distance, slow[i].distance) << what << " k " << k << " rank " << i;
+  }
+}
+
+TEST(SignatureIndex, SinglePrecisionBoundNeverRejectsANeighbour) {
+  const auto base = random_signatures(400, 21);
+  Rng rng(5);
+  // Near-ties: copies of a few grasps moved by 1e-10..1e-7 m, below float's resolution at
+  // these coordinates, so only the double evaluation orders them.
+  std::vector<GraspSignature> ties;
+  for (int i = 0; i < 600; ++i) {
+    GraspSignature s = base[i % 6];
+    const double scale = std::pow(10.0, -10 + 3 * rng.uniform());
+    for (auto& p : s.points) p += scale * Vec3(rng.normal(), rng.normal(), rng.normal());
+    ties.push_back(std::move(s));
+  }
+  // Duplicates and empty contact sets among them.
+  for (int i = 0; i < 40; ++i) ties.push_back(base[3]);
+  for (int i = 0; i < 10; ++i) ties.push_back(sig({}, 0.5));
+  const SignatureIndex tie_index(ties, {}, 4);
+  for (int q = 0; q < 6; ++q)
+    for (int k : {1, 5, 20, 60}) {
+      expect_brute_force(tie_index, ties, ties[q], k, "near-ties, the entry itself");
+      GraspSignature moved = ties[q];
+      for (auto& p : moved.points) p += 1e-9 * Vec3(rng.normal(), rng.normal(), rng.normal());
+      expect_brute_force(tie_index, ties, moved, k, "near-ties, moved by 1e-9 m");
+    }
+  expect_brute_force(tie_index, ties, sig({}, 0.5), 5, "empty query");
+  // Far from the origin (each contact rounds by up to 1e-4 m in float), beyond float's
+  // range (no bound), far-away spreads, and grasps of many contacts (several query blocks,
+  // counts not multiples of 4).
+  auto shifted = [&](const std::vector<GraspSignature>& from, const Vec3& shift, double spread) {
+    std::vector<GraspSignature> out = from;
+    for (auto& s : out) {
+      for (auto& p : s.points) p += shift;
+      s.selected[0] += spread;
+    }
+    return out;
+  };
+  std::vector<GraspSignature> many;
+  for (int i = 0; i < 300; ++i) {
+    GraspSignature s = base[i];
+    for (int j = 0, n = 1 + static_cast<int>(rng.below(40)); j < n; ++j) {
+      s.points.push_back(Vec3(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(0, 0.1)));
+      s.pads.push_back(static_cast<int>(rng.below(4)));
+    }
+    many.push_back(std::move(s));
+  }
+  const std::vector<std::pair<const char*, std::vector<GraspSignature>>> sets = {
+      {"1 km away", shifted(base, Vec3(1000, -2000, 500), 0)},
+      {"beyond float's range", shifted(base, Vec3(1e16, 0, 0), 0)},
+      {"far-away spreads", shifted(base, Vec3::Zero(), 1e6)},
+      {"many contacts", many}};
+  for (const auto& [what, entries] : sets) {
+    const SignatureIndex index(entries, {}, 8);
+    for (int q = 0; q < 30; ++q)
+      for (int k : {1, 5, 20}) {
+        expect_brute_force(index, entries, entries[(q * 37) % entries.size()], k, what);
+        GraspSignature moved = entries[(q * 11) % entries.size()];
+        for (auto& p : moved.points) p += 0.002 * Vec3(rng.normal(), rng.normal(), rng.normal());
+        moved.selected[0] += (q % 3) * 0.05;
+        expect_brute_force(index, entries, moved, k, what);
+      }
+  }
+  // The bound does reject: of the entries a search considers, most never reach the double
+  // evaluation (near a real database's perturbed grasps).
+  IndexStats stats;
+  const SignatureIndex index(base);
+  for (int q = 0; q < 40; ++q) {
+    GraspSignature moved = base[q];
+    for (auto& p : moved.points) p += 0.001 * Vec3(rng.normal(), rng.normal(), rng.normal());
+    index.knn(moved, 5, &stats);
+  }
+  EXPECT_LT(stats.exact_distances * 2, stats.distances_computed);
+  EXPECT_LE(stats.completed_distances, stats.exact_distances);
+}
+
 TEST(WeightedTransformation, IdentityWhenNoEntryIsCloserThanItsStableGrasp) {
   Adjustment a;
   a.motion = make_pose(Vec3(0.01, 0, 0), Vec3::UnitZ(), 0.2);

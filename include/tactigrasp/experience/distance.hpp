@@ -64,15 +64,21 @@ std::vector<Neighbour> brute_force_knn(std::span<const GraspSignature> entries, 
 
 struct IndexStats {
   long nodes_visited = 0;
-  long distances_computed = 0; ///< Eq. 6 evaluations started (some stop early, proved too far)
+  long distances_computed = 0;  ///< entries whose Eq. 6 was considered (bounded in single precision first)
+  long exact_distances = 0;     ///< of those, Eq. 6 evaluations started in double (the bound did not reject)
+  long completed_distances = 0; ///< of those, evaluations not stopped early (partial sums within the k-th)
+  IndexStats& operator+=(const IndexStats& o);
 };
 
 class SignatureIndex {
-  // A query's contacts as coordinate arrays, and work space for Eq. 6.
+  // A query's contacts as coordinate arrays, and work space for Eq. 6; in single precision,
+  // blocks of 4 contacts (x, y, z of each block), padded with far points.
   struct Query {
     explicit Query(const GraspSignature& q);
     const GraspSignature* signature;
     std::vector<double> coordinates, scratch;
+    std::vector<Eigen::Array4f> blocks, colmin;
+    double rounding = -1;  // the bound's rounding of the query's contacts; < 0: no bound (too large)
   };
 
  public:
@@ -93,7 +99,7 @@ class SignatureIndex {
     void step();
     /// A lower bound on the sum of the k nearest distances (of all entries when there are
     /// fewer than k); once done(), the sum of result()'s distances in ascending order.
-    double lower_sum() const;
+    double lower_sum() const { return lower_sum_; }
     /// The k nearest, ascending (distance, index). Requires done().
     std::vector<Neighbour> result() const;
     const IndexStats& stats() const { return stats_; }
@@ -101,12 +107,14 @@ class SignatureIndex {
    private:
     void offer(const Neighbour& n);
     double worst() const;
+    double compute_lower_sum() const;
     const SignatureIndex* index_;
     Query query_;
     int k_;
     std::vector<Neighbour> best_;                 // max-heap on (distance, index)
     std::vector<std::pair<double, int>> open_;  // min-heap on node bounds
     std::vector<double> colmin_;
+    double lower_sum_ = 0;  // lower_sum(), updated by each step
     IndexStats stats_;
   };
 
@@ -132,14 +140,16 @@ class SignatureIndex {
   int build(int begin, int end, std::vector<int>& order, const std::vector<double>& entry_boxes,
             const std::vector<std::uint8_t>& entry_has, const std::vector<double>& entry_shares,
             std::span<const GraspSignature> entries);
-  double lower_bound(int node, const GraspSignature& q, std::vector<double>& colmin) const;
+  // Uses q's scratch (not during a distance); `colmin` per pad.
+  double lower_bound(int node, Query& q, std::vector<double>& colmin) const;
   // Eq. 6 between the entry in `slot` and q; any value > limit once it provably exceeds it.
-  double slot_distance(int slot, Query& q, double limit) const;
+  double slot_distance(int slot, Query& q, double limit, IndexStats& stats) const;
 
   DistanceOptions options_;
   int leaf_size_;
   int pads_ = 0;
   int selected_size_ = 0;
+  double rounding_ = -1;  // the bound's rounding of the entries' contacts; < 0: no bound (too large)
   // Per slot: the caller's entry index, the first of its points, its selected DOF values.
   std::vector<int> ids_;
   std::vector<std::uint32_t> first_;   // slots + 1

@@ -199,7 +199,7 @@ std::vector<Neighbour> SignatureIndex::brute_force_knn(const GraspSignature& que
   Query q(query);
   IndexStats stats;
   for (int slot = 0; slot < static_cast<int>(ids_.size()); ++slot)
-    offer(best, k, {ids_[slot], slot_distance(slot, q, kInf, stats)});
+    offer(best, k, {ids_[slot], slot_exact(slot, q, kInf, stats)});
   return sorted(std::move(best));
 }
 
@@ -361,24 +361,25 @@ SignatureIndex::Query::Query(const GraspSignature& q)
     for (int c = 0; c < 3; ++c) blocks[3 * (i / 4) + c](static_cast<Eigen::Index>(i % 4)) = static_cast<float>(q.points[i][c]);
 }
 
-double SignatureIndex::slot_distance(int slot, Query& q, double limit, IndexStats& stats) const {
+double SignatureIndex::slot_bound(int slot, Query& q, double limit) const {
   const std::uint32_t b = first_[slot], e = first_[slot + 1];
   const std::size_t n = q.signature->points.size();
-  ++stats.distances_computed;
   if (b == e || n == 0) return options_.empty_distance;
-  const double* selected = selected_.data() + static_cast<std::size_t>(slot) * selected_size_;
-  // Most entries of a visited leaf are proved too far by the bound, in half the arithmetic.
-  if (limit < kInf && rounding_ >= 0 && q.rounding >= 0) {
-    const double spread = spread_term(selected, q.signature->selected.data(), selected_size_, options_.alpha);
-    if (spread > limit) return spread;
-    const double bound = eq6_float_bound(&xyz_[3 * b], e - b, q.blocks.data(), q.colmin.size(), n, q.colmin.data(),
-                                         spread, rounding_ + q.rounding, limit);
-    if (bound > limit) return bound;
-  }
+  const double spread = spread_term(selected_.data() + static_cast<std::size_t>(slot) * selected_size_,
+                                    q.signature->selected.data(), selected_size_, options_.alpha);
+  if (spread > limit || rounding_ < 0 || q.rounding < 0) return spread;
+  return eq6_float_bound(&xyz_[3 * b], e - b, q.blocks.data(), q.colmin.size(), n, q.colmin.data(), spread,
+                         rounding_ + q.rounding, limit);
+}
+
+double SignatureIndex::slot_exact(int slot, Query& q, double limit, IndexStats& stats) const {
+  const std::uint32_t b = first_[slot], e = first_[slot + 1];
+  const std::size_t n = q.signature->points.size();
+  if (b == e || n == 0) return options_.empty_distance;
   ++stats.exact_distances;
-  return eq6(&xyz_[3 * b], e - b, &q.coordinates[0], &q.coordinates[n], &q.coordinates[2 * n], n, selected,
-             q.signature->selected.data(), selected_size_, options_.alpha, limit, q.scratch.data(),
-             &stats.completed_distances);
+  return eq6(&xyz_[3 * b], e - b, &q.coordinates[0], &q.coordinates[n], &q.coordinates[2 * n], n,
+             selected_.data() + static_cast<std::size_t>(slot) * selected_size_, q.signature->selected.data(),
+             selected_size_, options_.alpha, limit, q.scratch.data(), &stats.completed_distances);
 }
 
 double SignatureIndex::lower_bound(int id, Query& query, std::vector<double>& colmin) const {
@@ -457,10 +458,21 @@ void SignatureIndex::Search::step() {
   ++stats_.nodes_visited;
   const Node& n = index_->nodes_[id];
   if (n.left < 0) {
-    for (int slot = n.begin; slot < n.end; ++slot) {
+    // Most entries of a visited leaf are proved too far by the single-precision bound, in
+    // half the arithmetic of Eq. 6. Until k are found nothing is too far: then every entry
+    // of the leaf is bounded first and evaluated nearest bound first, so that most of them
+    // meet a finite limit.
+    candidates_.clear();
+    const bool filling = static_cast<int>(best_.size()) < k_;
+    for (int slot = n.begin; slot < n.end; ++slot)
+      candidates_.push_back({filling ? index_->slot_bound(slot, query_, kInf) : 0.0, slot});
+    if (filling) std::sort(candidates_.begin(), candidates_.end());
+    for (const auto& [bound, slot] : candidates_) {
+      ++stats_.distances_computed;
       // A distance above the k-th found (with pruned()'s slack) would not enter the list.
       const double limit = worst() * (1 + 1e-12);
-      const double d = index_->slot_distance(slot, query_, limit, stats_);
+      if (bound > limit || (!filling && limit < kInf && index_->slot_bound(slot, query_, limit) > limit)) continue;
+      const double d = index_->slot_exact(slot, query_, limit, stats_);
       if (d <= limit) offer({index_->ids_[slot], d});
     }
   } else {

@@ -205,6 +205,7 @@ TEST(SignatureIndex, SinglePrecisionBoundNeverRejectsANeighbour) {
   }
   const std::vector<std::pair<const char*, std::vector<GraspSignature>>> sets = {
       {"1 km away", shifted(base, Vec3(1000, -2000, 500), 0)},
+      {"near-ties 1 km away", shifted(ties, Vec3(1000, -2000, 500), 0)},
       {"beyond float's range", shifted(base, Vec3(1e16, 0, 0), 0)},
       {"far-away spreads", shifted(base, Vec3::Zero(), 1e6)},
       {"many contacts", many}};

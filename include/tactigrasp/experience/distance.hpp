@@ -113,6 +113,7 @@ class SignatureIndex {
     int k_;
     std::vector<Neighbour> best_;                 // max-heap on (distance, index)
     std::vector<std::pair<double, int>> open_;  // min-heap on node bounds
+    std::vector<std::pair<double, int>> candidates_;  // a leaf's slots with their bounds
     std::vector<double> colmin_;
     double lower_sum_ = 0;  // lower_sum(), updated by each step
     IndexStats stats_;
@@ -142,8 +143,11 @@ class SignatureIndex {
             std::span<const GraspSignature> entries);
   // Uses q's scratch (not during a distance); `colmin` per pad.
   double lower_bound(int node, Query& q, std::vector<double>& colmin) const;
+  // A lower bound on Eq. 6 between the entry in `slot` and q (single precision, rounding
+  // accounted for); any value > limit once it provably exceeds it.
+  double slot_bound(int slot, Query& q, double limit) const;
   // Eq. 6 between the entry in `slot` and q; any value > limit once it provably exceeds it.
-  double slot_distance(int slot, Query& q, double limit, IndexStats& stats) const;
+  double slot_exact(int slot, Query& q, double limit, IndexStats& stats) const;
 
   DistanceOptions options_;
   int leaf_size_;

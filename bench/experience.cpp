@@ -4,7 +4,7 @@
 // Algorithm 3. Queries: 200 perturbed grasps of the database, every contact moved by
 // N(0, 1 mm) per axis (new grasps near the experience, as in the experiment).
 //
-//   TG_EXPERIENCE_DB=FILE [TG_COPIES=100] [TG_LEAF=16] bench_experience
+//   TG_EXPERIENCE_DB=FILE [TG_COPIES=100] [TG_LEAF=32] bench_experience
 //   (default database: build-experience/experience.sqlite)
 //
 // real/index, real/brute: the database as built. synthetic/*: every stable grasp and its
@@ -45,10 +45,10 @@ int copies() {
   return e ? std::max(1, std::atoi(e)) : 100;
 }
 
-// TG_LEAF: the index's leaf size (default 16).
+// TG_LEAF: the index's leaf size (default 32).
 int leaf() {
   const char* e = std::getenv("TG_LEAF");
-  return e ? std::atoi(e) : 16;
+  return e ? std::atoi(e) : 32;
 }
 
 GraspSignature jitter(const GraspSignature& s, Rng& rng, double sigma, const Vec3& shift = Vec3::Zero()) {

@@ -69,6 +69,14 @@ constexpr float kFarPad = 1e18f;
 // Float underflow (subnormal squares) moves a distance by less than this (metres).
 constexpr double kUnderflowSlack = 1e-20;
 
+// `x` rounded to float down (or up): a box rounded outward contains the original.
+float outward_float(double x, bool up) {
+  float f = static_cast<float>(x);
+  if (up ? static_cast<double>(f) < x : static_cast<double>(f) > x)
+    f = std::nextafter(f, up ? std::numeric_limits<float>::infinity() : -std::numeric_limits<float>::infinity());
+  return f;
+}
+
 // kUnitRoundoff times the largest contact norm (plus underflow's share), or -1 when a
 // coordinate is not finite or beyond kFloatRange.
 double float_rounding(const Vec3* points, std::size_t n) {
@@ -256,16 +264,12 @@ SignatureIndex::SignatureIndex(std::span<const GraspSignature> entries, const Di
   ids_ = order;
   first_.reserve(n + 1);
   xyz_.reserve(3 * points);
-  pad_.reserve(points);
   selected_.reserve(n * static_cast<std::size_t>(selected_size_));
   first_.push_back(0);
   for (int i : order) {
     const auto& e = entries[i];
-    for (std::size_t m = 0; m < e.points.size(); ++m) {
-      xyz_.insert(xyz_.end(), e.points[m].data(), e.points[m].data() + 3);
-      pad_.push_back(static_cast<std::uint8_t>(e.pads[m]));
-    }
-    first_.push_back(static_cast<std::uint32_t>(pad_.size()));
+    for (const Vec3& p : e.points) xyz_.insert(xyz_.end(), p.data(), p.data() + 3);
+    first_.push_back(static_cast<std::uint32_t>(xyz_.size() / 3));
     selected_.insert(selected_.end(), e.selected.data(), e.selected.data() + selected_size_);
   }
 }
@@ -281,8 +285,8 @@ int SignatureIndex::build(int begin, int end, std::vector<int>& order, const std
   node_shares_.resize(nodes_.size() * P);
   node_sel_lo_.resize(nodes_.size() * S);
   node_sel_hi_.resize(nodes_.size() * S);
+  std::vector<double> box(P * 6);  // in double for the split, stored rounded outward to float
   {
-    double* box = &node_boxes_[id * P * 6];
     std::uint8_t* nh = &node_has_[id * P];
     double* ns = &node_shares_[id * P];
     double* lo = &node_sel_lo_[id * S];
@@ -310,11 +314,12 @@ int SignatureIndex::build(int begin, int end, std::vector<int>& order, const std
       node.has_empty = node.has_empty || !points;
       node.has_points = node.has_points || points;
     }
+    for (std::size_t c = 0; c < P * 6; ++c) node_boxes_[id * P * 6 + c] = outward_float(box[c], c % 6 >= 3);
   }
   if (end - begin <= leaf_size_) return id;
   // Split at the median of the widest key: the selected DOFs (times alpha) or a pad-box
   // centre coordinate (entries without that pad take the node box's centre).
-  const std::vector<double> nb(node_boxes_.begin() + id * P * 6, node_boxes_.begin() + (id + 1) * P * 6);
+  const std::vector<double>& nb = box;
   const std::vector<std::uint8_t> nh(node_has_.begin() + id * P, node_has_.begin() + (id + 1) * P);
   auto key = [&](int entry, int dim) {
     if (dim < selected_size_) return options_.alpha * entries[entry].selected[dim];
@@ -347,7 +352,7 @@ int SignatureIndex::build(int begin, int end, std::vector<int>& order, const std
 
 std::size_t SignatureIndex::memory_bytes() const {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return bytes(ids_) + bytes(first_) + bytes(xyz_) + bytes(pad_) + bytes(selected_) + bytes(nodes_) +
+  return bytes(ids_) + bytes(first_) + bytes(xyz_) + bytes(selected_) + bytes(nodes_) +
          bytes(node_boxes_) + bytes(node_shares_) + bytes(node_sel_lo_) + bytes(node_sel_hi_) + bytes(node_has_);
 }
 
@@ -382,14 +387,57 @@ double SignatureIndex::slot_exact(int slot, Query& q, double limit, IndexStats& 
              selected_size_, options_.alpha, limit, q.scratch.data(), &stats.completed_distances);
 }
 
+double SignatureIndex::box_bound(int id, Query& query, std::vector<double>& colmin) const {
+  const std::size_t P = static_cast<std::size_t>(pads_);
+  const float* boxes = &node_boxes_[id * P * 6];
+  const std::uint8_t* has = &node_has_[id * P];
+  const double* shares = &node_shares_[id * P];
+  // Per pad, the squared distances of the query's contacts to its box, in float blocks (the
+  // rounding as for the single-precision bound on Eq. 6; the boxes are rounded outward, so
+  // only the query's rounding enters; an overflow is clamped, which only lowers a distance);
+  // per contact, the nearest box (term 1); per pad, the nearest contact (term 2). The far
+  // points padding the last block only lower a pad's nearest distance.
+  constexpr float inf = std::numeric_limits<float>::infinity(), largest = std::numeric_limits<float>::max();
+  const std::size_t nblocks = query.colmin.size(), m = query.signature->points.size();
+  Eigen::Array4f* row = query.colmin.data();
+  for (std::size_t b = 0; b < nblocks; ++b) row[b].setConstant(inf);
+  colmin.assign(pads_, kInf);
+  for (int pad = 0; pad < pads_; ++pad) {
+    if (!has[pad]) continue;
+    const float* box = &boxes[pad * 6];
+    Eigen::Array4f nearest = Eigen::Array4f::Constant(inf);
+    for (std::size_t b = 0; b < nblocks; ++b) {
+      const Eigen::Array4f &X = query.blocks[3 * b], &Y = query.blocks[3 * b + 1], &Z = query.blocks[3 * b + 2];
+      const Eigen::Array4f d2 = ((box[0] - X).max(X - box[3]).max(0.0f).square() +
+                                 (box[1] - Y).max(Y - box[4]).max(0.0f).square() +
+                                 (box[2] - Z).max(Z - box[5]).max(0.0f).square())
+                                    .min(largest);
+      row[b] = row[b].min(d2);
+      nearest = nearest.min(d2);
+    }
+    colmin[pad] = std::sqrt(static_cast<double>(nearest.minCoeff()));
+  }
+  double term1 = 0;
+  for (std::size_t j = 0; j < m; ++j) term1 += std::sqrt(static_cast<double>(row[j / 4](static_cast<Eigen::Index>(j % 4))));
+  term1 /= static_cast<double>(m);
+  // Term 2: at least shares[p] of every entry's contacts are on pad p (entries: exactly).
+  double term2 = 0, nearest = kInf, share = 0;
+  for (int pad = 0; pad < pads_; ++pad)
+    if (has[pad]) {
+      term2 += shares[pad] * colmin[pad];
+      share += shares[pad];
+      nearest = std::min(nearest, colmin[pad]);
+    }
+  // The rest of the contacts are on some pad: at least the nearest pad box's distance.
+  term2 += std::max(0.0, 1.0 - share) * nearest;
+  return std::max(0.0, (0.5 * term1 + 0.5 * term2) * (1 - kBoundMargin) - query.rounding);
+}
+
 double SignatureIndex::lower_bound(int id, Query& query, std::vector<double>& colmin) const {
   const Node& n = nodes_[id];
   const GraspSignature& q = *query.signature;
   if (q.points.empty() || !n.has_points) return options_.empty_distance;
-  const std::size_t P = static_cast<std::size_t>(pads_), S = static_cast<std::size_t>(selected_size_);
-  const double* boxes = &node_boxes_[id * P * 6];
-  const std::uint8_t* has = &node_has_[id * P];
-  const double* shares = &node_shares_[id * P];
+  const std::size_t S = static_cast<std::size_t>(selected_size_);
   const double* sel_lo = node_sel_lo_.data() + id * S;
   const double* sel_hi = node_sel_hi_.data() + id * S;
   double spread = 0;
@@ -397,38 +445,9 @@ double SignatureIndex::lower_bound(int id, Query& query, std::vector<double>& co
     const double g = std::max({sel_lo[d] - q.selected[d], 0.0, q.selected[d] - sel_hi[d]});
     spread += g * g;
   }
-  // Per pad, the squared distances of all query contacts to its box (vectorised over the
-  // contacts); per contact, the nearest box (term 1); per pad, the nearest contact (term 2).
-  using Array = Eigen::Array<double, Eigen::Dynamic, 1>;
-  const Eigen::Index m = static_cast<Eigen::Index>(q.points.size());
-  const double* c = query.coordinates.data();
-  const Eigen::Map<const Array> X(c, m), Y(c + m, m), Z(c + 2 * m, m);
-  Eigen::Map<Array> row(query.scratch.data(), m), d2(query.scratch.data() + m, m);
-  row.setConstant(kInf);
-  colmin.assign(pads_, kInf);
-  for (int pad = 0; pad < pads_; ++pad) {
-    if (!has[pad]) continue;
-    const double* box = &boxes[pad * 6];
-    d2 = (box[0] - X).max(X - box[3]).max(0.0).square() + (box[1] - Y).max(Y - box[4]).max(0.0).square() +
-         (box[2] - Z).max(Z - box[5]).max(0.0).square();
-    row = row.min(d2);
-    colmin[pad] = d2.minCoeff();
-  }
-  double term1 = row.sqrt().sum();
-  term1 /= static_cast<double>(q.points.size());
-  // Term 2: at least shares[p] of every entry's contacts are on pad p (entries: exactly).
-  double term2 = 0, nearest = kInf, share = 0;
-  for (int pad = 0; pad < pads_; ++pad)
-    if (has[pad]) {
-      const double d = std::sqrt(colmin[pad]);
-      term2 += shares[pad] * d;
-      share += shares[pad];
-      nearest = std::min(nearest, d);
-    }
-  // The rest of the contacts are on some pad: at least the nearest pad box's distance.
-  term2 += std::max(0.0, 1.0 - share) * nearest;
-  const double geometric = 0.5 * term1 + 0.5 * term2 + options_.alpha * std::sqrt(spread);
-  return n.has_empty ? std::min(geometric, options_.empty_distance) : geometric;
+  const double geometric = query.rounding < 0 ? 0.0 : box_bound(id, query, colmin);
+  const double bound = geometric + options_.alpha * std::sqrt(spread);
+  return n.has_empty ? std::min(bound, options_.empty_distance) : bound;
 }
 
 SignatureIndex::Search::Search(const SignatureIndex& index, const GraspSignature& query, int k)

@@ -40,7 +40,7 @@ class ExperienceIndex {
   /// can generate them one at a time (databases larger than their source in memory).
   /// Throws tg::Error when a local experience has not one adjustment per signature.
   ExperienceIndex(std::span<const GraspSignature> stable, const std::function<LocalExperience(std::size_t)>& local_of,
-                  const DistanceOptions& distance = {}, int leaf_size = 16);
+                  const DistanceOptions& distance = {}, int leaf_size = 32);
   const SignatureIndex& stable() const { return stable_; }
   const SignatureIndex& local(int i) const { return local_index_[i]; }
   Adjustment local_adjustment(int stable, int entry) const;

@@ -181,7 +181,7 @@ ExperienceData load_experience(const std::string& path);
 /// The index of the stable grasps of object `object_id` (-1: all) and their experience;
 /// `stable_ids` receives the positions in data.stable of the index's stable grasps.
 ExperienceIndex make_index(const ExperienceData& data, int object_id = -1, std::vector<int>* stable_ids = nullptr,
-                           int leaf_size = 16);
+                           int leaf_size = 32);
 
 /// The signature of a stable grasp or a perturbed grasp.
 GraspSignature signature(const StableGrasp& g);

@@ -11,17 +11,26 @@
 // any real pair, whatever the spreads.
 //
 // The index (SignatureIndex) is a binary tree over the entries; every node keeps, per pad,
-// the bounding box of its entries' contacts on that pad and the box of their selected DOF
-// values. From these, for a query Q, a lower bound on Eq. 6 over the node:
+// the bounding box of its entries' contacts on that pad (in float, rounded outward) and the
+// box of their selected DOF values. From these, for a query Q, a lower bound on Eq. 6 over
+// the node:
 //   term 1: every q in Q is at least min_pad dist(q, box_pad) from its nearest entry contact;
 //   term 2: every entry contact on pad p is at least min_q dist(q, box_p) from Q, and at
 //           least the node's smallest share of an entry's contacts lies on pad p;
 //   spread: alpha times the distance of the query's DOF values to the node's DOF box.
-// Best-first search stops when the best remaining bound exceeds the k-th distance found,
-// so the answer is exactly brute force's (ties ordered by entry index). An exact distance
-// stops as soon as its partial sums (all terms are >= 0) exceed the k-th distance found;
-// there is no per-entry bound: on the perturbed grasps of a database this early exit costs
-// less than a bound would and rejects more.
+// The contact terms are computed in single precision from the query's contacts rounded to
+// float, so the bound is lowered by a margin covering float's rounding (relative 2^-20) and
+// by the largest displacement of a query contact by that rounding.
+// Per entry of a visited leaf, a single-precision lower bound on Eq. 6 first: the pair
+// distances in float (4 at a time) from contacts rounded to float, square roots and means
+// in double, lowered by the same relative margin and by the largest rounding displacement
+// of an entry contact plus that of a query contact (distance.cpp derives both margins).
+// Only entries it does not prove farther than the k-th found are evaluated in double, and
+// in a leaf met before k entries are found, nearest bound first. Best-first search stops
+// when the best remaining node bound exceeds the k-th distance found, so the answer is
+// exactly brute force's (ties ordered by entry index). Every evaluation stops as soon as
+// its partial sum (all terms are >= 0) exceeds the k-th distance found. Coordinates beyond
+// 1e15 m, or not finite, switch the single-precision bounds off (the search stays exact).
 #include <Eigen/Core>
 #include <cstdint>
 #include <limits>
@@ -85,7 +94,7 @@ class SignatureIndex {
   /// Copies the entries into the index's own compact storage. `leaf_size` >= 1. Throws
   /// tg::Error for pads outside 0..255 or selected DOF vectors of different sizes.
   explicit SignatureIndex(std::span<const GraspSignature> entries, const DistanceOptions& options = {},
-                          int leaf_size = 16);
+                          int leaf_size = 32);
 
   /// A best-first k-nearest-neighbour search advanced one tree node at a time, so that a
   /// caller comparing several searches (Algorithm 1's neighbourhoods) can advance only the
@@ -141,8 +150,10 @@ class SignatureIndex {
   int build(int begin, int end, std::vector<int>& order, const std::vector<double>& entry_boxes,
             const std::vector<std::uint8_t>& entry_has, const std::vector<double>& entry_shares,
             std::span<const GraspSignature> entries);
-  // Uses q's scratch (not during a distance); `colmin` per pad.
+  // `colmin`: work space, per pad.
   double lower_bound(int node, Query& q, std::vector<double>& colmin) const;
+  // Its contact terms, from the pad boxes in single precision (uses q's float scratch).
+  double box_bound(int node, Query& q, std::vector<double>& colmin) const;
   // A lower bound on Eq. 6 between the entry in `slot` and q (single precision, rounding
   // accounted for); any value > limit once it provably exceeds it.
   double slot_bound(int slot, Query& q, double limit) const;
@@ -158,10 +169,10 @@ class SignatureIndex {
   std::vector<int> ids_;
   std::vector<std::uint32_t> first_;   // slots + 1
   std::vector<double> xyz_;            // 3 per point
-  std::vector<std::uint8_t> pad_;      // 1 per point
   std::vector<double> selected_;       // selected_size_ per slot
   std::vector<Node> nodes_;
-  std::vector<double> node_boxes_, node_shares_, node_sel_lo_, node_sel_hi_;
+  std::vector<float> node_boxes_;  // rounded outward
+  std::vector<double> node_shares_, node_sel_lo_, node_sel_hi_;
   std::vector<std::uint8_t> node_has_;
 };
 

@@ -162,7 +162,7 @@ void run(benchmark::State& state, bool synthetic, bool brute) {
   state.counters["B_per_entry"] = static_cast<double>(index.memory_bytes()) / static_cast<double>(index.local_size());
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
-  state.counters["peak_RSS_MB"] = static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux: KiB
+  state.counters["peak_RSS_MB"] = static_cast<double>(usage.ru_maxrss) * 1024.0 / 1e6;  // Linux: KiB
   if (synthetic) state.counters["build_s"] = s.synthetic_build_s;
 }
 

@@ -14,13 +14,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Eq. 6 between two non-empty contact sets, `a` as xyz triples and `b` as coordinate
-// arrays, and their selected DOF values. One pass over the pairs gives both directions'
-// nearest distances (minima do not depend on order, and the squared distances are those of
-// (p - q).squaredNorm()). Every term is >= 0 and every partial sum is rounded the way the
-// full one is, so a partial value in the final expression's order never exceeds the final
-// value: once one exceeds `limit` the pair is returned as that partial value (> limit).
-// `scratch` holds 2 nb doubles.
 // Eq. 6's selected-DOF term.
 double spread_term(const double* sa, const double* sb, int ns, double alpha) {
   double ds = 0;
@@ -28,6 +21,13 @@ double spread_term(const double* sa, const double* sb, int ns, double alpha) {
   return alpha * std::sqrt(ds);
 }
 
+// Eq. 6 between two non-empty contact sets, `a` as xyz triples and `b` as coordinate
+// arrays, and their selected DOF values. One pass over the pairs gives both directions'
+// nearest distances (minima do not depend on order, and the squared distances are those of
+// (p - q).squaredNorm()). Every term is >= 0 and every partial sum is rounded the way the
+// full one is, so a partial value in the final expression's order never exceeds the final
+// value: once one exceeds `limit` the pair is returned as that partial value (> limit).
+// `scratch` holds 2 nb doubles; `completed`, if given, counts the evaluations that ran to the end.
 double eq6(const double* a, std::size_t na, const double* bx, const double* by, const double* bz, std::size_t nb,
            const double* sa, const double* sb, int ns, double alpha, double limit, double* scratch,
            long* completed = nullptr) {

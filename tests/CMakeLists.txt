@@ -66,7 +66,7 @@ endif()
 
 # Batch jobs killed (SIGKILL) at 20 moments and resumed, and run into a full disk, end with
 # the files of an uninterrupted run.
-foreach(job dataset experience run)
+foreach(job dataset experience run lift_batch)
   add_test(NAME kill_resume_${job} COMMAND ${TG_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/kill_resume_test.py
     $<TARGET_FILE:tactigrasp_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/kill_resume_${job} ${job})
   set_tests_properties(kill_resume_${job} PROPERTIES TIMEOUT 300)

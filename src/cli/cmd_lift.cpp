@@ -16,6 +16,7 @@
 #include "cli/grasp_options.hpp"
 #include "tactigrasp/collision/world.hpp"
 #include "tactigrasp/core/error.hpp"
+#include "tactigrasp/core/file.hpp"
 #include "tactigrasp/core/progress.hpp"
 #include "tactigrasp/core/yaml.hpp"
 #include "tactigrasp/geometry/objects.hpp"
@@ -113,18 +114,28 @@ void run_lift(const LiftArgs& a) {
               r.simulated_time, r.wall_time);
 }
 
-void run_batch(const std::string& spec_path, const std::vector<std::string>& sets, int jobs, const std::string& csv_path) {
-  const xp::LiftBatchSpec spec = xp::load_lift_batch_spec(spec_path, kDefaultCatalog.path(), sets);
+struct BatchArgs {
+  std::string spec, csv, checkpoint;
+  std::vector<std::string> sets;
+  int jobs = std::max(1, omp_get_num_procs());
+  bool fresh = false;
+};
+
+void run_batch(const BatchArgs& a) {
+  if (a.fresh && a.checkpoint.empty()) throw Error("--fresh: expected --checkpoint FILE (the file to start afresh)");
+  const xp::LiftBatchSpec spec = xp::load_lift_batch_spec(a.spec, kDefaultCatalog.path(), a.sets);
   const hand::HandModel hand = hand::HandModel::load(spec.hand);
   xp::ExperimentOptions eo;
-  eo.threads = jobs;
+  eo.threads = a.jobs;
   eo.ranks = Ranks::of_job();
-  const xp::LiftBatchResult r = xp::run_lift_batch(spec, hand, spec_path, eo);
+  if (!a.checkpoint.empty() && eo.ranks.root())
+    claim_checkpoint(a.checkpoint, a.checkpoint + ".build", build_fingerprint(), a.fresh);
+  const xp::LiftBatchResult r = xp::run_lift_batch(spec, hand, a.spec, eo, a.checkpoint);
   if (!eo.ranks.root()) return;
-  json out = xp::lift_batch_json(r, hand.name, spec_path, jobs);
-  if (!csv_path.empty()) {
-    xp::write_lift_batch_csv(csv_path, r);
-    out["csv"] = csv_path;
+  json out = xp::lift_batch_json(r, hand.name, a.spec, a.jobs);
+  if (!a.csv.empty()) {
+    xp::write_lift_batch_csv(a.csv, r);
+    out["csv"] = a.csv;
   }
   std::cout << out.dump(2) << "\n";
 }
@@ -221,16 +232,16 @@ void add_lift_commands(CLI::App& app) {
       ->allow_extra_args(false);
   cmd->callback([a] { run_lift(*a); });
 
-  auto spec = std::make_shared<std::string>();
-  auto jobs = std::make_shared<int>(std::max(1, omp_get_num_procs()));
-  auto csv = std::make_shared<std::string>();
-  auto sets = std::make_shared<std::vector<std::string>>();
+  auto b = std::make_shared<BatchArgs>();
   auto* batch = app.add_subcommand("lift-batch", "Run many lift tests from a YAML spec, in parallel processes");
-  batch->add_option("--spec", *spec, "Batch spec YAML (docs/reference/lift-batch-spec.md)")->required()->check(CLI::ExistingFile);
-  add_set_option(*batch, *sets, "lift-batch-spec");
-  batch->add_option("--jobs", *jobs, "Tests run at once (default: the cores)")->capture_default_str()->check(CLI::PositiveNumber);
-  batch->add_option("--csv", *csv, "Also write one summary line per run (CSV)");
-  batch->callback([=] { run_batch(*spec, *sets, *jobs, *csv); });
+  batch->add_option("--spec", b->spec, "Batch spec YAML (docs/reference/lift-batch-spec.md)")->required()->check(CLI::ExistingFile);
+  add_set_option(*batch, b->sets, "lift-batch-spec");
+  batch->add_option("--jobs", b->jobs, "Tests run at once (default: the cores)")->capture_default_str()->check(CLI::PositiveNumber);
+  batch->add_option("--csv", b->csv, "Also write one summary line per run (CSV)");
+  batch->add_option("--checkpoint", b->checkpoint,
+                    "Commit each finished lift test to FILE (JSON lines); a rerun with the same spec resumes from it");
+  batch->add_flag("--fresh", b->fresh, "Ignore and replace the --checkpoint file (the lifts of an earlier call)");
+  batch->callback([b] { run_batch(*b); });
 }
 
 }  // namespace tg::cli

@@ -23,9 +23,18 @@ namespace {
 
 namespace xp = tg::experiments;
 
-// A fingerprint of this executable (FNV-1a over /proc/self/exe): checkpointed runs are
-// only reused by the build that computed them, so a rebuilt tactigrasp never mixes its
-// results with an older one's.
+struct RunArgs {
+  std::string problem, out = "pipeline-results", db, model;
+  std::vector<std::string> sets;  ///< --set key=value, in order
+  std::uint64_t seed = 0;
+  int trials = 0;
+  int jobs = 0;
+  bool quiet = false, json_out = false, no_plot = false, fresh = false;
+};
+
+}  // namespace
+
+// FNV-1a over /proc/self/exe: a rebuilt tactigrasp never mixes its results with an older one's.
 std::string build_fingerprint() {
   std::ifstream f("/proc/self/exe", std::ios::binary);
   std::uint64_t h = 1469598103934665603ull;
@@ -38,17 +47,6 @@ std::string build_fingerprint() {
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
   return hex;
 }
-
-struct RunArgs {
-  std::string problem, out = "pipeline-results", db, model;
-  std::vector<std::string> sets;  ///< --set key=value, in order
-  std::uint64_t seed = 0;
-  int trials = 0;
-  int jobs = 0;
-  bool quiet = false, json_out = false, no_plot = false, fresh = false;
-};
-
-}  // namespace
 
 xp::ClosedLoopRunRequest closed_loop_run_request(const std::string& problem, const std::vector<std::string>& sets,
                                                  const std::string& out, const std::string& db,

@@ -36,6 +36,10 @@ experiments::ClosedLoopRunRequest closed_loop_run_request(const std::string& pro
                                                           const std::string& out, const std::string& db,
                                                           const std::string& model, int trials, std::uint64_t seed);
 
+/// A fingerprint of this executable: checkpointed work is only reused by the build that
+/// computed it (tg::claim_checkpoint). Defined in cmd_run.cpp.
+std::string build_fingerprint();
+
 void add_all_commands(CLI::App& app);
 
 void add_hand_commands(CLI::App& app);

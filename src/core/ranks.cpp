@@ -202,3 +202,31 @@ int MpiSession::fail(int code) const { return code; }
 #endif
 
 }  // namespace tg
+
+namespace tg {
+
+ResultCommitter::ResultCommitter(const Ranks& ranks, std::size_t expected, ResultStream::Sink own,
+                                 ResultStream::Sink received)
+    : root_(ranks.root()), stream_(ranks, expected), own_(std::move(own)), received_(std::move(received)) {}
+
+void ResultCommitter::deliver(std::uint64_t item, std::string bytes) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  try {
+    if (!root_) {
+      stream_.send(item, std::move(bytes));
+    } else {
+      own_(item, bytes);
+      stream_.poll(received_);
+    }
+  } catch (...) {
+    if (!error_) error_ = std::current_exception();
+    stop_ = true;
+  }
+}
+
+void ResultCommitter::finish() {
+  if (error_) std::rethrow_exception(error_);
+  stream_.finish(received_);
+}
+
+}  // namespace tg

@@ -4,13 +4,8 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <exception>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <map>
 #include <optional>
 #include <tuple>
@@ -156,46 +151,6 @@ json settings_json(const ClosedLoopSpec& s) {
 // Runs already in the checkpoint, by (object name, trial, run 0 with / 1 without).
 using Done = std::map<std::tuple<std::string, int, int>, TrialResult>;
 
-// An interrupted run can leave a partial last line: it is cut off so that appending works.
-Done read_checkpoint(const std::string& path, const json& settings) {
-  Done done;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return done;
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  in.close();
-  std::size_t pos = 0, valid_end = 0;
-  int lineno = 0;
-  while (pos < text.size()) {
-    const std::size_t nl = text.find('\n', pos);
-    const bool complete = nl != std::string::npos;
-    const std::string line = text.substr(pos, complete ? nl - pos : std::string::npos);
-    ++lineno;
-    const std::string where = path + ":" + std::to_string(lineno) + ": ";
-    json j;
-    try {
-      j = json::parse(line);
-    } catch (const json::exception&) {
-      if (!complete) break;
-      throw Error(where + "not JSON");
-    }
-    if (!complete) break;  // parsed, but its newline never made it: redo that run
-    try {
-      if (lineno == 1) {
-        if (j.at("settings") != settings)
-          throw Error(where + "a checkpoint of other settings (delete it or use another output folder)");
-      } else {
-        done[{j.at("object").get<std::string>(), j.at("trial").get<int>(), j.at("run").get<int>()}] =
-            trial_from_json(j.at("result"));
-      }
-    } catch (const json::exception& e) {
-      throw Error(where + e.what());
-    }
-    pos = valid_end = nl + 1;
-  }
-  if (valid_end < text.size()) std::filesystem::resize_file(path, valid_end);
-  return done;
-}
-
 }  // namespace
 
 ClosedLoopSummary summarise_closed_loop(const std::vector<const ClosedLoopTrial*>& trials, int max_adjustments) {
@@ -322,12 +277,11 @@ ClosedLoopResult run_closed_loop(const ClosedLoopSpec& spec_in, const experience
   const Ranks& ranks = options.ranks;
   Done done;
   LineLog checkpoint;  // rank 0's
-  if (!checkpoint_path.empty() && ranks.root()) {
-    done = read_checkpoint(checkpoint_path, settings);
-    const bool fresh = !std::filesystem::exists(checkpoint_path) || std::filesystem::file_size(checkpoint_path) == 0;
-    checkpoint = LineLog(checkpoint_path);
-    if (fresh) checkpoint.append(json{{"settings", settings}}.dump());
-  }
+  if (!checkpoint_path.empty() && ranks.root())
+    checkpoint = open_checkpoint(checkpoint_path, settings, [&](const json& j) {
+      done[{j.at("object").get<std::string>(), j.at("trial").get<int>(), j.at("run").get<int>()}] =
+          trial_from_json(j.at("result"));
+    });
   // Item k: trial k / 2, run k % 2 (0 with, 1 without adjustment).
   auto key_of = [&](std::size_t k) {
     const ClosedLoopTrial& tr = res.trials[k / 2];
@@ -351,24 +305,23 @@ ClosedLoopResult run_closed_loop(const ClosedLoopSpec& spec_in, const experience
   for (std::size_t m = 0; m < pending.size(); ++m) (ranks.owns(m) ? mine : others).push_back(pending[m]);
   Progress progress("run", 2 * res.trials.size(), ranks.root() ? options.progress_options() : ProgressOptions{false});
   progress.advance(2 * res.trials.size() - pending.size());
-  ResultStream stream(ranks, others.size());
   // Rank 0: a run's checkpoint line, and for another rank's run its result from that line
-  // (as a resumed run reads it).
-  const ResultStream::Sink received = [&](std::uint64_t k, const std::string& line) {
-    result_of(k) = trial_from_json(json::parse(line).at("result"));
+  // (as a resumed run reads it). A checkpoint that cannot be written (a full disk) stops
+  // the run once the threads are done; what was written resumes.
+  auto commit = [&](std::uint64_t, const std::string& line) {
     if (checkpoint.is_open()) checkpoint.append(line);
-    progress.advance();
   };
-  // A checkpoint that cannot be written (a full disk) stops the run: its error is rethrown
-  // once the threads are done, and what was written resumes.
-  std::exception_ptr error;
-  std::atomic<bool> stop{false};
+  ResultCommitter results(ranks, others.size(), commit, [&](std::uint64_t k, const std::string& line) {
+    result_of(k) = trial_from_json(json::parse(line).at("result"));
+    commit(k, line);
+    progress.advance();
+  });
 #pragma omp parallel num_threads(threads)
   {
     std::vector<std::optional<sim::Scene>> own(setups.size());  // this thread's copies
 #pragma omp for schedule(dynamic)
     for (std::size_t m = 0; m < mine.size(); ++m) {
-      if (stop) continue;
+      if (results.stopped()) continue;
       const std::size_t k = mine[m];
       ClosedLoopTrial& tr = res.trials[k / 2];
       const int run = static_cast<int>(k % 2);
@@ -377,28 +330,14 @@ ClosedLoopResult run_closed_loop(const ClosedLoopSpec& spec_in, const experience
       if (!sc) sc.emplace(setups[tr.object].scene);
       out = run_trial(*sc, contexts[tr.object], tr.error, run == 0 ? spec.options : baseline, tr.lift_seed);
       const bool line_needed = checkpoint.is_open() || !ranks.root();
-      const std::string line =
-          line_needed
-              ? json{{"object", std::get<0>(key_of(k))}, {"trial", tr.trial}, {"run", run}, {"result", trial_json(out)}}
-                    .dump()
-              : std::string();
-#pragma omp critical(pipeline_checkpoint)
-      try {
-        if (!ranks.root()) {
-          stream.send(k, line);
-        } else {
-          if (checkpoint.is_open()) checkpoint.append(line);
-          stream.poll(received);
-        }
-      } catch (...) {
-        if (!error) error = std::current_exception();
-        stop = true;
-      }
+      results.deliver(k, line_needed ? json{{"object", std::get<0>(key_of(k))}, {"trial", tr.trial}, {"run", run},
+                                            {"result", trial_json(out)}}
+                                           .dump()
+                                     : std::string());
       progress.advance();
     }
   }
-  if (error) std::rethrow_exception(error);
-  stream.finish(received);
+  results.finish();
   if (!ranks.root()) return {};
   progress.finish();
   std::vector<const ClosedLoopTrial*> all;

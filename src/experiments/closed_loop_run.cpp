@@ -1,8 +1,6 @@
 #include "tactigrasp/experiments/closed_loop_run.hpp"
 
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 
 #include "tactigrasp/core/data_dir.hpp"
@@ -79,15 +77,7 @@ ClosedLoopRun run_closed_loop_problem(const ClosedLoopRunRequest& r) {
   // Per-run checkpoint: an interrupted run resumes where it stopped, in the same build only.
   // Rank 0's: the other ranks send it their runs.
   const std::string checkpoint = ranks.root() ? (fs::path(r.out) / "checkpoint.jsonl").string() : std::string();
-  if (ranks.root()) {
-    const std::string build_file = (fs::path(r.out) / "checkpoint.build").string();
-    std::string stored_build;
-    std::ifstream(build_file) >> stored_build;
-    if (!r.fresh && fs::exists(checkpoint) && stored_build != r.build_id)
-      std::fprintf(stderr, "%s: written by another build of tactigrasp; starting afresh\n", checkpoint.c_str());
-    if (r.fresh || stored_build != r.build_id) fs::remove(checkpoint);
-    write_file(build_file, r.build_id + "\n");
-  }
+  if (ranks.root()) claim_checkpoint(checkpoint, (fs::path(r.out) / "checkpoint.build").string(), r.build_id, r.fresh);
   run.result = run_closed_loop(spec, data, hand, catalog, model.get(), r.options, checkpoint);
   if (!ranks.root()) return run;
 

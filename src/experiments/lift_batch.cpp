@@ -151,12 +151,11 @@ bool liftable(const sim::AutograspResult& g) {
 }
 
 LiftBatchResult run_lift_batch(const LiftBatchSpec& spec, const hand::HandModel& hand, const std::string& spec_path,
-                               const ExperimentOptions& options) {
+                               const ExperimentOptions& options, const std::string& checkpoint) {
   if (options.threads < 0) throw Error("experiments::ExperimentOptions.threads: expected >= 0");
   const int jobs = options.threads > 0 ? options.threads : omp_get_max_threads();
   LiftBatchResult res;
   res.items.resize(spec.runs.size());
-  std::vector<physics::LiftObject> lift_objects;
   std::vector<sim::Scene> scenes;
   scenes.reserve(spec.runs.size());
   ProgressOptions popt;
@@ -188,31 +187,60 @@ LiftBatchResult run_lift_batch(const LiftBatchSpec& spec, const hand::HandModel&
       progress.advance();
     }
   }
+  // The lifted runs: those in the checkpoint are reused, the others shared over the ranks.
   const Ranks& ranks = options.ranks;
+  std::vector<char> done(spec.runs.size(), 0);
+  LineLog log;  // rank 0's
+  if (!checkpoint.empty() && ranks.root())
+    log = open_checkpoint(checkpoint, lift_batch_spec_schema().to_json(spec), [&](const json& j) {
+      const auto i = j.at("index").get<std::size_t>();
+      if (i >= res.items.size() || !res.items[i].executed)
+        throw Error(checkpoint + ": run " + std::to_string(i) + " is not a lifted run of the spec");
+      res.items[i].lift = physics::lift_result_from_json(j.at("lift"));
+      done[i] = 1;
+    });
+  std::vector<std::size_t> pending;
+  for (std::size_t i = 0; i < spec.runs.size(); ++i)
+    if (res.items[i].executed && !done[i]) pending.push_back(i);
   {
-    std::vector<std::size_t> own_runs;  // of this rank
-    for (std::size_t i = 0; i < spec.runs.size(); ++i)
-      if (ranks.owns(i)) own_runs.push_back(i);
-    Progress progress("lift", own_runs.size(), popt);
-#pragma omp parallel for schedule(dynamic) num_threads(jobs)
-    for (std::size_t m = 0; m < own_runs.size(); ++m) {
-      LiftBatchItem& item = res.items[own_runs[m]];
-      const sim::Scene& sc = scenes[own_runs[m]];
-      if (item.executed)
-        item.lift = physics::run_lift_test_isolated(hand, {sc.mesh(), sc.object().mass, sc.object_pose()},
-                                                    item.grasp.T_world_palm, item.grasp.state, item.options);
-      progress.advance();
-    }
     ByteWriter w;
-    for (std::size_t i : own_runs) w(res.items[i].lift);
-    const std::vector<std::string> lifts = ranks.gather(w.take());
-    if (!ranks.root()) return {};
-    // Rank r ran runs r, r + N, ... (Ranks::owns).
-    for (std::size_t r = 1; r < lifts.size(); ++r) {
-      ByteReader in{lifts[r]};
-      for (std::size_t i = r; i < spec.runs.size(); i += lifts.size()) in(res.items[i].lift);
-    }
+    w(pending);
+    ByteReader{ranks.broadcast(w.take())}(pending);
   }
+  std::vector<std::size_t> mine;
+  for (std::size_t m = 0; m < pending.size(); ++m)
+    if (ranks.owns(m)) mine.push_back(pending[m]);
+  const auto lifted = static_cast<std::size_t>(std::count_if(res.items.begin(), res.items.end(),
+                                                             [](const auto& item) { return item.executed; }));
+  Progress progress("lift", lifted, popt);
+  progress.advance(lifted - pending.size());
+  auto commit = [&](std::size_t i) {
+    if (log.is_open()) log.append(json{{"index", i}, {"lift", physics::to_json(res.items[i].lift, true)}}.dump());
+  };
+  // A checkpoint that cannot be written (a full disk) stops the batch once the threads are
+  // done; what was written resumes.
+  ResultCommitter results(
+      ranks, ranks.root() ? pending.size() - mine.size() : 0, [&](std::uint64_t i, const std::string&) { commit(i); },
+      [&](std::uint64_t i, const std::string& bytes) {
+        ByteReader{bytes}(res.items[i].lift);
+        commit(i);
+        progress.advance();
+      });
+#pragma omp parallel for schedule(dynamic) num_threads(jobs)
+  for (std::size_t m = 0; m < mine.size(); ++m) {
+    if (results.stopped()) continue;
+    const std::size_t i = mine[m];
+    LiftBatchItem& item = res.items[i];
+    const sim::Scene& sc = scenes[i];
+    item.lift = physics::run_lift_test_isolated(hand, {sc.mesh(), sc.object().mass, sc.object_pose()},
+                                                item.grasp.T_world_palm, item.grasp.state, item.options);
+    ByteWriter w;
+    if (!ranks.root()) w(item.lift);
+    results.deliver(i, w.take());
+    progress.advance();
+  }
+  results.finish();
+  if (!ranks.root()) return {};
   double score_sum = 0;
   for (const auto& item : res.items)
     if (item.executed) score_sum += item.lift.score, ++res.lifted, res.tally.add(item.lift);

@@ -6,7 +6,7 @@ the process sees it: writes fail with EFBIG) must give a clear error naming the 
 the same command without the limit must resume to the same result.
 
 Usage: kill_resume_test.py TACTIGRASP SOURCE_DIR WORK_DIR [COMMAND ...]
-COMMAND: dataset | experience | run (default: all three).
+COMMAND: dataset | experience | run | lift_batch (default: all four).
 """
 import csv
 import json
@@ -44,12 +44,33 @@ def csv_content(path):
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
     header = rows[0]
-    keep = [i for i, name in enumerate(header) if not name.endswith("seconds")]
+    keep = [i for i, name in enumerate(header) if not name.endswith("seconds") and name != "wall_time"]
     return [[r[i] for i in keep] for r in rows]
 
 
 def run_outputs(out):
     return {name: csv_content(os.path.join(out, name)) for name in ("trials.csv", "traces.csv")}
+
+
+# Wall times, and the CSV's path (each run writes its own folder).
+UNCOMPARED_KEYS = {"wall_time", "seconds", "csv"}
+
+
+def without_wall_time(report):
+    if isinstance(report, dict):
+        return {k: without_wall_time(v) for k, v in report.items() if k not in UNCOMPARED_KEYS}
+    if isinstance(report, list):
+        return [without_wall_time(v) for v in report]
+    return report
+
+
+def lift_batch_outputs(d):
+    """The JSON report (stdout) and the CSV without wall times, and the lifts committed."""
+    with open(os.path.join(d, "stdout")) as f:
+        report = without_wall_time(json.load(f))
+    with open(os.path.join(d, "checkpoint.jsonl")) as f:
+        committed = sorted(json.loads(line)["index"] for line in f.read().splitlines()[1:])
+    return report, csv_content(os.path.join(d, "lifts.csv")), committed
 
 
 def commands(tg, src, work):
@@ -69,6 +90,7 @@ def commands(tg, src, work):
     text = text.replace("../../models/stability", os.path.join(src, "models", "stability"))
     with open(pipeline, "w") as f:
         f.write(text)
+    lift_spec = os.path.join(src, "tests", "cli", "kill_resume_lift_batch.yaml")
     return {
         "dataset": (lambda d: [tg, "dataset", "generate", "--spec", spec, "--out", os.path.join(d, "out.sqlite"),
                                "--set", "objects_per_family=1", "--set", "grasps_per_object=8", "--set", "seed=3"],
@@ -79,6 +101,9 @@ def commands(tg, src, work):
         "run": (lambda d: [tg, "run", pipeline, "--db", db, "--trials", "1", "--set", "objects=[box]", "--no-plot",
                            "--out", os.path.join(d, "out")],
                 lambda d: run_outputs(os.path.join(d, "out")), 2),
+        "lift_batch": (lambda d: [tg, "lift-batch", "--spec", lift_spec, "--jobs", "2", "--csv",
+                                  os.path.join(d, "lifts.csv"), "--checkpoint", os.path.join(d, "checkpoint.jsonl")],
+                       lift_batch_outputs, 3),
     }, (lambda: subprocess.run([tg, "experience", "build", "--spec", exp_spec, "--out", db] + small_db,
                                check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
 
@@ -88,18 +113,31 @@ def fail(msg):
     sys.exit(1)
 
 
+def launch(argv_of, d, **kwargs):
+    """The command's process writing in folder d, its stdout to d/stdout."""
+    with open(os.path.join(d, "stdout"), "w") as out:
+        return subprocess.Popen(argv_of(d), stdout=out, **kwargs)
+
+
+def finish(argv_of, d, **kwargs):
+    p = launch(argv_of, d, stderr=subprocess.PIPE, text=True, **kwargs)
+    _, err = p.communicate()
+    return p.returncode, err
+
+
 def check(name, argv_of, read, limit_kib, work, rng):
     ref_dir = os.path.join(work, name + "-ref")
     os.makedirs(ref_dir)
     start = time.monotonic()
-    r = subprocess.run(argv_of(ref_dir), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    status, err = finish(argv_of, ref_dir)
     duration = time.monotonic() - start
-    if r.returncode != 0:
-        fail(f"{name}: uninterrupted run failed: {r.stderr[-2000:]}")
+    if status != 0:
+        fail(f"{name}: uninterrupted run failed: {err[-2000:]}")
     reference = read(ref_dir)
     # The time to start and find nothing left to do.
     start = time.monotonic()
-    subprocess.run(argv_of(ref_dir), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True)
+    if finish(argv_of, ref_dir)[0] != 0:
+        fail(f"{name}: resuming a finished run failed")
     startup = time.monotonic() - start
     if read(ref_dir) != reference:
         fail(f"{name}: resuming a finished run changed its files")
@@ -112,7 +150,7 @@ def check(name, argv_of, read, limit_kib, work, rng):
     killed = finished_early = 0
     moments = []
     for _ in range(KILLS):
-        p = subprocess.Popen(argv_of(kill_dir), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        p = launch(argv_of, kill_dir, stderr=subprocess.DEVNULL)
         moment = rng.uniform(0.02, startup + 2 * max(0.05, duration - startup) / KILLS)
         moments.append(round(moment, 2))
         try:
@@ -122,9 +160,9 @@ def check(name, argv_of, read, limit_kib, work, rng):
             p.send_signal(signal.SIGKILL)
             p.wait()
             killed += 1
-    r = subprocess.run(argv_of(kill_dir), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    if r.returncode != 0:
-        fail(f"{name}: resume after {killed} kills failed: {r.stderr[-2000:]}")
+    status, err = finish(argv_of, kill_dir)
+    if status != 0:
+        fail(f"{name}: resume after {killed} kills failed: {err[-2000:]}")
     if read(kill_dir) != reference:
         fail(f"{name}: result after {killed} kills differs from the uninterrupted run")
     if killed < KILLS // 2:
@@ -140,20 +178,19 @@ def check(name, argv_of, read, limit_kib, work, rng):
         signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
         resource.setrlimit(resource.RLIMIT_FSIZE, (limit_kib * 1024, limit_kib * 1024))
 
-    r = subprocess.run(argv_of(full_dir), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
-                       preexec_fn=limit)
-    if r.returncode == 0:
+    status, err = finish(argv_of, full_dir, preexec_fn=limit)
+    if status == 0:
         fail(f"{name}: finished within a {limit_kib} KiB file-size limit: the limit tests nothing")
     else:
-        if r.returncode < 0 or r.returncode >= 128:
-            fail(f"{name}: a full disk crashed the process (status {r.returncode}): {r.stderr[-1000:]}")
-        last = r.stderr.strip().splitlines()[-1] if r.stderr.strip() else ""
+        if status < 0 or status >= 128:
+            fail(f"{name}: a full disk crashed the process (status {status}): {err[-1000:]}")
+        last = err.strip().splitlines()[-1] if err.strip() else ""
         if "error" not in last.lower() or full_dir not in last:
             fail(f"{name}: a full disk gave no clear error naming the file: {last!r}")
         full_note = "clean error: " + last
-    r = subprocess.run(argv_of(full_dir), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    if r.returncode != 0:
-        fail(f"{name}: resume after a full disk failed: {r.stderr[-2000:]}")
+    status, err = finish(argv_of, full_dir)
+    if status != 0:
+        fail(f"{name}: resume after a full disk failed: {err[-2000:]}")
     if read(full_dir) != reference:
         fail(f"{name}: result after a full disk differs from the uninterrupted run")
     print(f"{name}: {killed} kills ({finished_early} runs ended first), identical; full disk: {full_note}")
@@ -164,7 +201,7 @@ def main():
         print(__doc__)
         return 2
     tg, src, work = (os.path.abspath(a) for a in sys.argv[1:4])
-    wanted = sys.argv[4:] or ["dataset", "experience", "run"]
+    wanted = sys.argv[4:] or ["dataset", "experience", "run", "lift_batch"]
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
     table, build_loop_db = commands(tg, src, work)

@@ -8,6 +8,7 @@
 #include <functional>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/file.hpp"
@@ -91,6 +92,65 @@ TEST(LineLog, AppendsWholeLinesAndReportsAFullDisk) {
   EXPECT_EQ(read(p), "one\ntwo\n");
   const std::string message = error_past_size_limit(16, [&] { log.append(std::string(100, 'y')); });
   EXPECT_NE(message.find(p + ": cannot write"), std::string::npos) << message;
+}
+
+TEST(Checkpoint, HandsOverCommittedUnitsCutsAPartialLineAndRefusesOtherSettings) {
+  const fs::path d = fresh_dir("checkpoint");
+  const std::string p = (d / "c.jsonl").string();
+  const nlohmann::json settings = {{"seed", 3}};
+  std::vector<int> units;
+  auto collect = [&](const nlohmann::json& j) { units.push_back(j.at("k").get<int>()); };
+  {
+    LineLog log = open_checkpoint(p, settings, collect);  // new: the settings line only
+    EXPECT_TRUE(units.empty());
+    log.append(R"({"k": 1})");
+    log.append(R"({"k": 2})");
+  }
+  EXPECT_EQ(read(p), "{\"settings\":{\"seed\":3}}\n{\"k\": 1}\n{\"k\": 2}\n");
+  std::ofstream(p, std::ios::app) << R"({"k": 3})";  // a kill before the newline: redone
+  {
+    LineLog log = open_checkpoint(p, settings, collect);
+    EXPECT_EQ(units, (std::vector<int>{1, 2}));
+    log.append(R"({"k": 3})");
+  }
+  EXPECT_EQ(read(p), "{\"settings\":{\"seed\":3}}\n{\"k\": 1}\n{\"k\": 2}\n{\"k\": 3}\n");
+  auto error_of = [&](const nlohmann::json& s) {
+    try {
+      open_checkpoint(p, s, collect);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error_of({{"seed", 4}}).find(p + ":1: a checkpoint of other settings"), std::string::npos);
+  std::ofstream(p, std::ios::app) << "{\"j\": 4}\n";  // a unit the reader cannot read
+  EXPECT_NE(error_of(settings).find(p + ":5: "), std::string::npos) << error_of(settings);
+  std::ofstream(p, std::ios::trunc) << "{\"settings\": {\"seed\": 3}}\nnot json\n";
+  EXPECT_NE(error_of(settings).find(p + ":2: not JSON"), std::string::npos);
+  std::ofstream(p, std::ios::trunc) << "{\"sett";  // killed while writing the settings
+  units.clear();
+  open_checkpoint(p, settings, collect);
+  EXPECT_TRUE(units.empty());
+  EXPECT_EQ(read(p), "{\"settings\":{\"seed\":3}}\n");
+}
+
+TEST(Checkpoint, IsReusedOnlyByTheBuildThatWroteIt) {
+  const fs::path d = fresh_dir("claim");
+  const std::string p = (d / "c.jsonl").string(), build = (d / "c.build").string();
+  auto keep = [](const nlohmann::json&) {};
+  open_checkpoint(p, {{"seed", 1}}, keep).append("{}");
+  claim_checkpoint(p, build, "aaa", false);  // no build recorded yet: another build
+  EXPECT_FALSE(fs::exists(p));
+  EXPECT_EQ(read(build), "aaa\n");
+  open_checkpoint(p, {{"seed", 1}}, keep).append("{}");
+  claim_checkpoint(p, build, "aaa", false);  // the same build keeps it
+  EXPECT_TRUE(fs::exists(p));
+  claim_checkpoint(p, build, "aaa", true);  // fresh: removed
+  EXPECT_FALSE(fs::exists(p));
+  open_checkpoint(p, {{"seed", 1}}, keep).append("{}");
+  claim_checkpoint(p, build, "bbb", false);
+  EXPECT_FALSE(fs::exists(p));
+  EXPECT_EQ(read(build), "bbb\n");
 }
 
 }  // namespace

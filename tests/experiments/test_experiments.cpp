@@ -224,6 +224,32 @@ TEST(LiftBatch, SpecRunsAreSeededPerRunAndGiveTheSameScoresAtOneAndTwoProcesses)
   const json j = lift_batch_json(a, test::barrett().name, p, 1);
   EXPECT_EQ(j["runs"].size(), 2u);
   EXPECT_EQ(j["runs"][1]["options"]["seed"], 11);
+
+  // With a checkpoint: each lift committed, a partial line redone, committed lifts reused.
+  const std::string checkpoint = temp_file("batch.jsonl");
+  std::filesystem::remove(checkpoint);
+  const auto c = run_lift_batch(spec, test::barrett(), p, quiet(2), checkpoint);
+  std::vector<std::string> lines;
+  {
+    std::ifstream in(checkpoint);
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+  }
+  ASSERT_EQ(lines.size(), 3u);  // the settings, two lifts
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(c.items[i].lift.score, a.items[i].lift.score);
+    EXPECT_EQ(c.items[i].lift.peak_slip_distance, a.items[i].lift.peak_slip_distance);
+  }
+  json kept = json::parse(lines[1]);
+  const std::size_t kept_index = kept["index"];
+  kept["lift"]["score"] = 0.25;  // no lift scores 0.25: it shows the line was reused
+  std::ofstream(checkpoint, std::ios::trunc) << lines[0] << "\n" << kept.dump() << "\n" << lines[2].substr(0, 30);
+  const auto d = run_lift_batch(spec, test::barrett(), p, quiet(1), checkpoint);
+  EXPECT_EQ(d.items[kept_index].lift.score, 0.25);
+  EXPECT_EQ(d.items[1 - kept_index].lift.score, a.items[1 - kept_index].lift.score);  // redone
+  EXPECT_EQ(d.items[1 - kept_index].lift.peak_slip_distance, a.items[1 - kept_index].lift.peak_slip_distance);
+  LiftBatchSpec other = spec;
+  other.runs[0].options.mu = 0.3;
+  EXPECT_THROW(run_lift_batch(other, test::barrett(), p, quiet(1), checkpoint), Error);
 }
 
 }  // namespace

@@ -4,8 +4,8 @@ Runs COMMAND once as one process and once as N MPI ranks (oversubscribed: this m
 have fewer cores), on a tiny spec, and compares the two SQLite files table by table (every
 row, every column but the wall times). Then removes some committed units from the ranks'
 file, as a job killed midway leaves it, re-runs the ranks (resume) and compares again. The
-report (stdout) must come from rank 0 alone: one JSON document. lift-batch (no file to
-resume): its JSON report and CSV, without the wall times. run (the closed loop, on a tiny
+report (stdout) must come from rank 0 alone: one JSON document. lift-batch: its JSON report
+and CSV, without the wall times, then again after cutting its checkpoint short. run (the closed loop, on a tiny
 database): trials.csv and traces.csv without the wall times, then again after cutting the
 checkpoint short as a killed job leaves it.
 """
@@ -148,10 +148,20 @@ if a.command == "run":
 if a.command == "lift-batch":
     one = without_wall_time(json.loads(run([a.cli, *args, "--csv", str(out / "one.csv")])))
     assert one["lifted"] > 0, one
-    got = json.loads(run([a.mpirun, "-np", str(a.np), "--oversubscribe", a.cli, *args, "--csv", str(out / "ranks.csv")]))
+    checkpoint = out / "ranks.jsonl"
+    ranks = [a.mpirun, "-np", str(a.np), "--oversubscribe", a.cli, *args, "--csv", str(out / "ranks.csv"),
+             "--checkpoint", str(checkpoint)]
+    got = json.loads(run(ranks))
     assert without_wall_time(got) == one, f"{a.np} ranks: the report differs from one process's"
     assert csv_without(out / "ranks.csv", {"wall_time"}) == csv_without(out / "one.csv", {"wall_time"})
-    print(f"lift-batch: {a.np} ranks reported what one process reported ({len(one['runs'])} runs)")
+    lines = checkpoint.read_text().splitlines()
+    assert len(lines) == 1 + one["lifted"], f"checkpoint: {len(lines)} lines, expected the settings and each lift"
+    checkpoint.write_text(lines[0] + "\n" + lines[1] + "\n" + lines[2][:20])  # one lift kept, a second cut off
+    got = json.loads(run(ranks))
+    assert without_wall_time(got) == one, f"{a.np} ranks, resumed: the report differs from one process's"
+    assert len(checkpoint.read_text().splitlines()) == len(lines)
+    print(f"lift-batch: {a.np} ranks reported what one process reported ({len(one['runs'])} runs), "
+          "also after resuming")
     sys.exit(0)
 
 one = out / "one.sqlite"

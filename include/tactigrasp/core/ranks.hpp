@@ -5,8 +5,10 @@
 // and writes the output files, in the order one process writes them. One process (no
 // launcher, or a build without MPI) is rank 0 of 1 and every exchange is the identity.
 // MPI is called from src/core/ranks.cpp alone.
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <list>
 #include <memory>
@@ -64,6 +66,28 @@ class ResultStream {
   std::mutex mutex_;
   struct Pending;
   std::list<std::unique_ptr<Pending>> pending_;  ///< sends in flight, their buffers kept alive
+};
+
+/// A ResultStream as the batch commands use it from their OpenMP threads. deliver() takes a
+/// finished item's result: rank 0 hands it to `own` (which commits it, e.g. a checkpoint
+/// line), then every result the other ranks have sent so far to `received`; another rank
+/// sends it. One thread at a time. The first error (e.g. a full disk) is kept: stopped()
+/// turns true so that the threads skip the items left, and finish() rethrows it once they
+/// are done; without one, finish() hands rank 0 the other ranks' remaining results.
+class ResultCommitter {
+ public:
+  ResultCommitter(const Ranks& ranks, std::size_t expected, ResultStream::Sink own, ResultStream::Sink received);
+  void deliver(std::uint64_t item, std::string bytes);
+  bool stopped() const { return stop_; }
+  void finish();
+
+ private:
+  bool root_;
+  ResultStream stream_;
+  ResultStream::Sink own_, received_;
+  std::mutex mutex_;
+  std::exception_ptr error_;
+  std::atomic<bool> stop_{false};
 };
 
 /// MPI for the life of main() when an MPI launcher (mpirun, srun) started the process:

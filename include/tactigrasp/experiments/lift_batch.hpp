@@ -3,8 +3,9 @@
 // the scene its request and its lift options' `table` give, as `tactigrasp grasp` would
 // execute it, then the lift tests run in forked children, `threads` at a time. Run i's ODE
 // seed is seed + i unless the run gives one, so results do not depend on the thread count.
-// Several ranks (ExperimentOptions::ranks) each execute every grasp (cheap) and lift runs
-// i with i mod N = rank; rank 0 gathers the lifts and alone returns the batch.
+// Several ranks (ExperimentOptions::ranks) each execute every grasp (cheap) and share the
+// lift tests still to run (the m-th with m mod N = rank); each finished lift goes to rank 0,
+// which checkpoints it and alone returns the batch.
 //
 // Spec YAML (example: tests/physics/lift_batch_example.yaml): every key, its unit and
 // default in docs/reference/lift-batch-spec.md (lift_batch_spec_schema()).
@@ -63,9 +64,12 @@ struct LiftBatchResult {
 };
 
 /// Runs the batch with `hand` (the spec's). tg::Error names the run that failed to load.
-/// Ranks other than 0 return an empty result.
+/// Ranks other than 0 return an empty result. With a `checkpoint` path, rank 0 commits
+/// each finished lift test to it (open_checkpoint: the settings line is the spec, then one
+/// {"index", "lift"} line per lifted run) and a later call with the same spec reuses them,
+/// running only the missing tests: a killed batch resumes. The results are the same.
 LiftBatchResult run_lift_batch(const LiftBatchSpec& spec, const hand::HandModel& hand, const std::string& spec_path,
-                               const ExperimentOptions& options = {});
+                               const ExperimentOptions& options = {}, const std::string& checkpoint = {});
 
 /// Whether an autograsp result can be lifted (not missed, not in collision at the start).
 bool liftable(const sim::AutograspResult& grasp);

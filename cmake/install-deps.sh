@@ -17,7 +17,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   liburdfdom-dev         # urdfdom (hand descriptions)
   libnanoflann-dev       # k-d trees
-  libomp-dev             # OpenMP
+  libomp-dev             # OpenMP of clang builds (libomp-14-dev: libomp, and libarcher.so for `make test-tsan`)
   openmpi-bin libopenmpi-dev  # Open MPI 4.1, optional: `mpirun -np N tactigrasp ...` shards batch commands
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev  # libFuzzer + sanitizer runtimes for the fuzz targets (fuzz/, `make fuzz`)

@@ -15,6 +15,7 @@
 #include "tactigrasp/core/bytes.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/progress.hpp"
+#include "tactigrasp/core/draw.hpp"
 #include "tactigrasp/core/rng.hpp"
 #include "tactigrasp/core/units.hpp"
 #include "tactigrasp/core/schema.hpp"
@@ -259,7 +260,7 @@ ObjectResult generate_object(const DatasetSpec& spec, const hand::HandModel& han
     const Vec3 dir(cz * std::cos(az), cz * std::sin(az), sz);
     const double roll = deg_to_rad(rng.uniform(sr.roll_min, sr.roll_max));
     const double spread_value = deg_to_rad(rng.uniform(sr.spread_min, sr.spread_max));
-    const Vec3 aim = obj.com + Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)) * sr.aim_offset;
+    const Vec3 aim = obj.com + draw3<Vec3>([&] { return rng.uniform(-1, 1); }) * sr.aim_offset;
     Eigen::VectorXd dofs = hand.default_dofs();
     if (spread) dofs[*spread] = std::clamp(spread_value, hand.dofs[*spread].lower, hand.dofs[*spread].upper);
     const hand::HandState st = hand.state_from_dofs(dofs);

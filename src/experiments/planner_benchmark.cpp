@@ -16,6 +16,7 @@
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/file.hpp"
 #include "tactigrasp/core/progress.hpp"
+#include "tactigrasp/core/draw.hpp"
 #include "tactigrasp/core/rng.hpp"
 #include "tactigrasp/core/units.hpp"
 #include "tactigrasp/core/yaml.hpp"
@@ -35,8 +36,8 @@ constexpr const char* kCgalData = "/usr/share/doc/libcgal-dev/data.tar.gz";
 
 /// A pose error about the object's centre: T_err = Trans(c + t) R Trans(-c).
 Pose pose_error(Rng& rng, double position, double angle, const Vec3& c) {
-  const Vec3 t(rng.uniform(-position, position), rng.uniform(-position, position), rng.uniform(-position, position));
-  Vec3 axis(rng.normal(), rng.normal(), rng.normal());
+  const Vec3 t = draw3<Vec3>([&] { return rng.uniform(-position, position); });
+  Vec3 axis = draw3<Vec3>([&] { return rng.normal(); });
   if (axis.norm() < 1e-12) axis = Vec3::UnitZ();
   const double a = rng.uniform(-angle, angle);
   return Eigen::Translation3d(c + t) * Eigen::AngleAxisd(a, axis.normalized()) * Eigen::Translation3d(-c);

@@ -108,7 +108,8 @@ TriMesh bottle(Rng& g) {
 }
 
 TriMesh box(Rng& g) {
-  const Vec3 size(g.uniform(0.04, 0.10), g.uniform(0.06, 0.20), g.uniform(0.06, 0.24));
+  const double sz = g.uniform(0.06, 0.24), sy = g.uniform(0.06, 0.20), sx = g.uniform(0.04, 0.10);  // z first, as draw3
+  const Vec3 size(sx, sy, sz);
   TriMesh m = make_grid_box(size, kMaxStep * 1.5);
   translate(m, {0, 0, size.z() / 2});
   return m;
@@ -165,7 +166,8 @@ TriMesh ellipsoid(Rng& g) {
 }
 
 TriMesh rock(Rng& g) {
-  const Vec3 radii(g.uniform(0.035, 0.06), g.uniform(0.03, 0.05), g.uniform(0.022, 0.04));
+  const double rz = g.uniform(0.022, 0.04), ry = g.uniform(0.03, 0.05), rx = g.uniform(0.035, 0.06);  // z first, as draw3
+  const Vec3 radii(rx, ry, rz);
   return make_rock(g, radii);
 }
 

@@ -10,6 +10,7 @@
 
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/file.hpp"
+#include "tactigrasp/core/draw.hpp"
 #include "tactigrasp/core/rng.hpp"
 #include "tactigrasp/core/units.hpp"
 #include "tactigrasp/core/yaml.hpp"
@@ -114,7 +115,7 @@ TriMesh make_rock(Rng& rng, const Vec3& radii) {
   };
   std::vector<Bump> bumps;
   for (int k = 0; k < 14; ++k) {
-    Vec3 d(rng.normal(), rng.normal(), rng.normal());
+    const Vec3 d = draw3<Vec3>([&] { return rng.normal(); });
     bumps.push_back({d.normalized(), rng.uniform(-0.10, 0.10), rng.uniform(0.08, 0.35)});
   }
   TriMesh m = make_sphere(1.0, 4);

@@ -66,6 +66,7 @@ class ByteReader {
  private:
   void raw(void* to, std::size_t n) {
     if (n > bytes_.size() - pos_) throw Error("message from another rank: truncated");
+    if (n == 0) return;  // an empty matrix's data() is null, which memcpy must not be given
     std::memcpy(to, bytes_.data() + pos_, n);
     pos_ += n;
   }

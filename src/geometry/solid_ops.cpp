@@ -9,6 +9,10 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/convex_hull_3.h>
 
+#include <algorithm>
+#include <array>
+#include <numeric>
+
 #include "tactigrasp/core/error.hpp"
 
 namespace tg::geometry {
@@ -70,7 +74,30 @@ TriMesh convex_hull(const std::vector<Vec3>& points) {
   CGAL::convex_hull_3(pts.begin(), pts.end(), hull);
   if (hull.number_of_faces() < 4 || !CGAL::is_closed(hull))
     throw Error("convex hull is flat (the points are coplanar or collinear)");
-  return from_cgal(hull);
+  // CGAL's output order follows the addresses of its internal records, which change from
+  // call to call within a process; mass properties summed over the faces would then differ
+  // in their last bits. The hull in a canonical order: vertices sorted by coordinates, each
+  // face starting at its smallest vertex (orientation kept), faces sorted.
+  const TriMesh raw = from_cgal(hull);
+  std::vector<int> order(raw.vertices.size());
+  std::iota(order.begin(), order.end(), 0);
+  const auto less = [](const Vec3& a, const Vec3& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  };
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return less(raw.vertices[a], raw.vertices[b]); });
+  TriMesh out;
+  std::vector<int> index(raw.vertices.size());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    index[order[i]] = static_cast<int>(i);
+    out.vertices.push_back(raw.vertices[order[i]]);
+  }
+  for (const auto& f : raw.faces) {
+    std::array<int, 3> g{index[f[0]], index[f[1]], index[f[2]]};
+    std::rotate(g.begin(), std::min_element(g.begin(), g.end()), g.end());
+    out.faces.push_back(g);
+  }
+  std::sort(out.faces.begin(), out.faces.end());
+  return out;
 }
 
 bool self_intersects(const TriMesh& mesh) { return PMP::does_self_intersect(to_cgal(mesh)); }

@@ -1,11 +1,15 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/units.hpp"
 #include "tactigrasp/geometry/mass_properties.hpp"
 #include "tactigrasp/geometry/primitives.hpp"
+#include "tactigrasp/geometry/solid_ops.hpp"
+#include "tactigrasp/geometry/topology.hpp"
 
 using namespace tg;
 using namespace tg::geometry;
@@ -103,6 +107,32 @@ TEST(MassProperties, OpenMeshFallbacks) {
   EXPECT_EQ(flat.status, MassStatus::kThinShell);
   EXPECT_NEAR(flat.mass, 1000 * 1.0 * 0.002, 1e-12);
   EXPECT_NE(flat.message.find("no convex hull"), std::string::npos) << flat.message;
+}
+
+// The convex-hull fallback gives the same hull, and so the same mass properties to the
+// last bit, whatever order the points come in and however often it runs in a process
+// (CGAL's own output order follows its records' addresses).
+TEST(MassProperties, ConvexHullIsCanonical) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> normal;
+  std::vector<Vec3> points;
+  for (int i = 0; i < 2000; ++i) points.push_back(Vec3(normal(rng), normal(rng), normal(rng)) * 0.05);
+  const TriMesh first = convex_hull(points);
+  EXPECT_TRUE(std::is_sorted(first.faces.begin(), first.faces.end()));
+  const MassProperties m0 = compute_mass_properties(first);
+  for (int round = 0; round < 5; ++round) {
+    std::shuffle(points.begin(), points.end(), rng);
+    std::vector<TriMesh> keep(round + 1, first);  // different heap layouts between rounds
+    const TriMesh again = convex_hull(points);
+    ASSERT_EQ(again.vertices, first.vertices);
+    ASSERT_EQ(again.faces, first.faces);
+    const MassProperties m = compute_mass_properties(again);
+    EXPECT_EQ(m.volume, m0.volume);
+    EXPECT_EQ(m.center_of_mass, m0.center_of_mass);
+  }
+  // Still closed and outward: positive volume, every edge used twice.
+  EXPECT_GT(signed_volume(first), 0);
+  EXPECT_TRUE(analyze_mesh(first).closed);
 }
 
 TEST(MassProperties, EmptyAndInvalid) {

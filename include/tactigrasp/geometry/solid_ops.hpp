@@ -10,8 +10,9 @@ namespace tg::geometry {
 /// corefinement). Throws tg::Error when an input is unsuitable or the union fails.
 TriMesh mesh_union(const TriMesh& a, const TriMesh& b);
 
-/// Closed, outward convex hull of the points (CGAL). Throws tg::Error for fewer than
-/// four non-coplanar points.
+/// Closed, outward convex hull of the points (CGAL), in a canonical order (vertices sorted
+/// by coordinates, faces sorted), so the same points give the same mesh on every call.
+/// Throws tg::Error for fewer than four non-coplanar points.
 TriMesh convex_hull(const std::vector<Vec3>& points);
 
 /// True when some pair of non-adjacent faces intersects (CGAL). The mesh must be

@@ -207,8 +207,7 @@ LiftBatchResult run_lift_batch(const LiftBatchSpec& spec, const hand::HandModel&
     ByteReader{ranks.broadcast(w.take())}(pending);
   }
   std::vector<std::size_t> mine;
-  for (std::size_t m = 0; m < pending.size(); ++m)
-    if (ranks.owns(m)) mine.push_back(pending[m]);
+  for (std::size_t m : ranks.own_items(pending.size())) mine.push_back(pending[m]);
   const auto lifted = static_cast<std::size_t>(std::count_if(res.items.begin(), res.items.end(),
                                                              [](const auto& item) { return item.executed; }));
   Progress progress("lift", lifted, popt);

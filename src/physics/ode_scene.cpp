@@ -258,6 +258,7 @@ void OdeScene::build(const LiftObject& object, const Pose& T_world_palm, const E
   // Joints at the executed configuration, so ODE's zero angle is q0.
   joints_.resize(hand.joints.size());
   joint_feedback_.resize(hand.joints.size());
+  effort_frames_.resize(hand.joints.size());
   for (std::size_t j = 0; j < hand.joints.size(); ++j) {
     const auto& J = hand.joints[j];
     JointDrive& d = joints_[j];
@@ -343,7 +344,6 @@ void OdeScene::add_contact(const dContactGeom& g, dGeomID a, dGeomID b, bool tab
 }
 
 void OdeScene::step() {
-  effort_frames_.resize(joints_.size());
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     const JointDrive& d = joints_[j];
     EffortFrame& f = effort_frames_[j];

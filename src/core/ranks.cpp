@@ -219,9 +219,18 @@ void ResultCommitter::deliver(std::uint64_t item, std::string bytes) {
       stream_.poll(received_);
     }
   } catch (...) {
-    if (!error_) error_ = std::current_exception();
-    stop_ = true;
+    keep(std::current_exception());
   }
+}
+
+void ResultCommitter::fail(std::exception_ptr error) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  keep(std::move(error));
+}
+
+void ResultCommitter::keep(std::exception_ptr error) {
+  if (!error_) error_ = std::move(error);
+  stop_ = true;
 }
 
 void ResultCommitter::finish() {

@@ -6,13 +6,13 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <exception>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "tactigrasp/collision/world.hpp"
 #include "tactigrasp/core/bytes.hpp"
+#include "tactigrasp/core/clock.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/progress.hpp"
 #include "tactigrasp/core/draw.hpp"
@@ -207,11 +207,8 @@ std::vector<int> open_dataset(GraspStore& store, const DatasetSpec& spec, const 
   if (h != meta.end() && h->second != options.hand_name)
     throw Error(options.out + ": was generated with hand '" + h->second + "', not '" + options.hand_name + "'");
   if (it == meta.end()) {
-    const std::time_t now = std::time(nullptr);
-    char buf[32];
-    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
     // One transaction: a file killed here holds all of them or none.
-    store.set_metadata({{"schema_version", "1"}, {"spec", spec_json}, {"hand", options.hand_name}, {"created_utc", buf}});
+    store.set_metadata({{"schema_version", "1"}, {"spec", spec_json}, {"hand", options.hand_name}, {"created_utc", utc_now()}});
   }
   const std::set<int> done = store.finished_objects();
   std::vector<int> pending;
@@ -331,64 +328,45 @@ GenerateSummary generate_dataset(const DatasetSpec& spec, const hand::HandModel&
   ProgressOptions po;
   po.enabled = options.progress && ranks.root();
   Progress progress("grasps", pending.size() * static_cast<std::uint64_t>(spec.grasps_per_object), po);
-  std::vector<std::size_t> mine, others;  // positions in `pending`
-  for (std::size_t k = 0; k < pending.size(); ++k) (ranks.owns(k) ? mine : others).push_back(k);
-  ResultStream stream(ranks, others.size());
+  const std::vector<std::size_t> mine = ranks.own_items(pending.size());  // positions in `pending`
   // Rank 0: one object into the file (its own, or one received), and into the summary.
-  auto commit = [&](const ObjectResult& r) {
+  const ResultStream::Sink commit = [&](std::uint64_t, const std::string& bytes) {
+    ObjectResult r;
+    ByteReader{bytes}(r);
     store->insert_object(r.row, r.records);
     sum.attempts += r.row.attempts;
     sum.rejected_pads += r.row.rejected_pads;
     sum.rejected_failed += r.row.rejected_failed;
     sum.grasp_seconds += r.grasp_seconds;
   };
-  const ResultStream::Sink commit_received = [&](std::uint64_t, const std::string& bytes) {
-    ObjectResult r;
-    ByteReader{bytes}(r);
-    commit(r);
-    progress.advance(spec.grasps_per_object);
-  };
-  std::exception_ptr error;
+  // A file that cannot be written (a full disk) stops the job once the threads are done;
+  // the objects committed resume.
+  ResultCommitter results(ranks, ranks.root() ? pending.size() - mine.size() : 0, commit,
+                          [&](std::uint64_t k, const std::string& bytes) {
+                            commit(k, bytes);
+                            progress.advance(spec.grasps_per_object);
+                          });
   const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
-  std::atomic<bool> stop{false};
 
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::size_t k = 0; k < mine.size(); ++k) {
-    if (stop) continue;
+    if (results.stopped()) continue;
     try {
       ObjectResult r = generate_object(spec, hand, sensor, objects[pending[mine[k]]], progress);
-#pragma omp critical(tg_dataset_store)
-      {
-        try {
-          if (ranks.root()) {
-            commit(r);
-            stream.poll(commit_received);
-          } else {
-            ByteWriter w;
-            w(r);
-            stream.send(mine[k], w.take());
-          }
-        } catch (...) {
-          if (!error) error = std::current_exception();
-          stop = true;
-        }
-      }
+      ByteWriter w;
+      w(r);
+      results.deliver(mine[k], w.take());
     } catch (...) {
-#pragma omp critical(tg_dataset_store)
-      {
-        if (!error) error = std::current_exception();
-        stop = true;
-      }
+      results.fail(std::current_exception());
     }
   }
-  if (error) std::rethrow_exception(error);
-  stream.finish(commit_received);
+  results.finish();
   progress.finish();
   if (!ranks.root()) return {};
   sum.objects_generated = pending.size();
   sum.grasps = store->count_grasps();
   sum.stable = store->count_stable();
-  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  sum.seconds = seconds_since(t0);
   return sum;
 }
 

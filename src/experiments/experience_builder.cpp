@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <memory>
@@ -14,6 +13,7 @@
 #include "tactigrasp/experiments/experience_builder.hpp"
 
 #include "tactigrasp/core/bytes.hpp"
+#include "tactigrasp/core/clock.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/progress.hpp"
 #include "tactigrasp/planning/planner.hpp"
@@ -33,16 +33,6 @@ namespace {
 
 using json = nlohmann::json;
 
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return buf;
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // Plans the object's candidate stable grasps (table feasible, side approach), re-executes
 // each on the table, reads the pads, and keeps the best seen by at least min_pads pads.

@@ -84,10 +84,13 @@ class ResultCommitter {
  public:
   ResultCommitter(const Ranks& ranks, std::size_t expected, ResultStream::Sink own, ResultStream::Sink received);
   void deliver(std::uint64_t item, std::string bytes);
+  /// An item that failed before it had a result: keeps the error as deliver() does.
+  void fail(std::exception_ptr error);
   bool stopped() const { return stop_; }
   void finish();
 
  private:
+  void keep(std::exception_ptr error);  ///< the first error; under mutex_
   bool root_;
   ResultStream stream_;
   ResultStream::Sink own_, received_;

@@ -270,7 +270,10 @@ class Schema {
       if (!node.is_sequence()) node.fail("expected a list of maps (" + n->title() + ")");
       std::vector<E> v;
       for (std::size_t i = 0; i < node.size(); ++i) {
-        if constexpr (std::is_null_pointer_v<Start>) v.emplace_back();
+        if constexpr (std::is_null_pointer_v<Start>) {
+          (void)start;  // captured for the other branch
+          v.emplace_back();
+        }
         else v.push_back(start(static_cast<const S&>(s), i));
         n->read(node[i], v.back());
       }

@@ -3,6 +3,7 @@
 #include "tactigrasp/geometry/mesh_io.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/IO/OFF/File_header_OFF.h>
 #include <CGAL/IO/polygon_soup_io.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 
@@ -12,8 +13,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <tuple>
+#include <vector>
 
 #include "geometry/internal.hpp"
 #include "tactigrasp/core/error.hpp"
@@ -58,6 +61,73 @@ std::string ply_header_problem(const std::string& path) {
     const bool coordinate = (element == "vertex" || element == "vertices") && (name == "x" || name == "y" || name == "z");
     if (coordinate && type != "float" && type != "float32" && type != "double" && type != "float64")
       return "PLY header: vertex property '" + name + "' is '" + type + "' (expected float or double)";
+  }
+  return {};
+}
+
+// CGAL's OFF reader trusts the file's counts and numbers: it allocates the vertices and
+// faces the header claims before reading them (a one-line file claiming 2e9 vertices takes
+// 48 GB), and in ASCII it reads each face's size and vertex indices as doubles and casts
+// them to size_t, undefined for a negative, huge or non-finite value (found by fuzzing: an
+// index of 1.67e73) and a huge allocation for a size the line does not hold. Checked here
+// first, reading the header with CGAL's own parser and each vertex and face line as its
+// scanner does (comment lines skipped, one element a line, the line's leading numbers).
+// Empty when fine, else the problem. Indices past the vertex count are the soup's check.
+std::string off_problem(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  CGAL::File_header_OFF header(false);
+  in >> header;
+  if (!in) return {};  // CGAL refuses it the same way
+  // Every vertex takes at least 12 bytes in binary ("x y z" and a newline: 6 in ASCII);
+  // every face 4 bytes in binary (2 in ASCII).
+  const auto bytes = static_cast<double>(std::filesystem::file_size(path));
+  const double vertex_bytes = header.binary() ? 12 : 6, face_bytes = header.binary() ? 4 : 2;
+  if (static_cast<double>(header.size_of_vertices()) * vertex_bytes > bytes)
+    return "the header claims " + std::to_string(header.size_of_vertices()) + " vertices, more than the file's " +
+           std::to_string(static_cast<std::uint64_t>(bytes)) + " bytes can hold";
+  if (static_cast<double>(header.size_of_facets()) * face_bytes > bytes)
+    return "the header claims " + std::to_string(header.size_of_facets()) + " faces, more than the file's " +
+           std::to_string(static_cast<std::uint64_t>(bytes)) + " bytes can hold";
+  if (header.binary()) return {};  // binary sizes and indices are int32: no cast to check
+  // The next element's leading numbers, as CGAL's scanner reads them.
+  std::vector<double> entries;
+  auto next_element = [&]() {
+    entries.clear();
+    for (char c; in >> c;) {  // CGAL's skip_comment_OFF: blanks and '#' lines
+      if (c != '#') {
+        in.putback(c);
+        break;
+      }
+      in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+    }
+    std::string line;
+    if (!std::getline(in, line)) return;
+    std::istringstream numbers(line.substr(0, line.find('#')));
+    for (double d; numbers >> d;) entries.push_back(d);
+  };
+  // A face size or index CGAL can cast to size_t exactly: integral, in [0, 2^53].
+  auto integral = [](double v) { return v >= 0 && v <= 9007199254740992.0 && v == std::floor(v); };
+  auto number = [](double v) {
+    std::ostringstream out;
+    out << v;
+    return out.str();
+  };
+  const std::size_t min_coordinates = header.is_homogeneous() ? 4 : 3;
+  for (std::size_t v = 0; v < header.size_of_vertices(); ++v) {
+    next_element();
+    if (entries.size() < min_coordinates) return {};  // CGAL refuses it
+  }
+  for (std::size_t f = 0; f < header.size_of_facets(); ++f) {
+    next_element();
+    if (entries.empty()) return {};  // CGAL refuses it
+    const std::string face = "face " + std::to_string(f);
+    if (!integral(entries[0])) return face + " has " + number(entries[0]) + " vertices (expected a non-negative integer)";
+    if (entries[0] + 1 > static_cast<double>(entries.size()))
+      return face + " lists " + number(entries[0]) + " vertices but its line holds " +
+             std::to_string(entries.size() - 1) + " numbers after the count";
+    for (std::size_t i = 1; i <= static_cast<std::size_t>(entries[0]); ++i)
+      if (!integral(entries[i]))
+        return face + " has the vertex index " + number(entries[i]) + " (expected a non-negative integer)";
   }
   return {};
 }
@@ -109,10 +179,8 @@ PolygonSoup read_polygon_soup(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": no such mesh file");
   if (!std::ifstream(path).good()) throw Error(path + ": cannot open mesh file for reading");
-  if (ext == "ply") {
-    const std::string problem = ply_header_problem(path);
-    if (!problem.empty()) throw Error(path + ": cannot parse as ply: " + problem);
-  }
+  const std::string problem = ext == "ply" ? ply_header_problem(path) : ext == "off" ? off_problem(path) : "";
+  if (!problem.empty()) throw Error(path + ": cannot parse as " + ext + ": " + problem);
   std::vector<Point> points;
   std::vector<std::vector<std::size_t>> polygons;
   bool ok = false;

@@ -11,6 +11,8 @@
 
 #include <algorithm>
 #include <array>
+#include <functional>
+#include <map>
 #include <numeric>
 
 #include "tactigrasp/core/error.hpp"
@@ -65,6 +67,59 @@ TriMesh mesh_union(const TriMesh& a, const TriMesh& b) {
   return from_cgal(out);
 }
 
+namespace {
+
+// The hull's facets as polygons: adjacent triangles joined where they are exactly coplanar,
+// each polygon's boundary cycle (outward orientation) with its exactly collinear vertices
+// dropped, so that only the strictly convex polygon of each facet remains.
+std::vector<std::vector<int>> hull_facets(const std::vector<Point>& p, const std::vector<std::array<int, 3>>& faces) {
+  std::map<std::pair<int, int>, int> face_of_edge;  // directed edge -> its face
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    for (int k = 0; k < 3; ++k) face_of_edge[{faces[f][k], faces[f][(k + 1) % 3]}] = static_cast<int>(f);
+  std::vector<int> group(faces.size());
+  std::iota(group.begin(), group.end(), 0);
+  const std::function<int(int)> root = [&](int f) { return group[f] == f ? f : group[f] = root(group[f]); };
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = faces[f][k], b = faces[f][(k + 1) % 3], c = faces[f][(k + 2) % 3];
+      const auto other = face_of_edge.find({b, a});
+      if (other == face_of_edge.end()) throw Error("convex hull: an edge has one face");
+      const auto& g = faces[other->second];
+      const int d = g[0] + g[1] + g[2] - a - b;  // g's vertex off the shared edge
+      if (CGAL::orientation(p[a], p[b], p[c], p[d]) == CGAL::COPLANAR) {
+        const int x = root(static_cast<int>(f)), y = root(other->second);
+        group[std::max(x, y)] = std::min(x, y);
+      }
+    }
+  // Each group's boundary: its directed edges whose reverse lies in another group.
+  std::map<int, std::map<int, int>> next;  // group -> (vertex -> next boundary vertex)
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = faces[f][k], b = faces[f][(k + 1) % 3];
+      if (root(face_of_edge.at({b, a})) != root(static_cast<int>(f))) next[root(static_cast<int>(f))][a] = b;
+    }
+  std::vector<std::vector<int>> polygons;
+  for (const auto& [g, step] : next) {
+    std::vector<int> cycle{step.begin()->first};
+    while (cycle.size() <= step.size()) {
+      const int v = step.at(cycle.back());
+      if (v == cycle.front()) break;
+      cycle.push_back(v);
+    }
+    if (cycle.size() != step.size()) throw Error("convex hull: a facet's boundary is not one polygon");
+    std::vector<int> corners;
+    for (std::size_t i = 0; i < cycle.size(); ++i) {
+      const int prev = cycle[(i + cycle.size() - 1) % cycle.size()], next_vertex = cycle[(i + 1) % cycle.size()];
+      if (!CGAL::collinear(p[prev], p[cycle[i]], p[next_vertex])) corners.push_back(cycle[i]);
+    }
+    std::rotate(corners.begin(), std::min_element(corners.begin(), corners.end()), corners.end());
+    polygons.push_back(corners);
+  }
+  return polygons;
+}
+
+}  // namespace
+
 TriMesh convex_hull(const std::vector<Vec3>& points) {
   std::vector<Point> pts;
   pts.reserve(points.size());
@@ -74,10 +129,13 @@ TriMesh convex_hull(const std::vector<Vec3>& points) {
   CGAL::convex_hull_3(pts.begin(), pts.end(), hull);
   if (hull.number_of_faces() < 4 || !CGAL::is_closed(hull))
     throw Error("convex hull is flat (the points are coplanar or collinear)");
-  // CGAL's output order follows the addresses of its internal records, which change from
-  // call to call within a process; mass properties summed over the faces would then differ
-  // in their last bits. The hull in a canonical order: vertices sorted by coordinates, each
-  // face starting at its smallest vertex (orientation kept), faces sorted.
+  // CGAL's output depends on the addresses of its internal records, which change from call
+  // to call within a process and with the process's allocations before it: the order of
+  // the faces, and how a facet holding more than three points (coplanar points are common
+  // in meshes: a flat base, a box) is cut into triangles and which points on its edges it
+  // keeps. Mass properties summed over the faces would then differ in their last bits.
+  // The hull in a canonical form instead: each facet as its strictly convex polygon, fanned
+  // from its smallest vertex, with the vertices sorted by coordinates and the faces sorted.
   const TriMesh raw = from_cgal(hull);
   std::vector<int> order(raw.vertices.size());
   std::iota(order.begin(), order.end(), 0);
@@ -85,17 +143,25 @@ TriMesh convex_hull(const std::vector<Vec3>& points) {
     return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
   };
   std::sort(order.begin(), order.end(), [&](int a, int b) { return less(raw.vertices[a], raw.vertices[b]); });
+  std::vector<int> rank(raw.vertices.size());
+  for (std::size_t i = 0; i < order.size(); ++i) rank[order[i]] = static_cast<int>(i);
+  std::vector<std::array<int, 3>> sorted_faces;  // faces over the sorted vertices
+  std::vector<Point> sorted_points;
+  for (int i : order) sorted_points.emplace_back(raw.vertices[i].x(), raw.vertices[i].y(), raw.vertices[i].z());
+  for (const auto& f : raw.faces) sorted_faces.push_back({rank[f[0]], rank[f[1]], rank[f[2]]});
   TriMesh out;
-  std::vector<int> index(raw.vertices.size());
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    index[order[i]] = static_cast<int>(i);
-    out.vertices.push_back(raw.vertices[order[i]]);
-  }
-  for (const auto& f : raw.faces) {
-    std::array<int, 3> g{index[f[0]], index[f[1]], index[f[2]]};
-    std::rotate(g.begin(), std::min_element(g.begin(), g.end()), g.end());
-    out.faces.push_back(g);
-  }
+  std::vector<int> index(sorted_points.size(), -1);  // sorted vertex -> output vertex
+  const std::vector<std::vector<int>> facets = hull_facets(sorted_points, sorted_faces);
+  for (const auto& polygon : facets)
+    for (int v : polygon) index[v] = 0;
+  for (std::size_t v = 0; v < index.size(); ++v)
+    if (index[v] == 0) {
+      index[v] = static_cast<int>(out.vertices.size());
+      out.vertices.push_back(raw.vertices[order[v]]);
+    }
+  for (const auto& polygon : facets)
+    for (std::size_t k = 1; k + 1 < polygon.size(); ++k)
+      out.faces.push_back({index[polygon[0]], index[polygon[k]], index[polygon[k + 1]]});
   std::sort(out.faces.begin(), out.faces.end());
   return out;
 }

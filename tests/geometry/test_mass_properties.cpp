@@ -135,6 +135,47 @@ TEST(MassProperties, ConvexHullIsCanonical) {
   EXPECT_TRUE(analyze_mesh(first).closed);
 }
 
+TEST(MassProperties, ConvexHullOfCoplanarPointsIsCanonical) {
+  // A 5 x 5 x 5 grid's surface points and its inner points: every facet holds 25 points and
+  // every hull edge 5, which CGAL keeps or drops and cuts into triangles depending on its
+  // records' addresses. The canonical hull is the cube itself.
+  std::vector<Vec3> points;
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j)
+      for (int k = 0; k < 5; ++k) points.push_back(Vec3(i, j, k) * 0.25 - Vec3(0.5, 0.5, 0.5));
+  std::mt19937_64 rng(5);
+  const TriMesh first = convex_hull(points);
+  EXPECT_EQ(first.vertices.size(), 8u);
+  EXPECT_EQ(first.faces.size(), 12u);
+  EXPECT_EQ(signed_volume(first), 1.0);
+  EXPECT_TRUE(analyze_mesh(first).closed);
+  for (int round = 0; round < 5; ++round) {
+    std::shuffle(points.begin(), points.end(), rng);
+    std::vector<TriMesh> keep(round + 1, first);  // different heap layouts between rounds
+    const TriMesh again = convex_hull(points);
+    ASSERT_EQ(again.vertices, first.vertices);
+    ASSERT_EQ(again.faces, first.faces);
+  }
+  // A cylinder's rim (a flat base and top of 64 points each, 4 points down each side):
+  // the same hull whatever the order, closed, and its volume the prism's.
+  std::vector<Vec3> rim;
+  for (int i = 0; i < 64; ++i)
+    for (int h = 0; h < 4; ++h) {
+      const double a = 2 * M_PI * i / 64;
+      rim.push_back(Vec3(std::cos(a), std::sin(a), h / 3.0));
+    }
+  const TriMesh prism = convex_hull(rim);
+  EXPECT_EQ(prism.vertices.size(), 128u);
+  EXPECT_NEAR(signed_volume(prism), 64 / 2.0 * std::sin(2 * M_PI / 64), 1e-12);
+  EXPECT_TRUE(analyze_mesh(prism).closed);
+  for (int round = 0; round < 5; ++round) {
+    std::shuffle(rim.begin(), rim.end(), rng);
+    const TriMesh again = convex_hull(rim);
+    ASSERT_EQ(again.vertices, prism.vertices);
+    ASSERT_EQ(again.faces, prism.faces);
+  }
+}
+
 TEST(MassProperties, EmptyAndInvalid) {
   EXPECT_EQ(compute_mass_properties(TriMesh{}).status, MassStatus::kFailed);
   EXPECT_THROW(compute_mass_properties(make_box({1, 1, 1}), {.density = -1}), Error);

@@ -97,6 +97,30 @@ TEST(MeshLoad, PlyHeadersCgalWouldMisreadAreRejected) {
       << load_error(q);
 }
 
+TEST(MeshLoad, OffNumbersCgalWouldMiscastOrOverallocateAreRejected) {
+  const auto dir = scratch_dir();
+  auto expect_error = [&](const std::string& name, const std::string& text, const std::string& problem) {
+    const std::string p = write_file(dir / name, text);
+    EXPECT_NE(load_error(p).find(p + ": cannot parse as off: " + problem), std::string::npos) << load_error(p);
+  };
+  const std::string triangle = "0 0 0\n1 0 0\n0 1 0\n";
+  // CGAL's scanner cast an index of 1.67e73 to size_t (undefined; found by fuzzing).
+  expect_error("huge_index.off", "OFF\n# a comment\n3 1 0\n" + triangle + "3 0 1 1.66667e73\n",
+               "face 0 has the vertex index 1.66667e+73 (expected a non-negative integer)");
+  expect_error("negative_size.off", "OFF 3 1 0\n" + triangle + "-3 0 1 2\n",
+               "face 0 has -3 vertices (expected a non-negative integer)");
+  // A size the line does not hold: CGAL would allocate it first.
+  expect_error("long_face.off", "OFF 3 1 0\n" + triangle + "1e15 0 1 2\n",
+               "face 0 lists 1e+15 vertices but its line holds 3 numbers after the count");
+  // Counts the file cannot hold: CGAL would allocate them first (48 GB here).
+  expect_error("many_vertices.off", "OFF\n2000000000 1 0\n", "the header claims 2000000000 vertices");
+  // A colour after the indices, counts on the header line, comments and blank lines: read as before.
+  const std::string ok = write_file(dir / "coloured.off",
+                                    "COFF 4 2 0 # counts here\n0 0 0\n\n1 0 0\n# between\n0 1 0\n0 0 1\n"
+                                    "3 0 2 1 0.5 0.5 0.5 1\n3 0 1 3\n");
+  EXPECT_EQ(load_mesh(ok).mesh.faces.size(), 2u);
+}
+
 TEST(MeshLoad, EmptyMeshIsRejected) {
   const auto dir = scratch_dir();
   const std::string p = write_file(dir / "empty.off", "OFF\n0 0 0\n");

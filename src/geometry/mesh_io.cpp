@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -38,29 +39,135 @@ std::string extension(const std::string& path) {
 
 bool supported(const std::string& ext) { return ext == "off" || ext == "obj" || ext == "ply" || ext == "stl"; }
 
-// CGAL's PLY reader trusts two things in the header that a file can get wrong (undefined
-// behaviour, found by fuzzing): that a `property` line follows an `element` line, and
-// that a vertex's x, y, z are float or double. The header is checked here first. Empty
-// when fine, else the problem.
-std::string ply_header_problem(const std::string& path) {
+// A number read from a file, for a message.
+std::string number_text(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+// Bytes of a PLY scalar type; 0 for a name PLY does not define.
+int ply_type_size(const std::string& type) {
+  if (type == "char" || type == "int8" || type == "uchar" || type == "uint8") return 1;
+  if (type == "short" || type == "int16" || type == "ushort" || type == "uint16") return 2;
+  if (type == "int" || type == "int32" || type == "uint" || type == "uint32" || type == "float" || type == "float32")
+    return 4;
+  if (type == "double" || type == "float64") return 8;
+  return 0;
+}
+
+// CGAL's PLY reader trusts the file (undefined behaviour or worse, found by fuzzing and by
+// hand): that a `property` line follows an `element` line, that a vertex's x, y, z are
+// float or double, and a list's count: it reads as many entries as a face claims, one by
+// one, whatever the file holds (a 150-byte file claiming a face of 2e9 vertices took 7.8 GB
+// and had not ended after a minute). The header is checked, then the body walked, each
+// element count and list count against the bytes left. Empty when fine, else the problem;
+// what CGAL refuses by itself (an unknown type, a truncated body) is left to it.
+std::string ply_problem(const std::string& path) {
+  struct Property {
+    std::string name;
+    int size = 0;        // of the scalar, or of a list's entries
+    int count_size = 0;  // a list's count; 0 for a scalar
+    bool signed_count = false;
+  };
+  struct Element {
+    std::string name;
+    std::uint64_t count = 0;
+    std::vector<Property> properties;
+  };
   std::ifstream in(path, std::ios::binary);
-  std::string element;  // the current element's name; empty before the first
-  bool in_element = false;
+  std::string format;
+  std::vector<Element> elements;
+  bool header_ended = false;
   for (std::string line; std::getline(in, line);) {
     std::istringstream words(line);
-    std::string keyword, type, name;
+    std::string keyword;
     words >> keyword;
-    if (keyword == "end_header") break;
+    if (keyword == "end_header") {
+      header_ended = true;
+      break;
+    }
+    if (keyword == "format") words >> format;
     if (keyword == "element") {
-      words >> element;
-      in_element = true;
+      elements.emplace_back();
+      if (!(words >> elements.back().name >> elements.back().count)) return {};
     }
     if (keyword != "property") continue;
-    if (!in_element) return "PLY header: 'property' before any 'element'";
-    words >> type >> name;
-    const bool coordinate = (element == "vertex" || element == "vertices") && (name == "x" || name == "y" || name == "z");
+    if (elements.empty()) return "PLY header: 'property' before any 'element'";
+    Property property;
+    std::string type;
+    words >> type;
+    const bool list = type == "list";
+    if (list) {
+      std::string count_type;
+      words >> count_type >> type;
+      property.count_size = ply_type_size(count_type);
+      property.signed_count = !count_type.empty() && count_type.front() != 'u';
+      if (property.count_size == 0) return {};
+    }
+    words >> property.name;
+    property.size = ply_type_size(type);
+    if (property.size == 0 || words.fail()) return {};
+    const std::string& element = elements.back().name;
+    const bool coordinate = (element == "vertex" || element == "vertices") &&
+                            (property.name == "x" || property.name == "y" || property.name == "z");
     if (coordinate && type != "float" && type != "float32" && type != "double" && type != "float64")
-      return "PLY header: vertex property '" + name + "' is '" + type + "' (expected float or double)";
+      return "PLY header: vertex property '" + property.name + "' is '" + type + "' (expected float or double)";
+    elements.back().properties.push_back(property);
+  }
+  if (!header_ended) return {};
+  const bool ascii = format == "ascii";
+  if (!ascii && format != "binary_little_endian" && format != "binary_big_endian") return {};
+  const auto file_bytes = static_cast<double>(std::filesystem::file_size(path));
+  auto bytes_left = [&]() { return file_bytes - static_cast<double>(in.tellg()); };
+  // In ASCII every number takes at least 2 bytes (a digit and a separator).
+  auto min_bytes = [&](const Property& p) { return ascii ? 2 : p.count_size > 0 ? p.count_size : p.size; };
+  for (const Element& e : elements) {
+    double entry_bytes = 0;
+    bool lists = false;
+    for (const Property& p : e.properties) entry_bytes += min_bytes(p), lists = lists || p.count_size > 0;
+    if (static_cast<double>(e.count) * entry_bytes > bytes_left())
+      return "element '" + e.name + "' claims " + std::to_string(e.count) + " entries, more than the " +
+             std::to_string(static_cast<std::uint64_t>(bytes_left())) + " bytes left in the file can hold";
+    if (!ascii && !lists) {
+      if (!in.ignore(static_cast<std::streamsize>(static_cast<double>(e.count) * entry_bytes))) return {};
+      continue;
+    }
+    for (std::uint64_t i = 0; i < e.count; ++i)
+      for (const Property& p : e.properties) {
+        double n = 1;  // numbers to skip
+        if (p.count_size > 0) {
+          if (ascii) {
+            std::string word;
+            if (!(in >> word)) return {};
+            char* end = nullptr;
+            n = std::strtod(word.c_str(), &end);
+            if (end != word.c_str() + word.size()) return {};
+          } else {
+            unsigned char raw[4] = {0, 0, 0, 0};
+            if (!in.read(reinterpret_cast<char*>(raw), p.count_size)) return {};
+            if (format == "binary_big_endian") std::reverse(raw, raw + p.count_size);
+            std::uint32_t u = 0;
+            for (int k = p.count_size - 1; k >= 0; --k) u = (u << 8) | raw[k];
+            const int bits = 8 * p.count_size;
+            const bool negative = p.signed_count && (u >> (bits - 1)) != 0;
+            n = negative ? static_cast<double>(u) - std::ldexp(1.0, bits) : static_cast<double>(u);
+          }
+          const std::string where = "element '" + e.name + "' " + std::to_string(i) + ": list '" + p.name + "'";
+          if (!(n >= 0) || n != std::floor(n)) return where + " has " + number_text(n) + " entries";
+          // Only a long list can outgrow the file (tellg costs a system call).
+          if (n * (ascii ? 2 : p.size) > 65536 && n * (ascii ? 2 : p.size) > bytes_left())
+            return where + " claims " + std::to_string(static_cast<std::uint64_t>(n)) + " entries, more than the " +
+                   std::to_string(static_cast<std::uint64_t>(bytes_left())) + " bytes left in the file can hold";
+        }
+        if (ascii) {
+          std::string word;
+          for (double k = 0; k < n; ++k)
+            if (!(in >> word)) return {};
+        } else if (!in.ignore(static_cast<std::streamsize>(n * p.size))) {
+          return {};
+        }
+      }
   }
   return {};
 }
@@ -107,11 +214,6 @@ std::string off_problem(const std::string& path) {
   };
   // A face size or index CGAL can cast to size_t exactly: integral, in [0, 2^53].
   auto integral = [](double v) { return v >= 0 && v <= 9007199254740992.0 && v == std::floor(v); };
-  auto number = [](double v) {
-    std::ostringstream out;
-    out << v;
-    return out.str();
-  };
   const std::size_t min_coordinates = header.is_homogeneous() ? 4 : 3;
   for (std::size_t v = 0; v < header.size_of_vertices(); ++v) {
     next_element();
@@ -121,13 +223,13 @@ std::string off_problem(const std::string& path) {
     next_element();
     if (entries.empty()) return {};  // CGAL refuses it
     const std::string face = "face " + std::to_string(f);
-    if (!integral(entries[0])) return face + " has " + number(entries[0]) + " vertices (expected a non-negative integer)";
+    if (!integral(entries[0])) return face + " has " + number_text(entries[0]) + " vertices (expected a non-negative integer)";
     if (entries[0] + 1 > static_cast<double>(entries.size()))
-      return face + " lists " + number(entries[0]) + " vertices but its line holds " +
+      return face + " lists " + number_text(entries[0]) + " vertices but its line holds " +
              std::to_string(entries.size() - 1) + " numbers after the count";
     for (std::size_t i = 1; i <= static_cast<std::size_t>(entries[0]); ++i)
       if (!integral(entries[i]))
-        return face + " has the vertex index " + number(entries[i]) + " (expected a non-negative integer)";
+        return face + " has the vertex index " + number_text(entries[i]) + " (expected a non-negative integer)";
   }
   return {};
 }
@@ -179,7 +281,7 @@ PolygonSoup read_polygon_soup(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": no such mesh file");
   if (!std::ifstream(path).good()) throw Error(path + ": cannot open mesh file for reading");
-  const std::string problem = ext == "ply" ? ply_header_problem(path) : ext == "off" ? off_problem(path) : "";
+  const std::string problem = ext == "ply" ? ply_problem(path) : ext == "off" ? off_problem(path) : "";
   if (!problem.empty()) throw Error(path + ": cannot parse as " + ext + ": " + problem);
   std::vector<Point> points;
   std::vector<std::vector<std::size_t>> polygons;

@@ -97,6 +97,48 @@ TEST(MeshLoad, PlyHeadersCgalWouldMisreadAreRejected) {
       << load_error(q);
 }
 
+TEST(MeshLoad, PlyCountsTheFileCannotHoldAreRejected) {
+  // CGAL's reader reads as many list entries as a face claims, one by one (7.8 GB and no end
+  // within a minute for these files).
+  const std::string header = "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                             "element face 1\nproperty list uint int vertex_indices\nend_header\n";
+  const std::string ascii = write_file(scratch_dir() / "long_list.ply", "ply\nformat ascii 1.0\n" + header +
+                                                                          "0 0 0\n1 0 0\n0 1 0\n2000000000 0 1 2\n");
+  EXPECT_NE(load_error(ascii).find(ascii + ": cannot parse as ply: element 'face' 0: list 'vertex_indices' claims "
+                                           "2000000000 entries, more than the 7 bytes left in the file can hold"),
+            std::string::npos)
+      << load_error(ascii);
+  // The same in binary, both byte orders; with a count of 3 the file loads.
+  auto binary = [&](const std::string& name, bool big_endian, std::uint32_t count) {
+    std::string body;
+    auto put = [&](const void* p, int n) {
+      std::string b(static_cast<const char*>(p), n);
+      if (big_endian) std::reverse(b.begin(), b.end());
+      body += b;
+    };
+    const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    for (float f : xyz) put(&f, 4);
+    put(&count, 4);
+    for (std::int32_t i : {0, 1, 2}) put(&i, 4);
+    return write_file(scratch_dir() / name, std::string("ply\nformat ") + (big_endian ? "binary_big_endian" : "binary_little_endian") +
+                                                " 1.0\n" + header + body);
+  };
+  for (bool big_endian : {false, true}) {
+    const std::string bad = binary(big_endian ? "long_list_be.ply" : "long_list_le.ply", big_endian, 2000000000u);
+    EXPECT_NE(load_error(bad).find(bad + ": cannot parse as ply: element 'face' 0: list 'vertex_indices' claims "
+                                         "2000000000 entries, more than the 12 bytes left in the file can hold"),
+              std::string::npos)
+        << load_error(bad);
+    EXPECT_EQ(load_mesh(binary(big_endian ? "triangle_be.ply" : "triangle_le.ply", big_endian, 3)).mesh.faces.size(), 1u);
+  }
+  const std::string many = write_file(scratch_dir() / "many_vertices.ply",
+                                      "ply\nformat ascii 1.0\nelement vertex 2000000000\nproperty float x\n"
+                                      "property float y\nproperty float z\nend_header\n0 0 0\n");
+  EXPECT_NE(load_error(many).find(many + ": cannot parse as ply: element 'vertex' claims 2000000000 entries"),
+            std::string::npos)
+      << load_error(many);
+}
+
 TEST(MeshLoad, OffNumbersCgalWouldMiscastOrOverallocateAreRejected) {
   const auto dir = scratch_dir();
   auto expect_error = [&](const std::string& name, const std::string& text, const std::string& problem) {

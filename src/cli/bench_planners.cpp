@@ -45,7 +45,7 @@ void run_bench(const BenchArgs& a) {
       xp::run_planner_benchmark(spec, hand, a.catalog, (fs::path(a.out) / "meshes").string(), eo);
   if (!eo.ranks.root()) return;
   xp::write_planner_benchmark_files(a.out, a.spec, spec, r);
-  std::fprintf(stderr, "wrote %s/{runs,traces,summary}.csv and summary.json (%zu runs)\n", a.out.c_str(),
+  std::fprintf(stderr, "wrote %s/{runs,traces,summary,curves}.csv and summary.json (%zu runs)\n", a.out.c_str(),
                r.runs.size());
 }
 

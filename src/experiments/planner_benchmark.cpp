@@ -22,6 +22,7 @@
 #include "tactigrasp/core/rng.hpp"
 #include "tactigrasp/core/units.hpp"
 #include "tactigrasp/core/yaml.hpp"
+#include "tactigrasp/geometry/families.hpp"
 #include "tactigrasp/planning/objective.hpp"
 #include "tactigrasp/planning/search_space.hpp"
 #include "tactigrasp/sim/placement.hpp"
@@ -51,6 +52,24 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// The 95 % Wilson score interval of k successes in n trials.
+std::pair<double, double> wilson_interval(int k, int n) {
+  const double z = 1.959963984540054, p = static_cast<double>(k) / n, z2n = z * z / n;
+  const double centre = (p + 0.5 * z2n) / (1 + z2n);
+  const double half = z / (1 + z2n) * std::sqrt(p * (1 - p) / n + 0.25 * z2n / n);
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+// The curves' evaluation counts: 1, then about 40 per decade (log-spaced), up to `budget`.
+std::vector<long> curve_evaluations(long budget) {
+  std::vector<long> e;
+  for (int k = 0;; ++k) {
+    const long v = std::min(budget, std::lround(std::pow(10.0, k / 40.0)));
+    if (e.empty() || v > e.back()) e.push_back(v);
+    if (v == budget) return e;
+  }
 }
 
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
@@ -107,6 +126,10 @@ const Schema<Spec>& cold_schema() {
     Schema<Spec> d("cold", "Cold starts: the reference palm moved by a pose error about the centre of mass.");
     d.field("position", &Spec::cold_position, unit::m, "translation uniform in +- this per axis");
     d.field("angle_deg", &Spec::cold_angle, unit::deg, "rotation about a uniform axis by up to +- this");
+    d.choice("space", &Spec::cold_space,
+             {{"offsets", planning::SpaceKind::offsets}, {"approach_sphere", planning::SpaceKind::approach_sphere}},
+             "offsets: local bounds about the perturbed palm; approach_sphere: every approach direction and roll, "
+             "from the reference direction turned by the pose error");
     return d;
   }();
   return schema;
@@ -144,6 +167,9 @@ const Schema<PlannerBenchmarkProblem>& problem_schema() {
     d.field("name", &P::name, "shown in the tables (required)");
     d.field("object", &P::object, "a catalog object or mesh file (or cgal_mesh)");
     d.field("cgal_mesh", &P::cgal_mesh, "a mesh of libcgal-demo's data (or object)");
+    d.field("family", &P::family, "a procedural family (geometry/families.hpp; or object, cgal_mesh)");
+    d.field("family_seed", &P::family_seed, "the family object's seed");
+    d.field("family_index", &P::family_index, "the family object's index");
     d.field("scale_to", &P::scale_to, unit::m, "> 0: the largest bounding-box side scaled to this");
     d.field("approach_dir", &P::approach, "object frame: the reference palm's side");
     d.field("roll", &P::roll, unit::rad, "the reference palm's roll about the approach");
@@ -167,6 +193,8 @@ const Schema<PlannerBenchmarkSpec>& planner_benchmark_spec_schema() {
     d.renamed("budget", "max_evaluations");
     d.field("target_epsilon", &Spec::target, unit::none, "a run succeeds when it reaches this epsilon");
     d.field("stop_at_target", &Spec::stop_at_target, "a run ends at the target");
+    d.field("curve_targets", &Spec::curve_targets,
+            "epsilons (each <= target_epsilon) of the success-versus-evaluations curves (empty: the target)");
     algorithms_field(d, "algorithms", [](auto& s) -> auto& { return s.algorithms; }, "planners run cold");
     d.block("cold", same_struct, cold_schema(), "cold starts");
     d.block("warm", same_struct, warm_schema(), "warm starts");
@@ -186,11 +214,20 @@ void PlannerBenchmarkSpec::validate() const {
   if (reference_starts < 1 || reference_max_evaluations < reference_starts)
     fail("warm.reference_max_evaluations: expected reference_max_evaluations >= reference_starts >= 1");
   if (problems.empty()) fail("problems: expected a non-empty list of problems");
+  for (double t : curve_targets)
+    if (!(t > 0 && t <= target)) fail("curve_targets: expected epsilons in (0, target_epsilon]");
   for (std::size_t i = 0; i < problems.size(); ++i) {
     const PlannerBenchmarkProblem& p = problems[i];
     const std::string at = "problems[" + std::to_string(i) + "].";
     if (p.name.empty()) fail(at + "name: expected a name");
-    if (p.object.empty() == p.cgal_mesh.empty()) fail(at + "object: give exactly one of 'object' and 'cgal_mesh'");
+    if (!p.object.empty() + !p.cgal_mesh.empty() + !p.family.empty() != 1)
+      fail(at + "object: give exactly one of 'object', 'cgal_mesh' and 'family'");
+    if (!p.family.empty()) {
+      const auto& names = geometry::family_names();
+      if (std::find(names.begin(), names.end(), p.family) == names.end())
+        fail(at + "family: unknown family '" + p.family + "'");
+      if (p.family_index < 0) fail(at + "family_index: expected an index >= 0");
+    }
     if (!(p.scale_to >= 0)) fail(at + "scale_to: expected a length >= 0");
     if (!(p.approach.norm() > 0)) fail(at + "approach_dir: expected a non-zero direction");
   }
@@ -244,11 +281,17 @@ PlannerBenchmarkResult run_planner_benchmark(const PlannerBenchmarkSpec& spec_in
       }
       object = file.string();
     }
-    geometry::ResolveOptions ro;
-    ro.catalog_path = fs::exists(catalog) ? catalog : "";
-    ro.scale_to = p.scale_to;
-    ro.recentre = p.scale_to > 0;
-    lp.object = sim::load_object(object, ro);
+    if (!p.family.empty()) {
+      const geometry::GeneratedObject g = geometry::make_family_object(p.family, p.family_seed, p.family_index);
+      lp.object = std::make_shared<const geometry::ResolvedObject>(
+          geometry::object_from_mesh(g.mesh, g.info.name, 1000, g.info.friction, g.info.mass_kg));  // the mass wins
+    } else {
+      geometry::ResolveOptions ro;
+      ro.catalog_path = fs::exists(catalog) ? catalog : "";
+      ro.scale_to = p.scale_to;
+      ro.recentre = p.scale_to > 0;
+      lp.object = sim::load_object(object, ro);
+    }
     if (ranks.root())
       for (const auto& w : lp.object->warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     const auto& obj = *lp.object;
@@ -317,7 +360,14 @@ PlannerBenchmarkResult run_planner_benchmark(const PlannerBenchmarkSpec& spec_in
       Rng rng = Rng::for_item(spec.seed, static_cast<std::uint64_t>(run.problem) * 100003u +
                                              (run.mode == "warm" ? 50000u : 0u) + run.repeat);
       planning::SearchSpace space;
-      if (run.mode == "cold") {
+      if (run.mode == "cold" && spec.cold_space == planning::SpaceKind::approach_sphere) {
+        const Pose error = pose_error(rng, spec.cold_position, spec.cold_angle, com);
+        const PlannerBenchmarkProblem& p = spec.problems[run.problem];
+        space = planning::approach_sphere_space(hand, lp.object->mesh, com, lp.reference.dofs,
+                                                error.linear() * p.approach, p.roll);
+        for (int e = 0; e < hand.eigengrasps.num_eigengrasps(); ++e)
+          space.start[e] = rng.uniform(space.lower[e], space.upper[e]);
+      } else if (run.mode == "cold") {
         sim::GraspSpec start = lp.reference;
         start.T_object_palm = pose_error(rng, spec.cold_position, spec.cold_angle, com) * lp.reference.T_object_palm;
         space = planning::make_search_space(hand, start.T_object_palm, start.dofs, com);
@@ -395,7 +445,32 @@ PlannerBenchmarkResult run_planner_benchmark(const PlannerBenchmarkSpec& spec_in
     }
   }
   res.single_thread_evaluations_per_second = total_seconds > 0 ? total_evals / total_seconds : 0.0;
+
+  std::vector<double> targets(spec.curve_targets.data(), spec.curve_targets.data() + spec.curve_targets.size());
+  if (targets.empty()) targets = {spec.target};
+  for (int p = 0; p < static_cast<int>(problems.size()); ++p)
+    for (const std::string mode : {"cold", "warm"})
+      for (const auto& alg : mode == "cold" ? spec.algorithms : spec.warm_algorithms)
+        for (double target : targets) {
+          std::vector<long> first;  // per run; -1: never
+          for (const PlannerBenchmarkRun& r : runs)
+            if (r.problem == p && r.mode == mode && r.algorithm == alg)
+              first.push_back(first_evaluation_reaching(r.start, target));
+          if (first.empty()) continue;
+          const int n = static_cast<int>(first.size());
+          for (long e : curve_evaluations(mode == "cold" ? spec.max_evaluations : spec.warm_max_evaluations)) {
+            const int k = static_cast<int>(std::count_if(first.begin(), first.end(), [e](long f) { return f > 0 && f <= e; }));
+            const auto [lo, hi] = wilson_interval(k, n);
+            res.curves.push_back({spec.problems[p].name, mode, alg, target, e, n, k, static_cast<double>(k) / n, lo, hi});
+          }
+        }
   return res;
+}
+
+long first_evaluation_reaching(const planning::StartResult& run, double target) {
+  for (const planning::TracePoint& t : run.trace)
+    if (t.best_epsilon >= target) return t.evaluation;
+  return -1;
 }
 
 json write_planner_benchmark_files(const std::string& out, const std::string& spec_path,
@@ -442,6 +517,12 @@ json write_planner_benchmark_files(const std::string& out, const std::string& sp
             << ',' << s.median_best_epsilon << ',' << s.max_best_epsilon << ',' << s.evaluations_per_second << '\n';
   }
   write_file((fs::path(out) / "summary.csv").string(), sum_csv.str());
+  std::ostringstream curves_csv;
+  curves_csv << "problem,mode,algorithm,target_epsilon,evaluations,runs,successes,success_rate,lower_95,upper_95\n";
+  for (const auto& c : res.curves)
+    curves_csv << c.problem << ',' << c.mode << ',' << c.algorithm << ',' << c.target << ',' << c.evaluations << ','
+               << c.runs << ',' << c.successes << ',' << c.success_rate << ',' << c.lower << ',' << c.upper << '\n';
+  write_file((fs::path(out) / "curves.csv").string(), curves_csv.str());
   json problems_json = json::array();
   for (const auto& p : res.problems) {
     json j = {{"name", p.problem.name}, {"paper_object", p.problem.paper}};

@@ -42,6 +42,13 @@ sim::GraspSpec SearchSpace::grasp(const Eigen::VectorXd& x, const hand::Eigengra
   const int n = eg.num_eigengrasps();
   sim::GraspSpec g;
   g.dofs = eg.dofs_from_amplitudes(x.head(n));
+  if (kind == SpaceKind::approach_sphere) {
+    const double c = std::clamp(x[n + 1], -1.0, 1.0), s = std::sqrt(1.0 - c * c);
+    const Vec3 direction(s * std::cos(x[n]), s * std::sin(x[n]), c);
+    g.T_object_palm = sim::palm_pose_facing(hand_approach, centre, direction, x[n + 2], standoff + x[n + 5],
+                                            Vec3(x[n + 3], x[n + 4], 0.0));
+    return g;
+  }
   const Vec3 t(x[n + 3], x[n + 4], x[n + 5]);
   const Pose R = make_pose_rpy(Vec3::Zero(), x[n], x[n + 1], x[n + 2]);
   g.T_object_palm = T_reference * Eigen::Translation3d(t + pivot) * R * Eigen::Translation3d(-pivot);
@@ -58,10 +65,13 @@ Eigen::VectorXd SearchSpace::to_unit(const Eigen::VectorXd& x) const {
   return u;
 }
 
-std::vector<std::string> dimension_names(const hand::HandModel& hand) {
+std::vector<std::string> dimension_names(const hand::HandModel& hand, SpaceKind kind) {
   std::vector<std::string> names;
   for (int e = 0; e < hand.eigengrasps.num_eigengrasps(); ++e) names.push_back(std::string("a").append(std::to_string(e + 1)));
-  for (const char* s : {"roll", "pitch", "yaw", "x", "y", "z"}) names.emplace_back(s);
+  if (kind == SpaceKind::approach_sphere)
+    for (const char* s : {"azimuth", "cos_polar", "roll", "x", "y", "z"}) names.emplace_back(s);
+  else
+    for (const char* s : {"roll", "pitch", "yaw", "x", "y", "z"}) names.emplace_back(s);
   return names;
 }
 
@@ -105,6 +115,27 @@ SearchSpace make_search_space(const hand::HandModel& hand, const Pose& T_object_
     s.lower[n + 3 + i] = -bounds.position;
     s.upper[n + 3 + i] = bounds.position;
   }
+  return s;
+}
+
+SearchSpace approach_sphere_space(const hand::HandModel& hand, const geometry::TriMesh& object,
+                                  const Vec3& object_centre, const Eigen::VectorXd& dofs,
+                                  const Vec3& start_direction, double start_roll, const SearchBounds& bounds) {
+  if (!start_direction.allFinite() || start_direction.norm() < 1e-12)
+    throw Error("approach sphere: the start direction must be a non-zero finite vector");
+  if (!std::isfinite(start_roll)) throw Error("approach sphere: the start roll must be a finite number");
+  // The amplitude bounds and start are those of an offsets space; only the pose dimensions differ.
+  SearchSpace s = make_search_space(hand, Pose::Identity(), dofs, object_centre, bounds);
+  const int n = hand.eigengrasps.num_eigengrasps();
+  s.kind = SpaceKind::approach_sphere;
+  s.pivot = Vec3::Zero();
+  s.centre = object_centre;
+  s.hand_approach = hand.approach_direction;
+  s.standoff = sim::palm_standoff(hand, hand.state_from_dofs(dofs), object, object_centre);
+  const Vec3 d = start_direction.normalized();
+  s.lower.segment<3>(n) = Vec3(-kPi, -1.0, -kPi);
+  s.upper.segment<3>(n) = Vec3(kPi, 1.0, kPi);
+  s.start.segment<3>(n) = Vec3(std::atan2(d.y(), d.x()), d.z(), std::remainder(start_roll, 2 * kPi));
   return s;
 }
 

@@ -22,15 +22,26 @@ double hand_reach(const hand::HandModel& hand, const hand::HandState& state) {
   return reach;
 }
 
+double palm_standoff(const hand::HandModel& hand, const hand::HandState& state, const geometry::TriMesh& object,
+                     const Vec3& centre, double clearance) {
+  double radius = 0;
+  for (const Vec3& v : object.vertices) radius = std::max(radius, (v - centre).norm());
+  return radius + hand_reach(hand, state) + clearance;
+}
+
 Pose palm_pose_from_direction(const hand::HandModel& hand, const hand::HandState& state,
                               const geometry::TriMesh& object, const Vec3& centre,
                               const Vec3& direction, double roll, double clearance) {
+  return palm_pose_facing(hand.approach_direction, centre, direction, roll,
+                          palm_standoff(hand, state, object, centre, clearance));
+}
+
+Pose palm_pose_facing(const Vec3& hand_approach, const Vec3& centre, const Vec3& direction, double roll,
+                      double distance, const Vec3& offset) {
   if (!direction.allFinite() || direction.norm() < 1e-12)
     throw Error("approach direction must be a non-zero finite vector");
   if (!std::isfinite(roll)) throw Error("roll must be a finite number");
   const Vec3 d = direction.normalized();
-  double radius = 0;
-  for (const Vec3& v : object.vertices) radius = std::max(radius, (v - centre).norm());
 
   // World approach = -d. Build R_object_palm mapping the hand's approach axis onto it.
   const Vec3 z = -d;
@@ -42,10 +53,10 @@ Pose palm_pose_from_direction(const hand::HandModel& hand, const hand::HandState
   const Mat3 R_roll = Eigen::AngleAxisd(roll, Vec3::UnitZ()).toRotationMatrix();
   // The hand's approach direction need not be its z axis: rotate it onto z first.
   const Mat3 R_hand =
-      Eigen::Quaterniond::FromTwoVectors(hand.approach_direction.normalized(), Vec3::UnitZ()).toRotationMatrix();
+      Eigen::Quaterniond::FromTwoVectors(hand_approach.normalized(), Vec3::UnitZ()).toRotationMatrix();
   Pose T = Pose::Identity();
   T.linear() = R_frame * R_roll * R_hand;
-  T.translation() = centre + d * (radius + hand_reach(hand, state) + clearance);
+  T.translation() = centre + d * distance + R_frame * offset;
   return T;
 }
 

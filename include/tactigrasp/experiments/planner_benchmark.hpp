@@ -4,7 +4,9 @@
 //   cold: from the problem's reference palm pose perturbed by a pose error (uniform
 //         translation in a cube of ±cold.position, rotation about a uniform axis through
 //         the object's centre of mass by an angle uniform in ±cold.angle_deg) and a
-//         uniform random pre-shape, local bounds around that start;
+//         uniform random pre-shape, local bounds around that start (cold.space: offsets);
+//         or (cold.space: approach_sphere) the whole sphere of approaches, from the
+//         reference direction turned by the pose error's rotation, with a random pre-shape;
 //   warm: from a nearby stable grasp, i.e. the problem's stable grasp (planned once from
 //         the unperturbed reference) moved by a smaller pose error (warm.position,
 //         warm.angle_deg), warm-start bounds.
@@ -35,6 +37,9 @@ struct PlannerBenchmarkProblem {
   Vec3 approach = Vec3::UnitX();        ///< object frame: the reference palm's side
   double roll = 0;                      ///< rad
   bool paper = false;                   ///< one of the paper's objects
+  std::string family;                   ///< or a procedural object (geometry::make_family_object)
+  std::uint64_t family_seed = 1;
+  int family_index = 0;
 };
 
 struct PlannerBenchmarkSpec {
@@ -44,7 +49,14 @@ struct PlannerBenchmarkSpec {
   double target = 0.1;
   bool stop_at_target = true;
   std::vector<std::string> algorithms;
+  /// Success-versus-evaluations curves (curves.csv) at these epsilons, each <= target
+  /// (empty: at the target alone).
+  Eigen::VectorXd curve_targets;
   double cold_position = 0.02, cold_angle = 0.174532925199433;  ///< m, rad (10 degrees)
+  /// offsets: local bounds about the perturbed reference palm; approach_sphere: the whole
+  /// sphere of approaches (planning::approach_sphere_space), starting from the reference
+  /// direction turned by the pose error's rotation.
+  planning::SpaceKind cold_space = planning::SpaceKind::offsets;
   std::vector<std::string> warm_algorithms;
   int warm_max_evaluations = 300;
   double warm_position = 0.005, warm_angle = 0.0523598775598299;  ///< m, rad (3 degrees)
@@ -86,10 +98,24 @@ struct PlannerBenchmarkSummary {
   double median_best_epsilon = 0, max_best_epsilon = 0, evaluations_per_second = 0;
 };
 
+/// One point of a success-versus-evaluations curve: of `runs` runs of (problem, mode,
+/// algorithm), `successes` reached epsilon >= target within `evaluations`, with the 95 %
+/// Wilson score interval of the success fraction.
+struct PlannerBenchmarkCurvePoint {
+  std::string problem, mode, algorithm;
+  double target = 0;
+  long evaluations = 0;
+  int runs = 0, successes = 0;
+  double success_rate = 0, lower = 0, upper = 0;
+};
+
 struct PlannerBenchmarkResult {
   std::vector<PlannerBenchmarkProblemResult> problems;
   std::vector<PlannerBenchmarkRun> runs;
   std::vector<PlannerBenchmarkSummary> summary;
+  /// Per (problem, mode, algorithm, curve target): evaluations 1, then about 40 per decade
+  /// up to the budget.
+  std::vector<PlannerBenchmarkCurvePoint> curves;
   double single_thread_evaluations_per_second = 0;
   int threads = 0;
 };
@@ -102,8 +128,12 @@ PlannerBenchmarkResult run_planner_benchmark(const PlannerBenchmarkSpec& spec, c
                                              const std::string& catalog, const std::string& mesh_dir,
                                              const ExperimentOptions& options = {});
 
-/// Writes OUT/runs.csv (one row per run), OUT/traces.csv (every improvement), OUT/summary.csv
-/// and OUT/summary.json (returned).
+/// The first evaluation of a run whose best epsilon so far is >= target (from its trace),
+/// -1 if none.
+long first_evaluation_reaching(const planning::StartResult& run, double target);
+
+/// Writes OUT/runs.csv (one row per run), OUT/traces.csv (every improvement), OUT/summary.csv,
+/// OUT/curves.csv and OUT/summary.json (returned).
 nlohmann::json write_planner_benchmark_files(const std::string& out, const std::string& spec_path,
                                              const PlannerBenchmarkSpec& spec, const PlannerBenchmarkResult& result);
 

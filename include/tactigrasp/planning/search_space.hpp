@@ -35,9 +35,24 @@ struct SearchBounds {
 /// Bounds of a warm start: shrunk around a seed grasp.
 SearchBounds warm_bounds();  ///< ±10 mm, ±7°, amplitudes ±0.3
 
+/// How the 6 pose dimensions of a point place the palm.
+enum class SpaceKind {
+  /// (roll, pitch, yaw, x, y, z): offsets about a reference palm pose (the file comment).
+  offsets,
+  /// (azimuth, cos_polar, roll, x, y, z): the whole sphere of approach directions,
+  /// uniform in area: the palm faces `centre` from the direction (sqrt(1 - c^2) cos az,
+  /// sqrt(1 - c^2) sin az, c) at `standoff` + z, rolled by roll about the approach and moved
+  /// across it by (x, y) (sim::palm_pose_facing).
+  approach_sphere,
+};
+
 struct SearchSpace {
-  Pose T_reference = Pose::Identity();  ///< palm pose in the object frame at zero offsets
-  Vec3 pivot = Vec3::Zero();            ///< rotation centre, reference palm frame
+  SpaceKind kind = SpaceKind::offsets;
+  Pose T_reference = Pose::Identity();  ///< offsets: palm pose in the object frame at zero offsets
+  Vec3 pivot = Vec3::Zero();            ///< offsets: rotation centre, reference palm frame
+  Vec3 centre = Vec3::Zero();           ///< approach_sphere: the point faced, object frame
+  double standoff = 0.0;                ///< approach_sphere: palm distance from centre at z = 0, m
+  Vec3 hand_approach = Vec3::UnitZ();   ///< approach_sphere: the hand's approach axis, palm frame
   Eigen::VectorXd lower, upper;         ///< per dimension
   Eigen::VectorXd start;                ///< the initial point (within the bounds)
   int dimension() const { return static_cast<int>(lower.size()); }
@@ -48,8 +63,9 @@ struct SearchSpace {
   Eigen::VectorXd to_unit(const Eigen::VectorXd& x) const;
 };
 
-/// Names of the dimensions: "a1".."an", "roll", "pitch", "yaw", "x", "y", "z".
-std::vector<std::string> dimension_names(const hand::HandModel& hand);
+/// Names of the dimensions: "a1".."an", then "roll", "pitch", "yaw", "x", "y", "z"
+/// (offsets) or "azimuth", "cos_polar", "roll", "x", "y", "z" (approach_sphere).
+std::vector<std::string> dimension_names(const hand::HandModel& hand, SpaceKind kind = SpaceKind::offsets);
 
 /// Least-squares amplitudes of the DOF values (exact when the DOFs lie in the span).
 Eigen::VectorXd amplitudes_from_dofs(const hand::Eigengrasps& eigengrasps, const Eigen::VectorXd& dofs);
@@ -65,6 +81,17 @@ SearchSpace make_search_space(const hand::HandModel& hand, const Pose& T_object_
 /// neighbours), starting at the seed, with `bounds` (default warm_bounds()).
 std::vector<SearchSpace> warm_start_spaces(const hand::HandModel& hand, std::span<const sim::GraspSpec> seeds,
                                            const Vec3& object_centre, const SearchBounds& bounds = warm_bounds());
+
+/// One space over the whole sphere of approaches (SpaceKind::approach_sphere) facing
+/// `object_centre`: azimuth in [-pi, pi], cos_polar in [-1, 1], roll in [-pi, pi], x, y, z
+/// in +-bounds.position, the amplitudes as make_search_space gives them around `dofs`. The
+/// standoff is palm_pose_from_direction's for the hand at `dofs`, so no link touches the
+/// object at z <= 0 in any direction. The start point is the palm facing the centre from
+/// `start_direction` with `start_roll` (wrapped into [-pi, pi]), at zero offsets. Throws
+/// tg::Error for invalid bounds, a zero start direction or a DOF vector of the wrong size.
+SearchSpace approach_sphere_space(const hand::HandModel& hand, const geometry::TriMesh& object,
+                                  const Vec3& object_centre, const Eigen::VectorXd& dofs,
+                                  const Vec3& start_direction, double start_roll, const SearchBounds& bounds = {});
 
 /// Global mode: references over the sphere of approach directions (`directions` points of
 /// a Fibonacci sphere, each with `rolls` rolls evenly over [0, pi)), palms placed by

@@ -14,10 +14,14 @@ namespace tg::sim {
 /// given state (max over link bounding spheres), metres.
 double hand_reach(const hand::HandModel& hand, const hand::HandState& state);
 
+/// The largest centre-to-vertex distance of the mesh + hand_reach(state) + clearance:
+/// a palm this far from `centre` touches the object with no link, whatever the direction.
+double palm_standoff(const hand::HandModel& hand, const hand::HandState& state, const geometry::TriMesh& object,
+                     const Vec3& centre, double clearance = 0.01);
+
 /// T_object_palm for approaching `centre` along -direction: the palm sits on the ray
-/// centre + s * direction, with s = (largest centre-to-vertex distance of the mesh) +
-/// hand_reach(state) + clearance, so no link touches the object; the approach direction
-/// points at the centre. The palm's x axis is the object's +z projected on the plane
+/// centre + s * direction, with s = palm_standoff(state, clearance), so no link touches
+/// the object; the approach direction points at the centre. The palm's x axis is the object's +z projected on the plane
 /// normal to the approach (+y if the approach is within 1e-6 rad of vertical; for the
 /// Barrett, whose fingers close along palm y, a side approach then closes horizontally
 /// around an upright object), then the palm is rolled by `roll` about the approach.
@@ -25,6 +29,14 @@ double hand_reach(const hand::HandModel& hand, const hand::HandState& state);
 Pose palm_pose_from_direction(const hand::HandModel& hand, const hand::HandState& state,
                               const geometry::TriMesh& object, const Vec3& centre,
                               const Vec3& direction, double roll, double clearance = 0.01);
+
+/// The palm of palm_pose_from_direction for a hand approaching along `hand_approach`
+/// (palm frame) at `distance` from `centre` along `direction`, then moved by `offset` in
+/// the approach frame (x: the palm's x axis before the roll, y: the right-handed partner,
+/// both across the approach; z: towards the centre). Throws tg::Error for a zero or
+/// non-finite direction or roll.
+Pose palm_pose_facing(const Vec3& hand_approach, const Vec3& centre, const Vec3& direction, double roll,
+                      double distance, const Vec3& offset = Vec3::Zero());
 
 /// A grasp: the palm pose in the object frame plus the hand's DOF values.
 struct GraspSpec {

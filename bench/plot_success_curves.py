@@ -7,9 +7,10 @@ usage: bench/plot_success_curves.py DIR [--out docs/figures] [--name planner_suc
 
 Reads DIR/curves.csv (success fraction and its 95 % Wilson band at each evaluation count,
 per problem, algorithm and curve target, written by the benchmark) and DIR/traces.csv
-(for the time to target). Writes OUT/NAME_evaluations.png (one column per problem, one
-row per target), OUT/NAME_seconds.png (the same against wall time) and prints a JSON
-report (also DIR/success_ratios.json):
+(for the time to target). Writes OUT/NAME_evaluations.png (a column pooled over the
+problems, then one per problem; one row per target; SA, RANDOM and the best NLopt algorithm
+with their 95 % Wilson band, the others as thin lines), OUT/NAME_seconds.png (the same
+against the seconds to the target) and prints a JSON report (also DIR/success_ratios.json):
 
   evaluations_at(A, s): the smallest evaluation count at which the success fraction of A,
       pooled over the problems (every run counts once), reaches s;
@@ -89,64 +90,14 @@ def main():
     algorithms = list(dict.fromkeys(c["algorithm"] for c in curves))
     targets = sorted({float(c["target_epsilon"]) for c in curves})
     repeats = sorted({int(r["repeat"]) for r in runs})
-    budget = max(int(r["evaluations"]) for r in runs) if runs else 1
+    budget = max(int(c["evaluations"]) for c in curves)
     colours = {a: plt.cm.tab20(i / max(1, len(algorithms) - 1)) for i, a in enumerate(algorithms)}
 
-    # Success against evaluations, from the benchmark's own curves.
-    fig, axes = plt.subplots(len(targets), len(problems), figsize=(3.2 * len(problems), 2.8 * len(targets)),
-                             squeeze=False, sharex=True, sharey=True)
     by = defaultdict(list)
     for c in curves:
         by[(c["problem"], c["algorithm"], float(c["target_epsilon"]))].append(c)
-    for i, t in enumerate(targets):
-        for j, p in enumerate(problems):
-            ax = axes[i][j]
-            for a in algorithms:
-                pts = by[(p, a, t)]
-                x = [int(c["evaluations"]) for c in pts]
-                ax.step(x, [float(c["success_rate"]) for c in pts], where="post", color=colours[a], lw=1.2, label=a)
-                ax.fill_between(x, [float(c["lower_95"]) for c in pts], [float(c["upper_95"]) for c in pts],
-                                step="post", color=colours[a], alpha=0.12, lw=0)
-            ax.set_xscale("log")
-            ax.set_ylim(0, 1)
-            ax.set_title(f"{p}, eps >= {t:g}", fontsize=9)
-            if i == len(targets) - 1:
-                ax.set_xlabel("evaluations")
-            if j == 0:
-                ax.set_ylabel("success fraction")
-    axes[0][-1].legend(fontsize=6, loc="upper left", ncol=1)
-    fig.tight_layout()
-    os.makedirs(args.out, exist_ok=True)
-    fig.savefig(os.path.join(args.out, f"{args.name}_evaluations.png"), dpi=110)
-    plt.close(fig)
-
-    # Time to target: success against wall seconds, from the traces.
     hits = {t: first_hits(traces, t) for t in targets}
     n = len(repeats)
-    fig, axes = plt.subplots(len(targets), len(problems), figsize=(3.2 * len(problems), 2.8 * len(targets)),
-                             squeeze=False, sharex=True, sharey=True)
-    for i, t in enumerate(targets):
-        for j, p in enumerate(problems):
-            ax = axes[i][j]
-            for a in algorithms:
-                secs = sorted(s for _, s in hits[t][(p, a)].values())
-                if not secs:
-                    continue
-                ks = np.arange(1, len(secs) + 1)
-                ax.step(secs, ks / n, where="post", color=colours[a], lw=1.2, label=a)
-                lo, hi = zip(*(wilson(k, n) for k in ks))
-                ax.fill_between(secs, lo, hi, step="post", color=colours[a], alpha=0.12, lw=0)
-            ax.set_xscale("log")
-            ax.set_ylim(0, 1)
-            ax.set_title(f"{p}, eps >= {t:g}", fontsize=9)
-            if i == len(targets) - 1:
-                ax.set_xlabel("seconds (one thread)")
-            if j == 0:
-                ax.set_ylabel("success fraction")
-    axes[0][-1].legend(fontsize=6, loc="upper left")
-    fig.tight_layout()
-    fig.savefig(os.path.join(args.out, f"{args.name}_seconds.png"), dpi=110)
-    plt.close(fig)
 
     # Pooled ratios with their bootstrap intervals, per target.
     rng = np.random.default_rng(args.seed)
@@ -197,6 +148,56 @@ def main():
                                    "sa_ratio_95_with_choice": [float(np.percentile(b, 2.5)),
                                                                float(np.percentile(b, 97.5))] if len(b) else None}
         report["targets"].append(entry)
+    # Figures: a "pooled" column, then one per problem; one row per target. SA, RANDOM and
+    # the best NLopt algorithm of the row carry their 95 % band, the others are thin lines.
+    def draw(name, xlabel, series):
+        """series(problem or None, algorithm, target) -> (x, successes) step points."""
+        cols = [None] + problems
+        fig, axes = plt.subplots(len(targets), len(cols), figsize=(3.0 * len(cols), 2.7 * len(targets)),
+                                 squeeze=False, sharex=True, sharey=True)
+        for i, entry in enumerate(report["targets"]):
+            t = entry["target_epsilon"]
+            banded = {"SA", "RANDOM", entry.get("best_nlopt", {}).get("algorithm")}
+            for j, p in enumerate(cols):
+                ax = axes[i][j]
+                runs_here = n * (len(problems) if p is None else 1)
+                for a in algorithms:
+                    x, k = series(p, a, t)
+                    if len(x) == 0:
+                        continue
+                    wide = a in banded
+                    ax.step(x, np.asarray(k) / runs_here, where="post", color=colours[a], lw=1.6 if wide else 0.7,
+                            alpha=1.0 if wide else 0.6, label=a)
+                    if wide:
+                        lo, hi = zip(*(wilson(int(v), runs_here) for v in k))
+                        ax.fill_between(x, lo, hi, step="post", color=colours[a], alpha=0.15, lw=0)
+                ax.set_xscale("log")
+                ax.set_ylim(0, 1)
+                ax.set_title(f"{'pooled' if p is None else p}, eps >= {t:g}", fontsize=9)
+                if i == len(targets) - 1:
+                    ax.set_xlabel(xlabel)
+                if j == 0:
+                    ax.set_ylabel("success fraction")
+        axes[0][0].legend(fontsize=6, loc="upper left")
+        fig.tight_layout()
+        os.makedirs(args.out, exist_ok=True)
+        fig.savefig(os.path.join(args.out, f"{args.name}_{name}.png"), dpi=110)
+        plt.close(fig)
+
+    def hit_steps(p, a, t, which):
+        values = sorted(v[which] for q in ([p] if p else problems) for v in hits[t][(q, a)].values())
+        return values, np.arange(1, len(values) + 1)
+
+    def curve_steps(p, a, t):
+        if p is None:  # pooled from the first hits: same runs, same counts as curves.csv
+            x, k = hit_steps(p, a, t, 0)
+            return [1] + x + [budget], [0] + list(k) + [len(x)]
+        pts = by[(p, a, t)]
+        return [int(c["evaluations"]) for c in pts], [int(c["successes"]) for c in pts]
+
+    draw("evaluations", "evaluations", curve_steps)
+    draw("seconds", "seconds to target (one thread)", lambda p, a, t: hit_steps(p, a, t, 1))
+
     text = json.dumps(report, indent=2)
     with open(os.path.join(args.dir, "success_ratios.json"), "w") as f:
         f.write(text + "\n")

@@ -129,7 +129,10 @@ const Schema<Spec>& cold_schema() {
     d.choice("space", &Spec::cold_space,
              {{"offsets", planning::SpaceKind::offsets}, {"approach_sphere", planning::SpaceKind::approach_sphere}},
              "offsets: local bounds about the perturbed palm; approach_sphere: every approach direction and roll, "
-             "from the reference direction turned by the pose error");
+             "from the reference direction turned by the pose error's rotation (position unused)");
+    d.field("random_frame", &Spec::cold_random_frame,
+            "approach_sphere: the sphere's coordinates in a uniformly random frame per repeat (false: poles on the "
+            "object's z axis)");
     return d;
   }();
   return schema;
@@ -167,7 +170,7 @@ const Schema<PlannerBenchmarkProblem>& problem_schema() {
     d.field("name", &P::name, "shown in the tables (required)");
     d.field("object", &P::object, "a catalog object or mesh file (or cgal_mesh)");
     d.field("cgal_mesh", &P::cgal_mesh, "a mesh of libcgal-demo's data (or object)");
-    d.field("family", &P::family, "a procedural family (geometry/families.hpp; or object, cgal_mesh)");
+    d.field("family", &P::family, "a procedural family (geometry/families.hpp; or object, cgal_mesh), unscaled");
     d.field("family_seed", &P::family_seed, "the family object's seed");
     d.field("family_index", &P::family_index, "the family object's index");
     d.field("scale_to", &P::scale_to, unit::m, "> 0: the largest bounding-box side scaled to this");
@@ -227,6 +230,7 @@ void PlannerBenchmarkSpec::validate() const {
       if (std::find(names.begin(), names.end(), p.family) == names.end())
         fail(at + "family: unknown family '" + p.family + "'");
       if (p.family_index < 0) fail(at + "family_index: expected an index >= 0");
+      if (p.scale_to > 0) fail(at + "scale_to: a family object keeps its generated size");
     }
     if (!(p.scale_to >= 0)) fail(at + "scale_to: expected a length >= 0");
     if (!(p.approach.norm() > 0)) fail(at + "approach_dir: expected a non-zero direction");
@@ -363,8 +367,14 @@ PlannerBenchmarkResult run_planner_benchmark(const PlannerBenchmarkSpec& spec_in
       if (run.mode == "cold" && spec.cold_space == planning::SpaceKind::approach_sphere) {
         const Pose error = pose_error(rng, spec.cold_position, spec.cold_angle, com);
         const PlannerBenchmarkProblem& p = spec.problems[run.problem];
+        Mat3 axes = Mat3::Identity();
+        if (spec.cold_random_frame) {
+          // A uniform rotation: a normalised 4-D normal vector as a quaternion (drawn in order).
+          const double w = rng.normal(), x = rng.normal(), y = rng.normal(), z = rng.normal();
+          axes = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
+        }
         space = planning::approach_sphere_space(hand, lp.object->mesh, com, lp.reference.dofs,
-                                                error.linear() * p.approach, p.roll);
+                                                error.linear() * p.approach, p.roll, {}, axes);
         for (int e = 0; e < hand.eigengrasps.num_eigengrasps(); ++e)
           space.start[e] = rng.uniform(space.lower[e], space.upper[e]);
       } else if (run.mode == "cold") {

@@ -45,8 +45,8 @@ sim::GraspSpec SearchSpace::grasp(const Eigen::VectorXd& x, const hand::Eigengra
   if (kind == SpaceKind::approach_sphere) {
     const double c = std::clamp(x[n + 1], -1.0, 1.0), s = std::sqrt(1.0 - c * c);
     const Vec3 direction(s * std::cos(x[n]), s * std::sin(x[n]), c);
-    g.T_object_palm = sim::palm_pose_facing(hand_approach, centre, direction, x[n + 2], standoff + x[n + 5],
-                                            Vec3(x[n + 3], x[n + 4], 0.0));
+    g.T_object_palm = T_object_sphere * sim::palm_pose_facing(hand_approach, Vec3::Zero(), direction, x[n + 2],
+                                                              standoff + x[n + 5], Vec3(x[n + 3], x[n + 4], 0.0));
     return g;
   }
   const Vec3 t(x[n + 3], x[n + 4], x[n + 5]);
@@ -120,19 +120,23 @@ SearchSpace make_search_space(const hand::HandModel& hand, const Pose& T_object_
 
 SearchSpace approach_sphere_space(const hand::HandModel& hand, const geometry::TriMesh& object,
                                   const Vec3& object_centre, const Eigen::VectorXd& dofs,
-                                  const Vec3& start_direction, double start_roll, const SearchBounds& bounds) {
+                                  const Vec3& start_direction, double start_roll, const SearchBounds& bounds,
+                                  const Mat3& sphere_axes) {
   if (!start_direction.allFinite() || start_direction.norm() < 1e-12)
     throw Error("approach sphere: the start direction must be a non-zero finite vector");
+  if (!((sphere_axes.transpose() * sphere_axes - Mat3::Identity()).norm() < 1e-9 && sphere_axes.determinant() > 0))
+    throw Error("approach sphere: the sphere's axes must be a rotation");
   if (!std::isfinite(start_roll)) throw Error("approach sphere: the start roll must be a finite number");
   // The amplitude bounds and start are those of an offsets space; only the pose dimensions differ.
   SearchSpace s = make_search_space(hand, Pose::Identity(), dofs, object_centre, bounds);
   const int n = hand.eigengrasps.num_eigengrasps();
   s.kind = SpaceKind::approach_sphere;
   s.pivot = Vec3::Zero();
-  s.centre = object_centre;
+  s.T_object_sphere.linear() = sphere_axes;
+  s.T_object_sphere.translation() = object_centre;
   s.hand_approach = hand.approach_direction;
   s.standoff = sim::palm_standoff(hand, hand.state_from_dofs(dofs), object, object_centre);
-  const Vec3 d = start_direction.normalized();
+  const Vec3 d = sphere_axes.transpose() * start_direction.normalized();
   s.lower.segment<3>(n) = Vec3(-kPi, -1.0, -kPi);
   s.upper.segment<3>(n) = Vec3(kPi, 1.0, kPi);
   s.start.segment<3>(n) = Vec3(std::atan2(d.y(), d.x()), d.z(), std::remainder(start_roll, 2 * kPi));

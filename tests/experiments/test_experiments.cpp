@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <set>
+#include <tuple>
 #include <map>
 #include <functional>
 #include <fstream>
@@ -145,7 +146,7 @@ TEST(PlannerBenchmark, SameRunsAtOneAndTwoThreadsAndSummaryCountsThem) {
   spec.warm_max_evaluations = 40;
   spec.reference_max_evaluations = 120;
   spec.reference_starts = 2;
-  spec.problems = {{"cylinder", "cylinder", "", 0, Vec3::UnitX(), 0, false}};
+  spec.problems = {{"cylinder", "cylinder", "", 0, Vec3::UnitX(), 0, false, "", 1, 0}};
   const std::string meshes = temp_file("meshes");
   const auto a = run_planner_benchmark(spec, test::barrett(), test::catalog(), meshes, quiet(1));
   const auto b = run_planner_benchmark(spec, test::barrett(), test::catalog(), meshes, quiet(2));
@@ -167,12 +168,65 @@ TEST(PlannerBenchmark, SameRunsAtOneAndTwoThreadsAndSummaryCountsThem) {
   EXPECT_EQ(j["problems"][0]["triangles"], a.problems[0].triangles);
 }
 
+// A tiny version of the shipped approach-sphere spec: its curves are monotone step functions
+// over every run, bracketed by their interval, and end at the runs' own success counts.
+TEST(PlannerBenchmark, ApproachSphereCurvesCountEveryRunAndNeverFall) {
+  PlannerBenchmarkSpec spec =
+      load_planner_benchmark_spec(std::string(TG_SOURCE_DIR) + "/problems/planning/convergence_sphere.yaml");
+  ASSERT_EQ(spec.cold_space, planning::SpaceKind::approach_sphere);
+  ASSERT_EQ(spec.curve_targets.size(), 2);
+  spec.repeats = 3;
+  spec.max_evaluations = 60;
+  spec.algorithms = {"LN_BOBYQA", "SA", "RANDOM"};
+  spec.problems.resize(2);
+  const auto res = run_planner_benchmark(spec, test::barrett(), test::catalog(), temp_file("meshes"), quiet(2));
+  ASSERT_EQ(res.runs.size(), 2u * 3 * 3);
+  std::map<std::tuple<std::string, std::string, double>, std::vector<PlannerBenchmarkCurvePoint>> curves;
+  for (const auto& c : res.curves) curves[{c.problem, c.algorithm, c.target}].push_back(c);
+  ASSERT_EQ(curves.size(), 2u * 3 * 2);
+  for (const auto& [key, pts] : curves) {
+    const auto& [problem, algorithm, target] = key;
+    EXPECT_EQ(pts.front().evaluations, 1);
+    EXPECT_EQ(pts.back().evaluations, spec.max_evaluations);
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      EXPECT_EQ(pts[i].runs, spec.repeats);
+      EXPECT_LE(pts[i].lower, pts[i].success_rate);
+      EXPECT_GE(pts[i].upper, pts[i].success_rate);
+      if (i == 0) continue;
+      EXPECT_GT(pts[i].evaluations, pts[i - 1].evaluations);
+      EXPECT_GE(pts[i].successes, pts[i - 1].successes) << problem << ' ' << algorithm;
+    }
+    // At the budget: the runs whose best epsilon reached the target, and at the run's own
+    // target the planner's first-target count says the same.
+    int reached = 0, first_target = 0;
+    for (const auto& r : res.runs) {
+      if (spec.problems[r.problem].name != problem || r.algorithm != algorithm) continue;
+      reached += r.best_epsilon >= target;
+      first_target += r.start.first_target_evaluation > 0;
+    }
+    EXPECT_EQ(pts.back().successes, reached) << problem << ' ' << algorithm << ' ' << target;
+    if (target == spec.target) {
+      EXPECT_EQ(pts.back().successes, first_target);
+    }
+  }
+  const std::string out = temp_file("bench_sphere");
+  write_planner_benchmark_files(out, "spec.yaml", spec, res);
+  std::ifstream csv(out + "/curves.csv");
+  std::size_t lines = 0;
+  for (std::string l; std::getline(csv, l);) ++lines;
+  EXPECT_EQ(lines, res.curves.size() + 1);
+}
+
 TEST(PlannerBenchmark, SpecErrorsNameTheFileAndField) {
   const std::string p = temp_file("bench_bad.yaml");
   std::ofstream(p) << "algorithms: [LN_BOBYQA, NO_SUCH]\nproblems: [{name: c, object: cylinder}]\n";
   const std::string m = message_of([&] { load_planner_benchmark_spec(p); });
   EXPECT_NE(m.find(p), std::string::npos) << m;
   EXPECT_NE(m.find("NO_SUCH"), std::string::npos) << m;
+  std::ofstream(p) << "algorithms: [SA]\nproblems: [{name: c, family: no_such_family}]\n";
+  const std::string f = message_of([&] { load_planner_benchmark_spec(p); });
+  EXPECT_NE(f.find("problems[0].family"), std::string::npos) << f;
+  EXPECT_NE(f.find("no_such_family"), std::string::npos) << f;
   EXPECT_EQ(load_planner_benchmark_spec(std::string(TG_SOURCE_DIR) + "/problems/planning/convergence.yaml")
                 .problems.empty(),
             false);
@@ -277,6 +331,7 @@ TEST(ShippedProblems, EveryFileLoads) {
       {"planning/convergence.yaml", [](const std::string& p) { load_planner_benchmark_spec(p); }},
       {"planning/convergence_eps03.yaml", [](const std::string& p) { load_planner_benchmark_spec(p); }},
       {"planning/convergence_hard.yaml", [](const std::string& p) { load_planner_benchmark_spec(p); }},
+      {"planning/convergence_sphere.yaml", [](const std::string& p) { load_planner_benchmark_spec(p); }},
       {"stability/dataset.yaml", [](const std::string& p) { load_dataset_spec(p); }},
   };
   std::set<std::string> found;

@@ -134,6 +134,49 @@ TEST(SearchSpace, ReferenceAmplitudesPivotAndBounds) {
   EXPECT_THROW(planning::make_search_space(h, T, Eigen::VectorXd::Zero(3), obj.mass.center_of_mass), Error);
 }
 
+TEST(SearchSpace, ApproachSphereCoversEveryDirectionFacingTheCentre) {
+  const auto& h = barrett();
+  const auto& obj = catalog_object("mug");
+  const Vec3 c = obj.mass.center_of_mass;
+  const Eigen::VectorXd dofs = h.default_dofs();
+  const Vec3 from = Vec3(1, -2, 0.5).normalized();
+  const auto s = planning::approach_sphere_space(h, obj.mesh, c, dofs, from, 4.0);
+  ASSERT_EQ(s.kind, planning::SpaceKind::approach_sphere);
+  ASSERT_EQ(s.dimension(), 8);
+  EXPECT_EQ(planning::dimension_names(h, s.kind)[3], "cos_polar");
+  // In the object's own frame the start is palm_pose_from_direction's palm (the roll wrapped by 2 pi).
+  const Pose T = sim::palm_pose_from_direction(h, h.state_from_dofs(dofs), obj.mesh, c, from, 4.0);
+  EXPECT_LT((s.grasp(s.start, h.eigengrasps).T_object_palm.matrix() - T.matrix()).norm(), 1e-9);
+  EXPECT_NEAR(s.start[4], 4.0 - 2 * kPi, 1e-12);
+  // Bounds: the whole sphere in area-uniform coordinates, every roll.
+  EXPECT_DOUBLE_EQ(s.lower[2], -kPi);
+  EXPECT_DOUBLE_EQ(s.upper[2], kPi);
+  EXPECT_DOUBLE_EQ(s.lower[3], -1.0);
+  EXPECT_DOUBLE_EQ(s.upper[3], 1.0);
+  // In any frame, the start faces the centre from `from`; anywhere in the box the approach
+  // axis points along -direction, the palm sits at standoff + z along it and (x, y) across.
+  const Mat3 axes = Eigen::AngleAxisd(1.1, Vec3(0.3, -1, 2).normalized()).toRotationMatrix();
+  const auto r = planning::approach_sphere_space(h, obj.mesh, c, dofs, from, 4.0, {}, axes);
+  const Pose Tr = r.grasp(r.start, h.eigengrasps).T_object_palm;
+  EXPECT_LT((Tr.translation() - (c + r.standoff * from)).norm(), 1e-9);
+  EXPECT_LT((Tr.linear() * h.approach_direction.normalized() + from).norm(), 1e-9);
+  Rng rng(3);
+  for (const auto* space : {&s, &r})
+    for (int i = 0; i < 50; ++i) {
+      Eigen::VectorXd x(8);
+      for (int k = 0; k < 8; ++k) x[k] = rng.uniform(space->lower[k], space->upper[k]);
+      const auto g = space->grasp(x, h.eigengrasps);
+      const double sin_polar = std::sqrt(1 - x[3] * x[3]);
+      const Vec3 d = space->T_object_sphere.linear() * Vec3(sin_polar * std::cos(x[2]), sin_polar * std::sin(x[2]), x[3]);
+      EXPECT_LT((g.T_object_palm.linear() * h.approach_direction.normalized() + d).norm(), 1e-9);
+      const Vec3 p = g.T_object_palm.translation() - c;
+      EXPECT_NEAR(p.dot(d), space->standoff + x[7], 1e-9);
+      EXPECT_NEAR((p - p.dot(d) * d).norm(), std::hypot(x[5], x[6]), 1e-9);
+    }
+  EXPECT_THROW(planning::approach_sphere_space(h, obj.mesh, c, dofs, Vec3::Zero(), 0.0), Error);
+  EXPECT_THROW(planning::approach_sphere_space(h, obj.mesh, c, dofs, from, 0.0, {}, 2 * axes), Error);
+}
+
 TEST(Planner, PoorStartsReachEpsilonAboveTenthWithinBudget) {
   for (const auto& [name, dir] : {std::pair{"cylinder", Vec3(1, 0, 1)}, std::pair{"box", Vec3(1, 0, 0)}}) {
     const Problem p = poor_start(name, dir);

@@ -6,7 +6,8 @@
 //         the object's centre of mass by an angle uniform in ±cold.angle_deg) and a
 //         uniform random pre-shape, local bounds around that start (cold.space: offsets);
 //         or (cold.space: approach_sphere) the whole sphere of approaches, from the
-//         reference direction turned by the pose error's rotation, with a random pre-shape;
+//         reference direction turned by the pose error's rotation, with a random pre-shape
+//         (and, with cold.random_frame, the sphere's coordinates in a random frame);
 //   warm: from a nearby stable grasp, i.e. the problem's stable grasp (planned once from
 //         the unperturbed reference) moved by a smaller pose error (warm.position,
 //         warm.angle_deg), warm-start bounds.
@@ -57,6 +58,11 @@ struct PlannerBenchmarkSpec {
   /// sphere of approaches (planning::approach_sphere_space), starting from the reference
   /// direction turned by the pose error's rotation.
   planning::SpaceKind cold_space = planning::SpaceKind::offsets;
+  /// approach_sphere: the sphere's coordinates in a uniformly random frame per repeat (the
+  /// same for every algorithm), so no algorithm profits from their alignment with the
+  /// object (GN_DIRECT_L samples the box centre first: in the object's frame, a level side
+  /// approach); false: poles on the object's z axis.
+  bool cold_random_frame = false;
   std::vector<std::string> warm_algorithms;
   int warm_max_evaluations = 300;
   double warm_position = 0.005, warm_angle = 0.0523598775598299;  ///< m, rad (3 degrees)

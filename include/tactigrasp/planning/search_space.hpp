@@ -40,9 +40,9 @@ enum class SpaceKind {
   /// (roll, pitch, yaw, x, y, z): offsets about a reference palm pose (the file comment).
   offsets,
   /// (azimuth, cos_polar, roll, x, y, z): the whole sphere of approach directions,
-  /// uniform in area: the palm faces `centre` from the direction (sqrt(1 - c^2) cos az,
-  /// sqrt(1 - c^2) sin az, c) at `standoff` + z, rolled by roll about the approach and moved
-  /// across it by (x, y) (sim::palm_pose_facing).
+  /// uniform in area: in the frame T_object_sphere, the palm faces its origin from the
+  /// direction (sqrt(1 - c^2) cos az, sqrt(1 - c^2) sin az, c) at `standoff` + z, rolled by
+  /// roll about the approach and moved across it by (x, y) (sim::palm_pose_facing).
   approach_sphere,
 };
 
@@ -50,7 +50,8 @@ struct SearchSpace {
   SpaceKind kind = SpaceKind::offsets;
   Pose T_reference = Pose::Identity();  ///< offsets: palm pose in the object frame at zero offsets
   Vec3 pivot = Vec3::Zero();            ///< offsets: rotation centre, reference palm frame
-  Vec3 centre = Vec3::Zero();           ///< approach_sphere: the point faced, object frame
+  /// approach_sphere: the sphere's frame in the object frame (origin: the point faced)
+  Pose T_object_sphere = Pose::Identity();
   double standoff = 0.0;                ///< approach_sphere: palm distance from centre at z = 0, m
   Vec3 hand_approach = Vec3::UnitZ();   ///< approach_sphere: the hand's approach axis, palm frame
   Eigen::VectorXd lower, upper;         ///< per dimension
@@ -83,15 +84,19 @@ std::vector<SearchSpace> warm_start_spaces(const hand::HandModel& hand, std::spa
                                            const Vec3& object_centre, const SearchBounds& bounds = warm_bounds());
 
 /// One space over the whole sphere of approaches (SpaceKind::approach_sphere) facing
-/// `object_centre`: azimuth in [-pi, pi], cos_polar in [-1, 1], roll in [-pi, pi], x, y, z
-/// in +-bounds.position, the amplitudes as make_search_space gives them around `dofs`. The
-/// standoff is palm_pose_from_direction's for the hand at `dofs`, so no link touches the
-/// object at z <= 0 in any direction. The start point is the palm facing the centre from
-/// `start_direction` with `start_roll` (wrapped into [-pi, pi]), at zero offsets. Throws
-/// tg::Error for invalid bounds, a zero start direction or a DOF vector of the wrong size.
+/// `object_centre`, its coordinates in the frame `sphere_axes` (object frame; the identity
+/// puts the poles on the object's z axis and roll 0 levels the palm's x with it): azimuth
+/// in [-pi, pi], cos_polar in [-1, 1], roll in [-pi, pi], x, y, z in +-bounds.position, the
+/// amplitudes as make_search_space gives them around `dofs`. The standoff is
+/// palm_pose_from_direction's for the hand at `dofs`, so no link touches the object at
+/// z <= 0 in any direction. The start point is the palm facing the centre from
+/// `start_direction` (object frame) with `start_roll` (in the sphere's frame, wrapped into
+/// [-pi, pi]), at zero offsets. Throws tg::Error for invalid bounds, a zero start direction,
+/// a `sphere_axes` that is not a rotation or a DOF vector of the wrong size.
 SearchSpace approach_sphere_space(const hand::HandModel& hand, const geometry::TriMesh& object,
                                   const Vec3& object_centre, const Eigen::VectorXd& dofs,
-                                  const Vec3& start_direction, double start_roll, const SearchBounds& bounds = {});
+                                  const Vec3& start_direction, double start_roll, const SearchBounds& bounds = {},
+                                  const Mat3& sphere_axes = Mat3::Identity());
 
 /// Global mode: references over the sphere of approach directions (`directions` points of
 /// a Fibonacci sphere, each with `rolls` rolls evenly over [0, pi)), palms placed by

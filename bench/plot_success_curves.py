@@ -91,7 +91,8 @@ def main():
     targets = sorted({float(c["target_epsilon"]) for c in curves})
     repeats = sorted({int(r["repeat"]) for r in runs})
     budget = max(int(c["evaluations"]) for c in curves)
-    colours = {a: plt.cm.tab20(i / max(1, len(algorithms) - 1)) for i, a in enumerate(algorithms)}
+    colours = {a: plt.cm.tab10(i % 10) for i, a in enumerate(a for a in algorithms if a not in ("SA", "RANDOM"))}
+    colours.update({"SA": "black", "RANDOM": plt.cm.tab10(9)})  # the baselines stand apart
 
     by = defaultdict(list)
     for c in curves:

@@ -10,7 +10,7 @@
 #       repeat (the same for every algorithm), so no algorithm profits from their alignment
 #       with the upright object: GN_DIRECT_L, which ignores the start, samples the box
 #       centre and its neighbours first, in the object's frame level side approaches that
-#       reach the target within 4-35 evaluations on each of these objects. The approach_dir
+#       reach epsilon 0.3 at evaluation 18-34 on four of these five objects. The approach_dir
 #       of each problem is a side where no good grasp is (the underside of a base, the top
 #       of a rim), so a start is far from any good grasp.
 # A run succeeds when it reaches epsilon >= target_epsilon within max_evaluations; curves

@@ -364,23 +364,21 @@ PlannerBenchmarkResult run_planner_benchmark(const PlannerBenchmarkSpec& spec_in
       Rng rng = Rng::for_item(spec.seed, static_cast<std::uint64_t>(run.problem) * 100003u +
                                              (run.mode == "warm" ? 50000u : 0u) + run.repeat);
       planning::SearchSpace space;
-      if (run.mode == "cold" && spec.cold_space == planning::SpaceKind::approach_sphere) {
+      if (run.mode == "cold") {
         const Pose error = pose_error(rng, spec.cold_position, spec.cold_angle, com);
-        const PlannerBenchmarkProblem& p = spec.problems[run.problem];
-        Mat3 axes = Mat3::Identity();
-        if (spec.cold_random_frame) {
-          // A uniform rotation: a normalised 4-D normal vector as a quaternion (drawn in order).
-          const double w = rng.normal(), x = rng.normal(), y = rng.normal(), z = rng.normal();
-          axes = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
+        if (spec.cold_space == planning::SpaceKind::approach_sphere) {
+          const PlannerBenchmarkProblem& p = spec.problems[run.problem];
+          Mat3 axes = Mat3::Identity();
+          if (spec.cold_random_frame) {
+            // A uniform rotation: a normalised 4-D normal vector as a quaternion (drawn in order).
+            const double w = rng.normal(), x = rng.normal(), y = rng.normal(), z = rng.normal();
+            axes = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
+          }
+          space = planning::approach_sphere_space(hand, lp.object->mesh, com, lp.reference.dofs,
+                                                  error.linear() * p.approach, p.roll, {}, axes);
+        } else {
+          space = planning::make_search_space(hand, error * lp.reference.T_object_palm, lp.reference.dofs, com);
         }
-        space = planning::approach_sphere_space(hand, lp.object->mesh, com, lp.reference.dofs,
-                                                error.linear() * p.approach, p.roll, {}, axes);
-        for (int e = 0; e < hand.eigengrasps.num_eigengrasps(); ++e)
-          space.start[e] = rng.uniform(space.lower[e], space.upper[e]);
-      } else if (run.mode == "cold") {
-        sim::GraspSpec start = lp.reference;
-        start.T_object_palm = pose_error(rng, spec.cold_position, spec.cold_angle, com) * lp.reference.T_object_palm;
-        space = planning::make_search_space(hand, start.T_object_palm, start.dofs, com);
         for (int e = 0; e < hand.eigengrasps.num_eigengrasps(); ++e)
           space.start[e] = rng.uniform(space.lower[e], space.upper[e]);
       } else {

@@ -99,7 +99,7 @@ if(TARGET test_cli)
 endif()
 
 # The committed reference pages of the problem-file formats equal what the schemas generate.
-foreach(page adjust-spec closed-loop-problem dataset-spec experience-spec hand-force-limits lift-batch-spec lift-options patches-spec planner-benchmark-spec)
+foreach(page adjust-spec closed-loop-problem dataset-spec experience-spec hand-force-limits lift-batch-spec lift-options patches-spec planner-benchmark-spec robustness)
   add_test(NAME reference_${page} COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:tactigrasp_cli> -DPAGE=${page}
     -DDOC=${PROJECT_SOURCE_DIR}/docs/reference/${page}.md -DOUT=${CMAKE_CURRENT_BINARY_DIR}/reference_${page}.md
     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_reference.cmake)

@@ -124,6 +124,9 @@ Quality grasp_quality(const Scene& s, const py::object& grasp, const std::string
   qo.validate();
   const quality::MeasureRegistry measures = quality::MeasureRegistry::builtin();
   const quality::Measure& m = measures.get(measure, "measure");
+  if (m.over_pose_errors)
+    throw py::value_error("measure: '" + measure + "' is taken over pose errors of the object, a planner measure "
+                          "(Scene.plan), not one of an executed grasp");
   py::gil_scoped_release release;
   std::lock_guard lock(*s.mutex);
   const sim::GraspQualityReport r = sim::evaluate_grasp(*s.scene, g.result, qo);

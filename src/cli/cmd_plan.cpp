@@ -44,7 +44,7 @@ json grasp_json(const planning::PlannedGrasp& p, const hand::HandModel& hand) {
   const auto names = planning::dimension_names(hand);
   for (std::size_t i = 0; i < names.size(); ++i) x[names[i]] = p.x[static_cast<int>(i)];
   const auto& e = p.evaluation;
-  return {{"status", planning::to_string(e.status)},
+  json j = {{"status", planning::to_string(e.status)},
           {"epsilon", e.epsilon},
           {"volume", e.volume_computed ? json(e.volume) : json(nullptr)},
           {"energy", e.energy},
@@ -54,6 +54,8 @@ json grasp_json(const planning::PlannedGrasp& p, const hand::HandModel& hand) {
           {"palm", {{"position", {t.x(), t.y(), t.z()}}, {"orientation_xyzw", {q.x(), q.y(), q.z(), q.w()}}}},
           {"dofs", dofs},
           {"x", x}};
+  if (e.robust) j["robust"] = *e.robust;  // a robust measure's value over the pose errors
+  return j;
 }
 
 json trace_json(const std::vector<planning::TracePoint>& trace) {
@@ -66,6 +68,7 @@ struct PlanArgs {
   GraspArgs grasp;
   std::string warm_file;
   std::string measure = "epsilon";
+  std::vector<std::string> robustness;  ///< key=value on the robust measure's options
   bool local = false, global = false;
   int directions = 12, rolls = 2;
   std::optional<double> position_bound, angle_bound, amplitude_bound;
@@ -90,6 +93,9 @@ planning::SearchBounds bounds_from(const PlanArgs& a, planning::SearchBounds b) 
 void run_plan_patches(const PlanArgs& a, const CLI::App& cmd) {
   for (const char* o : {"--object", "--grasp", "--from-grasp", "--approach-dir", "--global", "--scale-to", "--spread"})
     if (cmd.count(o)) throw Error(std::string(o) + ": not with --patches (the patch file holds the grasp and frame)");
+  if (quality::MeasureRegistry::builtin().get(a.measure, "--measure").over_pose_errors)
+    throw Error("--measure " + a.measure + ": not with --patches (the patches are the explored surface, not an "
+                "object to displace)");
   const hand::HandModel hand = hand::HandModel::load(a.grasp.hand);
   const planning::PatchSet set = planning::load_patch_set(a.patches);
   planning::AdjustmentPlanOptions o;
@@ -160,6 +166,16 @@ void run_plan(PlanArgs a) {
             : !a.warm_file.empty() && !a.local ? planning::PlanMode::warm
                                                : planning::PlanMode::local;
   so.measure = a.measure;
+  const bool robust = quality::MeasureRegistry::builtin().get(a.measure, "--measure").over_pose_errors;
+  if (!robust && !a.robustness.empty())
+    throw Error("--robustness: only with a robust measure (--measure robust_epsilon)");
+  for (const std::string& kv : a.robustness) {
+    try {
+      sim::robustness_schema().set(so.robustness, kv);
+    } catch (const Error& e) {
+      throw Error("--robustness " + kv + ": " + e.what());
+    }
+  }
   so.approach = !a.grasp.no_approach;
   so.bounds = bounds_from(a, planning::default_bounds(so.mode));
   so.directions = a.directions;
@@ -192,6 +208,7 @@ void run_plan(PlanArgs a) {
   j["algorithm"] = po.algorithm;
   if (po.algorithm.rfind("GN_MLSL", 0) == 0) j["local_algorithm"] = po.local_algorithm;
   j["measure"] = a.measure;
+  if (robust) j["robustness"] = sim::robustness_schema().to_json(so.robustness);
   j["mode"] = planning::to_string(so.mode);
   j["spaces"] = spaces.size();
   j["starts"] = sp.starts;
@@ -261,6 +278,10 @@ void add_plan_commands(CLI::App& app) {
   cmd->add_option("--measure", a->measure, measure_help)
       ->check(CLI::IsMember(measures.names()))
       ->capture_default_str();
+  cmd->add_option("--robustness", a->robustness,
+                  "A robust measure's option, e.g. --robustness samples=32 --robustness statistic=quantile "
+                  "--robustness theta_deg=[-10,10] (repeatable; keys: tactigrasp schema robustness)")
+      ->allow_extra_args(false);
   cmd->add_flag("--local", a->local, "Local mode (default): bounds around the start pose");
   cmd->add_flag("--global", a->global, "Global mode: references over the sphere of approach directions");
   cmd->add_option("--directions", a->directions, "Global mode: approach directions")->capture_default_str();

@@ -16,6 +16,7 @@
 #include "tactigrasp/experiments/dataset.hpp"
 #include "tactigrasp/hand/force_limits.hpp"
 #include "tactigrasp/physics/lift_yaml.hpp"
+#include "tactigrasp/sim/robustness.hpp"
 
 namespace tg::cli {
 
@@ -34,6 +35,7 @@ const std::map<std::string, Page>& pages() {
       {"lift-batch-spec", [] { return experiments::lift_batch_spec_schema().markdown(); }},
       {"lift-options", [] { return physics::lift_options_schema().markdown(); }},
       {"hand-force-limits", [] { return hand::force_limits_schema().markdown(); }},
+      {"robustness", [] { return sim::robustness_schema().markdown(); }},
   };
   return p;
 }

@@ -9,6 +9,7 @@
 #include "tactigrasp/core/schema.hpp"
 #include "tactigrasp/core/yaml.hpp"
 #include "tactigrasp/experience/database.hpp"
+#include "tactigrasp/quality/measure.hpp"
 #include "experience/spec_json.hpp"
 
 namespace tg::experience {
@@ -98,6 +99,12 @@ void ExperienceSpec::validate() const {
     throw Error("experience::ExperienceSpec.planner.candidates: expected >= stable_grasps_per_object (" +
                 std::to_string(stable_grasps_per_object) + ")");
   if (min_pads < 0) throw Error("experience::ExperienceSpec.planner.min_pads: expected >= 0");
+  quality::MeasureRegistry::builtin().get(measure, "experience::ExperienceSpec.planner.measure");
+  try {
+    robustness.validate();
+  } catch (const Error& e) {
+    throw Error(std::string("experience::ExperienceSpec.planner.") + e.what());
+  }
   space.validate();
   if (!(mu >= 0 && std::isfinite(mu))) throw Error("experience::ExperienceSpec.quality.mu: expected a finite value >= 0");
   if (cone_edges < 3) throw Error("experience::ExperienceSpec.quality.cone_edges: expected >= 3");
@@ -155,6 +162,8 @@ const Schema<ExperienceSpec>& planner_block_schema() {
     d.field("approach_dir", &S::approach_dir, "object frame: the palm starts on this side");
     d.field("roll_deg", &S::roll, unit::deg, "palm roll about the approach");
     d.field("algorithm", &S::algorithm, "a planner of planning::PlannerRegistry");
+    d.field("measure", &S::measure, "the quality maximised: epsilon, volume, graspit or robust_epsilon");
+    d.block("robustness", &S::robustness, sim::robustness_schema(), "pose errors and statistic of robust_epsilon");
     d.field("max_evaluations", &S::max_evaluations, "quality evaluations per start");
     d.renamed("evaluations", "max_evaluations");
     d.field("starts", &S::starts, "planner restarts");
@@ -215,10 +224,15 @@ const Schema<ExperienceSpec>& experience_spec_schema() {
 }
 
 // The settings a database records: every key but where the hand and catalog were found
-// and the transaction size, which do not change what is built.
+// and the transaction size, which do not change what is built. The planner's measure is
+// recorded only when it is not epsilon and its robustness only when the measure reads it,
+// so databases built before the planner had them keep matching their spec.
 std::string ExperienceSpec::to_json() const {
   nlohmann::json j = experience_spec_schema().to_json(*this);
   j.erase("hand"), j.erase("catalog"), j.erase("batch");
+  auto& planner = j.at("planner");
+  if (!quality::MeasureRegistry::builtin().get(measure, "planner.measure").over_pose_errors) planner.erase("robustness");
+  if (measure == "epsilon") planner.erase("measure");
   return j.dump();
 }
 

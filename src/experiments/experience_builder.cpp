@@ -52,6 +52,9 @@ std::vector<StableGrasp> plan_stable_grasps(const ExperienceSpec& spec, const si
   const auto& obj = scene.object();
   const sim::GraspQuality quality = spec_quality(spec, obj);
   planning::ObjectiveOptions oo;
+  oo.measure = spec.measure;
+  oo.robustness = spec.robustness;
+  oo.T_world_object = scene.nominal_object_pose();
   oo.mu = spec.mu;
   oo.cone_edges = spec.cone_edges;
   oo.use_table = true;
@@ -77,6 +80,7 @@ std::vector<StableGrasp> plan_stable_grasps(const ExperienceSpec& spec, const si
   struct Candidate {
     StableGrasp grasp;
     int pads = 0;
+    double score = 0;  ///< epsilon on the table, or the planner's robust value
   };
   std::vector<Candidate> candidates;
   for (const auto& planned : plan.best) {
@@ -101,14 +105,16 @@ std::vector<StableGrasp> plan_stable_grasps(const ExperienceSpec& spec, const si
     s.epsilon = q.epsilon;
     s.volume = q.volume;
     c.pads = reading.pads_in_contact;
+    c.score = planned.evaluation.robust.value_or(q.epsilon);
     candidates.push_back(std::move(c));
   }
-  // Seen by enough pads first, then by epsilon on the table (stable: planner order on ties).
+  // Seen by enough pads first, then by epsilon on the table, or by the robust value for a
+  // robust measure (stable: planner order on ties).
   std::stable_sort(candidates.begin(), candidates.end(), [&](const Candidate& a, const Candidate& b) {
     const bool sa = a.pads >= spec.min_pads, sb = b.pads >= spec.min_pads;
     if (sa != sb) return sa;
     if (!sa && a.pads != b.pads) return a.pads > b.pads;
-    return a.grasp.epsilon > b.grasp.epsilon;
+    return a.score > b.score;
   });
   const int kept = std::min<int>(spec.stable_grasps_per_object, static_cast<int>(candidates.size()));
   if (kept < spec.stable_grasps_per_object)

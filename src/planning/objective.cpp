@@ -1,5 +1,6 @@
 #include "tactigrasp/planning/objective.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -29,6 +30,7 @@ void ObjectiveOptions::validate() const {
   if (use_table && !(table_normal.allFinite() && table_normal.norm() > 0 && std::isfinite(table_offset)))
     throw Error("ObjectiveOptions.table_normal/table_offset: expected a finite non-zero normal and a finite offset");
   autograsp.validate();
+  robustness.validate();
 }
 
 namespace {
@@ -47,6 +49,13 @@ Objective::Objective(const hand::HandModel& hand, const geometry::TriMesh& objec
   wrench_options_.cone_edges = options_.cone_edges;
   if (options_.torque_scale > 0) wrench_options_.torque_scale = options_.torque_scale;
   wrench_options_.validate();
+  if (measure_.over_pose_errors) {
+    const sim::RobustnessOptions& r = options_.robustness;
+    pose_errors_ = sim::sample_pose_errors(r.range, r.distribution, r.samples, r.seed);
+    const Pose& T = options_.T_world_object;
+    const Pose T_inv = T.inverse();
+    for (const sim::PoseError& e : pose_errors_) displaced_.push_back(T_inv * sim::apply_pose_error(T, e, T * center_of_mass));
+  }
 
   // Area-weighted surface samples: cumulative areas, then a seeded draw per sample.
   std::vector<double> cumulative(object.num_faces());
@@ -96,42 +105,75 @@ double Objective::contact_energy(const Pose& T_object_palm, const hand::Kinemati
   return sum / static_cast<double>(hand_.virtual_contacts.size());
 }
 
+Objective::Execution Objective::execute(const sim::GraspSpec& grasp, collision::World& world, bool full) const {
+  Execution x;
+  const hand::HandState start = hand_.state_from_dofs(grasp.dofs);
+  x.grasp = sim::autograsp(hand_, world, grasp.T_object_palm, start, options_.autograsp);
+  if (x.grasp.status == sim::AutograspStatus::in_collision_at_start) return x;
+  quality::Contact prototype;
+  prototype.mu = options_.mu;
+  prototype.model = quality::ContactModel::point;
+  const auto contacts = sim::quality_contacts(x.grasp.contacts, world.object_pose(), prototype);
+  if (contacts.empty()) return x;
+  // The same path as `tactigrasp quality`: build the wrench set, then evaluate it.
+  const quality::WrenchSetResult ws = quality::build_wrench_set(contacts, wrench_options_);
+  if (ws.status == quality::WrenchStatus::ok) {
+    quality::QualityOptions qo;
+    qo.epsilon_only = !full && !measure_.needs_volume;
+    x.quality = quality::evaluate(ws.wrenches, qo);
+  }
+  return x;
+}
+
+namespace {
+bool in_force_closure(const quality::QualityResult& q) {
+  return q.status == quality::QualityStatus::ok && q.epsilon > 0;
+}
+}  // namespace
+
+std::vector<double> Objective::sample_values(const sim::GraspSpec& grasp, collision::World& world) const {
+  std::vector<double> values;
+  values.reserve(displaced_.size());
+  for (const Pose& T_object_displaced : displaced_) {
+    world.set_object_pose(T_object_displaced);
+    const quality::QualityResult q = execute(grasp, world, false).quality;
+    values.push_back(in_force_closure(q) ? measure_.value(q) : 0.0);
+  }
+  world.set_object_pose(Pose::Identity());
+  return values;
+}
+
 Evaluation Objective::evaluate(const sim::GraspSpec& grasp, collision::World& world, bool full) const {
   Evaluation e;
-  const hand::HandState start = hand_.state_from_dofs(grasp.dofs);
-  const sim::AutograspResult r = sim::autograsp(hand_, world, grasp.T_object_palm, start, options_.autograsp);
+  const Execution x = execute(grasp, world, full);
+  const sim::AutograspResult& r = x.grasp;
   e.grasp_status = r.status;
   if (r.status == sim::AutograspStatus::in_collision_at_start) {
     e.status = EvaluationStatus::infeasible;
     e.energy = options_.infeasible_energy;
     return e;
   }
-  quality::Contact prototype;
-  prototype.mu = options_.mu;
-  prototype.model = quality::ContactModel::point;
-  const auto contacts = sim::quality_contacts(r.contacts, Pose::Identity(), prototype);
-  e.contacts = static_cast<int>(contacts.size());
-  quality::QualityResult q;
-  if (!contacts.empty()) {
-    // The same path as `tactigrasp quality`: build the wrench set, then evaluate it.
-    const quality::WrenchSetResult ws = quality::build_wrench_set(contacts, wrench_options_);
-    if (ws.status == quality::WrenchStatus::ok) {
-      quality::QualityOptions qo;
-      qo.epsilon_only = !full && !measure_.needs_volume;
-      q = quality::evaluate(ws.wrenches, qo);
-    }
-  }
+  const quality::QualityResult& q = x.quality;
+  e.contacts = static_cast<int>(std::count_if(r.contacts.begin(), r.contacts.end(), [](const sim::Contact& c) {
+    return c.body == collision::Body::object;
+  }));
   e.epsilon = q.epsilon;
   e.volume = q.volume;
   e.volume_computed = q.volume_computed;
-  if (q.status == quality::QualityStatus::ok && q.epsilon > 0) {
+  if (in_force_closure(q)) {
     e.status = EvaluationStatus::force_closure;
-    e.energy = -(measure_.energy_scale * measure_.value(q));
+    if (measure_.over_pose_errors) {
+      e.robust = sim::robust_statistic(sample_values(grasp, world), options_.robustness);
+      e.energy = -(measure_.energy_scale * *e.robust);
+    } else {
+      e.energy = -(measure_.energy_scale * measure_.value(q));
+    }
     return e;
   }
   // GraspIt! (guided autograsp energy) scores the pre-grasp state: the pre-shaped hand
   // where the approach stopped, before the fingers close.
   e.status = EvaluationStatus::no_force_closure;
+  const hand::HandState start = hand_.state_from_dofs(grasp.dofs);
   const Pose T_pre = grasp.T_object_palm * Eigen::Translation3d(hand_.approach_direction.normalized() * r.approach_travel);
   e.contact_energy = contact_energy(T_pre, hand_.forward_kinematics(start));
   e.energy = e.contact_energy;

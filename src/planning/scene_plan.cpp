@@ -26,16 +26,15 @@ void ScenePlanOptions::validate() const {
   if (mode == PlanMode::global && (directions < 1 || rolls < 1))
     throw Error("directions, rolls: expected >= 1 in global mode");
   if (starts < 0) throw Error("starts: expected >= 0 (0: one per search space)");
+  robustness.validate();
 }
 
-ScenePlan plan_in_scene(const sim::Scene& scene, const sim::GraspSpec& reference, const ScenePlanOptions& o) {
-  o.validate();
-  const auto& hand = scene.hand();
-  const auto& obj = scene.object();
-  const Vec3& com = obj.mass.center_of_mass;
+ObjectiveOptions scene_objective_options(const sim::Scene& scene, const ScenePlanOptions& o) {
   ObjectiveOptions oo;
   oo.measure = o.measure;
-  oo.mu = obj.info.friction;
+  oo.robustness = o.robustness;
+  oo.T_world_object = scene.nominal_object_pose();
+  oo.mu = scene.object().info.friction;
   oo.autograsp.approach = o.approach;
   if (const auto& table = scene.table()) {
     // The table half-space n.x <= offset of the world, in the object frame.
@@ -44,7 +43,15 @@ ScenePlan plan_in_scene(const sim::Scene& scene, const sim::GraspSpec& reference
     oo.table_normal = T.linear().transpose() * table->normal;
     oo.table_offset = table->offset - table->normal.dot(T.translation());
   }
-  const Objective objective(hand, obj.mesh, com, oo);
+  return oo;
+}
+
+ScenePlan plan_in_scene(const sim::Scene& scene, const sim::GraspSpec& reference, const ScenePlanOptions& o) {
+  o.validate();
+  const auto& hand = scene.hand();
+  const auto& obj = scene.object();
+  const Vec3& com = obj.mass.center_of_mass;
+  const Objective objective(hand, obj.mesh, com, scene_objective_options(scene, o));
   const SearchBounds bounds = o.bounds.value_or(default_bounds(o.mode));
   ScenePlan out;
   if (o.mode == PlanMode::global)

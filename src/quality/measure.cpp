@@ -21,6 +21,9 @@ MeasureRegistry MeasureRegistry::builtin() {
                    [](const QualityResult& q) { return q.volume; }});
   r.add("graspit", weighted_sum(kGraspItEpsilonWeight, kGraspItVolumeWeight,
                                 "GraspIt!'s autograsp quality: 100 epsilon + 30 volume"));
+  r.add("robust_epsilon", {"epsilon's mean or quantile over sampled object pose errors (the planner's robustness "
+                           "options)",
+                           false, kGraspItEpsilonWeight, [](const QualityResult& q) { return q.epsilon; }, true});
   return r;
 }
 

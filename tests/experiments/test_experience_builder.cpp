@@ -328,6 +328,38 @@ TEST(ExperienceBuild, TheRecordedSpecReadsBackAsItself) {
   EXPECT_EQ(load_experience(old).spec.to_json(), small_spec().to_json());
 }
 
+// The planner's measure and robustness are recorded only when they change what is built, so
+// a database built before the planner had them still matches its spec; a robust build
+// records them and reads them back.
+TEST(ExperienceBuild, ARobustPlannerIsRecordedAndOlderSpecsKeepMatching) {
+  const nlohmann::json plain = nlohmann::json::parse(small_spec().to_json());
+  EXPECT_FALSE(plain.at("planner").contains("measure"));
+  EXPECT_FALSE(plain.at("planner").contains("robustness"));
+  ExperienceSpec robust = small_spec();
+  robust.measure = "robust_epsilon";
+  robust.robustness.samples = 4;
+  robust.max_evaluations = 80;
+  robust.candidates = 2;
+  robust.space.x = robust.space.theta = robust.space.spread = {0, 0, 0};
+  const nlohmann::json r = nlohmann::json::parse(robust.to_json());
+  EXPECT_EQ(r.at("planner").at("measure"), "robust_epsilon");
+  EXPECT_EQ(r.at("planner").at("robustness").at("samples"), 4);
+  ExperienceSpec other = robust;
+  other.measure = "graspit";  // not robust: its robustness is not read, not recorded
+  EXPECT_FALSE(nlohmann::json::parse(other.to_json()).at("planner").contains("robustness"));
+
+  const std::string p = temp_file("robust.sqlite");
+  std::filesystem::remove(p);
+  build_experience(robust, test::barrett(), kCatalog, p, quiet(2));
+  const ExperienceData d = load_experience(p);
+  EXPECT_EQ(d.spec.to_json(), robust.to_json());
+  EXPECT_EQ(d.spec.robustness.samples, 4);
+  ASSERT_EQ(d.stable.size(), 1u);
+  EXPECT_GT(d.stable[0].epsilon, 0);
+  // The same file under the plain spec is another spec's.
+  EXPECT_THROW(build_experience(small_spec(), test::barrett(), kCatalog, p, quiet(2)), tg::Error);
+}
+
 TEST(ExperienceSpecFile, LengthsAndAnglesInEitherUnitAndRenamedKeys) {
   const std::string mm = temp_file("mm.yaml"), si = temp_file("si.yaml"), old = temp_file("old.yaml");
   std::ofstream(mm) << "space: {x_mm: [-10, 10, 5], theta_deg: [-20, 20, 10]}\nplanner: {roll_deg: 90}\n";

@@ -270,6 +270,6 @@ TEST(Planner, OptionsAreValidated) {
   } catch (const Error& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("ObjectiveOptions.measure: unknown quality measure 'force'"), std::string::npos) << m;
-    EXPECT_NE(m.find("epsilon, graspit, volume"), std::string::npos) << m;
+    EXPECT_NE(m.find("epsilon, graspit, robust_epsilon, volume"), std::string::npos) << m;
   }
 }

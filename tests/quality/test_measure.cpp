@@ -51,7 +51,7 @@ TEST(Measure, BuiltinMeasuresOnAStretchedCrossPolytope) {
 
 TEST(Measure, WhatEachNeedsAndItsEnergyScale) {
   const MeasureRegistry r = MeasureRegistry::builtin();
-  EXPECT_EQ(r.names(), (std::vector<std::string>{"epsilon", "graspit", "volume"}));
+  EXPECT_EQ(r.names(), (std::vector<std::string>{"epsilon", "graspit", "robust_epsilon", "volume"}));
   EXPECT_FALSE(r.get("epsilon", "test").needs_volume);
   EXPECT_TRUE(r.get("volume", "test").needs_volume);
   EXPECT_TRUE(r.get("graspit", "test").needs_volume);
@@ -60,6 +60,11 @@ TEST(Measure, WhatEachNeedsAndItsEnergyScale) {
   EXPECT_EQ(r.get("epsilon", "test").energy_scale, 100.0);
   EXPECT_EQ(r.get("volume", "test").energy_scale, 30.0);
   EXPECT_EQ(r.get("graspit", "test").energy_scale, 1.0);
+  // Robust epsilon is epsilon taken over pose errors, on epsilon's scale.
+  EXPECT_TRUE(r.get("robust_epsilon", "test").over_pose_errors);
+  EXPECT_FALSE(r.get("epsilon", "test").over_pose_errors);
+  EXPECT_FALSE(r.get("robust_epsilon", "test").needs_volume);
+  EXPECT_EQ(r.get("robust_epsilon", "test").energy_scale, 100.0);
   // Epsilon needs no volume: the epsilon-only evaluation gives the same value.
   QualityOptions fast;
   fast.epsilon_only = true;
@@ -74,7 +79,7 @@ TEST(Measure, UnknownNamesListTheRegisteredOnesAndCallersAddTheirOwn) {
     ADD_FAILURE() << "an unknown measure was accepted";
   } catch (const tg::Error& e) {
     EXPECT_STREQ(e.what(),
-                 "ObjectiveOptions.measure: unknown quality measure 'ferrari' (registered: epsilon, graspit, volume)");
+                 "ObjectiveOptions.measure: unknown quality measure 'ferrari' (registered: epsilon, graspit, robust_epsilon, volume)");
   }
   r.add("ferrari", {"epsilon squared", false, 1.0, [](const QualityResult& q) { return q.epsilon * q.epsilon; }});
   const QualityResult q = evaluate(cross_polytope(Eigen::Matrix<double, 6, 1>::Ones()));

@@ -44,6 +44,7 @@
 #include "tactigrasp/quality/wrench_set.hpp"
 #include "tactigrasp/sim/grasp_quality.hpp"
 #include "tactigrasp/sim/pose_error.hpp"
+#include "tactigrasp/sim/robustness.hpp"
 #include "tactigrasp/sim/tactile.hpp"
 
 struct sqlite3;
@@ -83,6 +84,10 @@ struct ExperienceSpec {
   Vec3 approach_dir = Vec3::UnitX();
   double roll = 0;
   std::string algorithm = "LN_BOBYQA";
+  /// The planner's quality measure (quality::MeasureRegistry::builtin()); a robust one
+  /// (robust_epsilon) also ranks the re-executed candidates by its value.
+  std::string measure = "epsilon";
+  sim::RobustnessOptions robustness;  ///< of a robust measure; errors in the table's world
   int max_evaluations = 600;  ///< per start
   int starts = 2;
   int candidates = 8;   ///< distinct plans re-executed (>= stable_grasps_per_object)

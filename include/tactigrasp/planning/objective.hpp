@@ -21,10 +21,16 @@
 //                          algorithms offered take no constraints, and SA/random share it.
 //
 // So every force-closure state beats every other and the search is not blind on the
-// epsilon = 0 plateau. The grasp is executed exactly as `tactigrasp grasp --grasp G.yaml`
+// epsilon = 0 plateau. A robust measure (quality::Measure::over_pose_errors, e.g.
+// robust_epsilon) scores a state whose nominal execution is in force closure by
+// E = -s r, r the statistic (sim::RobustnessOptions) over the grasp executed again at each of
+// the N pose errors drawn at construction, the object displaced about its centre of mass
+// by sim::apply_pose_error as the closed loop displaces it, the palm starting where it was
+// planned on the nominal object; a sample not in force closure counts 0. The grasp is executed exactly as `tactigrasp grasp --grasp G.yaml`
 // executes a grasp file: the object at the world origin, no table, the default World and
 // AutograspOptions (guarded approach on), point contacts with the object's friction and
 // the default friction cone, L1 wrench space.
+#include <optional>
 #include <vector>
 
 #include "tactigrasp/collision/world.hpp"
@@ -34,13 +40,20 @@
 #include "tactigrasp/quality/quality.hpp"
 #include "tactigrasp/sim/autograsp.hpp"
 #include "tactigrasp/sim/placement.hpp"
+#include "tactigrasp/sim/robustness.hpp"
 
 namespace tg::planning {
 
 struct ObjectiveOptions {
   /// The quality maximised: a name in the measure registry given to the Objective
-  /// (built-in: epsilon, volume, graspit).
+  /// (built-in: epsilon, volume, graspit, robust_epsilon).
   std::string measure = "epsilon";
+  /// The pose errors and statistic of a robust measure (unused by the others).
+  sim::RobustnessOptions robustness;
+  /// The object's nominal pose in the world the pose errors are expressed in (x, y in the
+  /// table plane, theta about the table normal); only its rotation matters. Identity: the
+  /// object frame.
+  Pose T_world_object = Pose::Identity();
   double mu = 1.0;                      ///< friction (the CLI passes the object's)
   int cone_edges = quality::WrenchOptions{}.cone_edges;
   sim::AutograspOptions autograsp;      ///< default: as `tactigrasp grasp`
@@ -73,6 +86,8 @@ struct Evaluation {
                                 ///< computed for force-closure states: 0)
   sim::AutograspStatus grasp_status = sim::AutograspStatus::ok;
   int contacts = 0;             ///< on the object
+  /// Robust measures, force-closure states: the statistic over the pose errors.
+  std::optional<double> robust;
 };
 
 /// Holds references to the hand and the mesh: both must outlive it. Thread-safe: the
@@ -93,6 +108,12 @@ class Objective {
   /// (epsilon alone unless Measure::needs_volume: much faster).
   Evaluation evaluate(const sim::GraspSpec& grasp, collision::World& world, bool full = false) const;
 
+  /// The robust measure's pose errors (empty for other measures), drawn once.
+  const std::vector<sim::PoseError>& pose_errors() const { return pose_errors_; }
+  /// The measure at each of pose_errors(): the grasp executed on the displaced object
+  /// (0 where it is not in force closure). `world` is left with the object at the origin.
+  std::vector<double> sample_values(const sim::GraspSpec& grasp, collision::World& world) const;
+
   /// GraspIt!'s contact energy (mm) of the hand at palm pose T_object_palm with kinematics k.
   double contact_energy(const Pose& T_object_palm, const hand::Kinematics& k) const;
 
@@ -106,8 +127,17 @@ class Objective {
   const geometry::TriMesh& object_;
   Vec3 com_;
   ObjectiveOptions options_;
+  // The grasp executed on the object where `world` holds it, and its quality.
+  struct Execution {
+    sim::AutograspResult grasp;
+    quality::QualityResult quality;
+  };
+  Execution execute(const sim::GraspSpec& grasp, collision::World& world, bool full) const;
+
   quality::Measure measure_;
   quality::WrenchOptions wrench_options_;
+  std::vector<sim::PoseError> pose_errors_;
+  std::vector<Pose> displaced_;  ///< per pose error: the object's pose in its nominal frame
   Eigen::Matrix3Xd samples_;  ///< surface points for the contact energy
   Eigen::Matrix3Xd sample_normals_;
 };

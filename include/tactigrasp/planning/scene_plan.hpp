@@ -10,6 +10,7 @@
 #include "tactigrasp/planning/planner.hpp"
 #include "tactigrasp/planning/search_space.hpp"
 #include "tactigrasp/sim/placement.hpp"
+#include "tactigrasp/sim/robustness.hpp"
 #include "tactigrasp/sim/scene.hpp"
 
 namespace tg::planning {
@@ -30,6 +31,7 @@ SearchBounds default_bounds(PlanMode mode);
 struct ScenePlanOptions {
   PlanMode mode = PlanMode::local;
   std::string measure = "epsilon";     ///< a name in the built-in measure registry
+  sim::RobustnessOptions robustness;   ///< of a robust measure; errors in the scene's world
   bool approach = true;                ///< the objective's guarded approach (false: close in place)
   std::optional<SearchBounds> bounds;  ///< unset: default_bounds(mode)
   int directions = 12;                 ///< global mode: approach directions
@@ -44,6 +46,11 @@ struct ScenePlan {
   std::vector<SearchSpace> spaces;  ///< as searched (one, or one per global reference)
   int starts = 0;                   ///< as run
 };
+
+/// The objective plan_in_scene maximises: the options' measure and robustness, the object's
+/// friction, the scene's table mapped into the object frame, the pose errors expressed in
+/// the scene's world.
+ObjectiveOptions scene_objective_options(const sim::Scene& scene, const ScenePlanOptions& options);
 
 /// Plans on the scene's object in its own frame (the object at the origin; the scene's
 /// table, if any, mapped into that frame) around `reference` (palm start pose in the object

@@ -14,6 +14,8 @@ planner:
   starts: 2
   candidates: 8             # distinct plans re-executed on the table
   min_pads: 2               # pads the kept stable grasp must touch (the pipeline's rule)
+  # measure: robust_epsilon # plan for the pose error: epsilon's mean over 16 errors of the
+  #                         # object (planner.robustness; docs/results/robust-quality.md)
 space:                      # [min, max, step]
   x_mm: [-30, 30, 5]
   y_mm: [-30, 30, 5]

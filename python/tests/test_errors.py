@@ -96,6 +96,8 @@ def test_scene_calls(scene_of):
         s.quality(g, contact_model="sticky")
     with pytest.raises(ValueError, match="nope"):
         s.quality(g, measure="nope")
+    with pytest.raises(ValueError, match="robust_epsilon.*Scene.plan"):
+        s.quality(g, measure="robust_epsilon")
     with pytest.raises(ValueError, match="another scene"):
         scene_of("cup").quality(g)
     with pytest.raises(ValueError, match="mode"):

@@ -158,6 +158,8 @@ ClosedLoopSummary summarise_closed_loop(const std::vector<const ClosedLoopTrial*
   s.grasps = static_cast<int>(trials.size());
   s.stage_seconds.assign(8, 0.0);
   s.adjustment_histogram.assign(static_cast<std::size_t>(max_adjustments) + 1, 0);
+  s.losses.assign(kLossReasons, 0);
+  s.baseline_losses.assign(kLossReasons, 0);
   std::vector<double> with, without, diff;
   for (const ClosedLoopTrial* t : trials) {
     s.mean_adjustments += t->with.adjustments;
@@ -172,6 +174,8 @@ ClosedLoopSummary summarise_closed_loop(const std::vector<const ClosedLoopTrial*
     const auto st = t->with.stage_seconds();
     for (std::size_t i = 0; i < st.size(); ++i) s.stage_seconds[i] += st[i];
     ++s.adjustment_histogram[std::min(t->with.adjustments, max_adjustments)];
+    ++s.losses[static_cast<int>(loss_reason(t->with))];
+    ++s.baseline_losses[static_cast<int>(loss_reason(t->without))];
     with.push_back(t->with.score);
     without.push_back(t->without.score);
     diff.push_back(t->with.score - t->without.score);

@@ -25,6 +25,13 @@ const std::map<std::string, PaperRow> kTable4 = {{"snapple_bottle", {5.5, 1.0}},
 
 constexpr int kStates = 8;
 
+// Trials by loss reason, held ones left out.
+json losses_json(const std::vector<int>& losses) {
+  json j = json::object();
+  for (int i = 1; i < pipeline::kLossReasons; ++i) j[pipeline::to_string(static_cast<pipeline::LossReason>(i))] = losses[i];
+  return j;
+}
+
 json summary_json(const ClosedLoopSummary& s) {
   json st = json::object();
   for (int i = 0; i < kStates; ++i) st[pipeline::to_string(static_cast<pipeline::State>(i))] = s.stage_seconds[i];
@@ -45,7 +52,11 @@ json summary_json(const ClosedLoopSummary& s) {
           {"mean_seconds", s.mean_seconds},
           {"baseline_mean_seconds", s.baseline_mean_seconds},
           {"stage_seconds", st},
-          {"adjustment_histogram", s.adjustment_histogram}};
+          {"adjustment_histogram", s.adjustment_histogram},
+          {"lost", s.grasps - s.losses[0]},
+          {"baseline_lost", s.grasps - s.baseline_losses[0]},
+          {"losses", losses_json(s.losses)},
+          {"baseline_losses", losses_json(s.baseline_losses)}};
 }
 
 void write_trials_csv(const std::string& path, const ClosedLoopResult& r) {
@@ -79,6 +90,41 @@ std::string stage_table(const ClosedLoopResult& r) {
     s += "| " + name + " |";
     for (int i = 0; i < kStates; ++i) s += fmt(" %.3f |", m.stage_seconds[i]);
     s += fmt(" %.3f |\n", m.mean_seconds);
+  };
+  for (std::size_t o = 0; o < r.objects.size(); ++o) row(r.objects[o], r.per_object[o]);
+  row("overall", r.overall);
+  return s;
+}
+
+// Per object: both scores and their paired difference, with the 95 % intervals.
+std::string difference_table(const ClosedLoopResult& r) {
+  std::string s = "| object | trials | with adjustment | without | difference (paired) |\n|---|---:|---:|---:|---:|\n";
+  auto row = [&](const std::string& name, const ClosedLoopSummary& m) {
+    s += "| " + name + " | " + std::to_string(m.grasps) + " | " + with_ci(m.score_with_adjustment, m.ci_with) + " | " +
+         with_ci(m.score_without_adjustment, m.ci_without) + " | " +
+         with_ci(m.score_with_adjustment - m.score_without_adjustment, m.ci_difference) + " |\n";
+  };
+  for (std::size_t o = 0; o < r.objects.size(); ++o) row(r.objects[o], r.per_object[o]);
+  row("overall", r.overall);
+  return s;
+}
+
+// Per object: lost trials by reason, "with / without" adjustment.
+std::string loss_table(const ClosedLoopResult& r) {
+  std::string s = "| object | lost |";
+  for (int i = 1; i < pipeline::kLossReasons; ++i) s += std::string(" ") + pipeline::to_string(static_cast<pipeline::LossReason>(i)) + " |";
+  s += "\n|---|---:|";
+  for (int i = 1; i < pipeline::kLossReasons; ++i) s += "---:|";
+  s += "\n";
+  auto pair = [](int a, int b) {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, " %d / %d |", a, b);
+    return std::string(buf);
+  };
+  auto row = [&](const std::string& name, const ClosedLoopSummary& m) {
+    s += "| " + name + " |" + pair(m.grasps - m.losses[0], m.grasps - m.baseline_losses[0]);
+    for (int i = 1; i < pipeline::kLossReasons; ++i) s += pair(m.losses[i], m.baseline_losses[i]);
+    s += "\n";
   };
   for (std::size_t o = 0; o < r.objects.size(); ++o) row(r.objects[o], r.per_object[o]);
   row("overall", r.overall);
@@ -160,10 +206,17 @@ void write_closed_loop_report(const std::string& path, const ClosedLoopSpec& spe
         "never lifted (it gave up) scores 0. Paper values (real robot, Table 4) in parentheses. "
         "± : 95 % interval (normal approximation), shown from 30 trials.\n\n"
      << closed_loop_table(r) << "\n";
-  if (!std::isnan(r.overall.ci_difference))
-    md << "Overall difference with − without adjustment: "
-       << fmt("%.3f", r.overall.score_with_adjustment - r.overall.score_without_adjustment) << " ± "
-       << fmt("%.3f", r.overall.ci_difference) << " (paired 95 % interval).\n\n";
+  md << "## With against without adjustment, per object\n\n"
+     << "Mean scores; the difference is the mean of each trial's score with adjustment minus its score "
+        "without (same pose error, same ODE seed), ± its paired 95 % interval (from 30 trials).\n\n"
+     << difference_table(r) << "\n";
+  md << "## Why trials were lost (with / without adjustment)\n\n"
+     << "Every trial that scored below 1, by the first rule that applies to its trace (docs/formats.md, "
+        "\"Failure taxonomy\"): unstable_simulation (the lift test stopped), moved_in_hand (score 0.5), "
+        "pads_blind (no sense step read a pad), capped (the adjustment cap), exploration_failed, gave_up "
+        "(another give-up), false_stable (estimated stable, fell), false_close (lifted on close_enough or "
+        "kept_current, fell), fell (lifted without an estimate, fell).\n\n"
+     << loss_table(r) << "\n";
   md << "Lift tests out of physical bounds (`unstable_simulation`, scored 0): " << r.overall.unstable_lifts
      << " with adjustment, " << r.overall.baseline_unstable_lifts << " without.\n\n";
   md << "## Time per trial by stage (s, mean over the pipeline's trials)\n\n" << stage_table(r) << "\n";

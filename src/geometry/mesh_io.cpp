@@ -136,6 +136,11 @@ MeshLoadResult load_mesh(const std::string& path, const MeshLoadOptions& options
     throw Error(path + ": " + e.what());
   }
   MeshLoadResult r = repair_polygon_soup(read_polygon_soup(path), path, options.repair, options.merge_tolerance);
+  scale_loaded_mesh(r, options, path);
+  return r;
+}
+
+void scale_loaded_mesh(MeshLoadResult& r, const MeshLoadOptions& options, const std::string& name) {
   double s = unit_factor(options.units) * options.scale;
   if (options.scale_to > 0) {
     const double side = r.mesh.bounding_box().sizes().maxCoeff();
@@ -146,7 +151,7 @@ MeshLoadResult load_mesh(const std::string& path, const MeshLoadOptions& options
     TriMesh scaled = r.mesh;
     for (Vec3& v : scaled.vertices) v *= s;
     const MassProperties mp = compute_mass_properties(scaled);
-    if (mp.status == MassStatus::kFailed) throw Error(path + ": cannot recentre: " + mp.message);
+    if (mp.status == MassStatus::kFailed) throw Error(name + ": cannot recentre: " + mp.message);
     t = -mp.center_of_mass;
   }
   if (s != 1.0 || !t.isZero()) {
@@ -155,7 +160,6 @@ MeshLoadResult load_mesh(const std::string& path, const MeshLoadOptions& options
   }
   r.scale = s;
   r.T_mesh_file = similarity_matrix(s, t);
-  return r;
 }
 
 std::string format_mesh(const TriMesh& mesh, const std::string& ext_in, const MeshWriteOptions& options) {

@@ -14,6 +14,7 @@
 #include "tactigrasp/core/rng.hpp"
 #include "tactigrasp/core/units.hpp"
 #include "tactigrasp/core/yaml.hpp"
+#include "tactigrasp/geometry/families.hpp"
 #include "tactigrasp/geometry/primitives.hpp"
 #include "tactigrasp/geometry/solid_ops.hpp"
 #include "geometry/internal.hpp"
@@ -390,21 +391,39 @@ const ObjectInfo* ObjectCatalog::find(const std::string& name) const {
   return nullptr;
 }
 
-ObjectCatalog load_object_catalog(const std::string& yaml_path) {
+namespace {
+
+// Appends the objects of `yaml_path` and of the catalogs it includes; `open` holds the
+// catalogs being read (an include cycle is an error).
+void read_catalog(const std::string& yaml_path, ObjectCatalog& cat, std::vector<std::string>& open) {
   const YamlNode root = load_yaml_file(yaml_path);
-  const YamlNode list = root["objects"];
-  ObjectCatalog cat;
-  cat.path = yaml_path;
   const std::filesystem::path dir = std::filesystem::path(yaml_path).parent_path();
+  open.push_back(std::filesystem::weakly_canonical(yaml_path).string());
+  const YamlNode list = root["objects"];
   for (std::size_t i = 0; i < list.size(); ++i) {
     const YamlNode e = list[i];
     ObjectInfo o;
     o.name = e["name"].as<std::string>();
     if (o.name.empty()) e["name"].fail("expected a non-empty name");
     if (cat.find(o.name)) e["name"].fail("duplicate object name");
-    o.file = (dir / e["file"].as<std::string>()).string();
-    o.mass_kg = e["mass_kg"].as_finite();
-    if (!(o.mass_kg > 0)) e["mass_kg"].fail("expected a positive mass in kg");
+    if (e.has("family") == e.has("file")) e.fail("expected either `file` (a mesh) or `family` (a procedural object)");
+    if (e.has("family")) {
+      o.family = e["family"].as<std::string>();
+      o.family_seed = e.get<std::uint64_t>("seed", 1);
+      o.family_index = e.get<int>("index", 0);
+      try {
+        // Checked here so the error names the field; the mesh is generated when resolved.
+        make_family_object(o.family, o.family_seed, o.family_index);
+      } catch (const Error& x) {
+        e["family"].fail(x.what());
+      }
+    } else {
+      o.file = (dir / e["file"].as<std::string>()).string();
+    }
+    if (e.has("mass_kg") || o.family.empty()) {
+      o.mass_kg = e["mass_kg"].as_finite();
+      if (!(o.mass_kg > 0)) e["mass_kg"].fail("expected a positive mass in kg");
+    }
     o.material = e.get<std::string>("material", "");
     o.friction = e.has("friction") ? e["friction"].as_finite() : 1.0;
     if (!(o.friction > 0)) e["friction"].fail("expected a positive friction coefficient");
@@ -413,8 +432,37 @@ ObjectCatalog load_object_catalog(const std::string& yaml_path) {
       o.dimensions = Vec3(d[0], d[1], d[2]);
     }
     o.description = e.get<std::string>("description", "");
+    if (e.has("scale_to")) {
+      if (!o.family.empty()) e["scale_to"].fail("applies to mesh files, not to a family object");
+      o.scale_to = e["scale_to"].as_finite();
+      if (!(o.scale_to > 0)) e["scale_to"].fail("expected a positive length in metres");
+    }
     cat.objects.push_back(std::move(o));
   }
+  if (root.has("include")) {
+    const YamlNode inc = root["include"];
+    for (std::size_t i = 0; i < inc.size(); ++i) {
+      const std::string path = (dir / inc[i].as<std::string>()).string();
+      if (!std::filesystem::is_regular_file(path)) inc[i].fail("no catalog file " + path);
+      if (std::find(open.begin(), open.end(), std::filesystem::weakly_canonical(path).string()) != open.end())
+        inc[i].fail("includes itself");
+      const std::size_t before = cat.objects.size();
+      ObjectCatalog sub;
+      for (const ObjectInfo& o : cat.objects) sub.objects.push_back(o);
+      read_catalog(path, sub, open);
+      for (std::size_t k = before; k < sub.objects.size(); ++k) cat.objects.push_back(std::move(sub.objects[k]));
+    }
+  }
+  open.pop_back();
+}
+
+}  // namespace
+
+ObjectCatalog load_object_catalog(const std::string& yaml_path) {
+  ObjectCatalog cat;
+  cat.path = yaml_path;
+  std::vector<std::string> open;
+  read_catalog(yaml_path, cat, open);
   return cat;
 }
 
@@ -455,12 +503,29 @@ ResolvedObject resolve_object(const std::string& name_or_file, const ResolveOpti
                 (options.catalog_path.empty() ? std::string(" (no catalog given)")
                                               : " " + options.catalog_path + " (known: " + known + ")"));
   }
-  MeshLoadResult r = load_mesh(out.info.file, load);
+  if (out.from_catalog && out.info.scale_to > 0 && load.scale_to == 0) {
+    load.scale_to = out.info.scale_to;  // the catalog's own scale
+    load.recentre = true;
+  }
+  MeshLoadResult r;
+  if (!out.info.family.empty()) {
+    GeneratedObject g = make_family_object(out.info.family, out.info.family_seed, out.info.family_index);
+    if (!(out.info.mass_kg > 0)) out.info.mass_kg = g.info.mass_kg;
+    r.report = analyze_mesh(g.mesh);
+    r.mesh = std::move(g.mesh);
+    scale_loaded_mesh(r, load, out.info.name);
+  } else {
+    if (out.from_catalog && !std::filesystem::is_regular_file(out.info.file, ec))
+      throw Error(options.catalog_path + ": object '" + out.info.name + "': file: no mesh at " + out.info.file);
+    r = load_mesh(out.info.file, load);
+  }
   MassOptions mo;
   mo.density = options.default_density;
   if (out.from_catalog) {
-    // Keep the catalog density when scaling: mass goes with the cube of the factor.
-    mo.mass = out.info.mass_kg * std::pow(r.scale, 3);
+    // Keep the catalog density when scaling: mass goes with the cube of the factor, taken
+    // from the size the catalog gives its mass for.
+    const double k = out.info.scale_to > 0 ? load.scale_to / out.info.scale_to : r.scale;
+    mo.mass = out.info.mass_kg * std::pow(k, 3);
   }
   out.mass = compute_mass_properties(r.mesh, mo);
   if (out.mass.status == MassStatus::kFailed) throw Error(out.info.file + ": no mass properties: " + out.mass.message);

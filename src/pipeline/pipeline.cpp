@@ -19,6 +19,13 @@ namespace {
 constexpr const char* kModes[] = {"full", "conventional", "ground_truth", "experience_only", "exploration_only"};
 constexpr const char* kStates[] = {"execute", "sense", "estimate", "query", "adjust", "explore", "lift", "give_up"};
 constexpr int kNumStates = 8;
+constexpr const char* kLossNames[] = {"none",    "unstable_simulation", "moved_in_hand", "pads_blind",  "capped",
+                                      "exploration_failed", "gave_up", "false_stable", "false_close", "fell"};
+
+// The give-up notes the failure taxonomy reads back from traces.
+constexpr const char* kCapReached = "adjustment cap reached";
+constexpr const char* kExplorationFailed = "exploration: ";
+constexpr const char* kPlannedStartInCollision = "planned start in collision";
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -35,6 +42,37 @@ Mode parse_mode(const std::string& name) {
 }
 
 const char* to_string(State s) { return kStates[static_cast<int>(s)]; }
+
+const char* to_string(LossReason r) { return kLossNames[static_cast<int>(r)]; }
+
+LossReason loss_reason(const TrialResult& r) {
+  if (r.score >= 1) return LossReason::none;
+  if (r.lifted && r.lift_status != physics::LiftStatus::ok) return LossReason::unstable_simulation;
+  if (r.lifted && r.score > 0) return LossReason::moved_in_hand;
+  const TraceStep* estimate = nullptr;
+  const TraceStep* query = nullptr;
+  const TraceStep* explore = nullptr;
+  const TraceStep* give_up = nullptr;
+  bool blind = true;
+  for (const TraceStep& t : r.trace) {
+    if (t.state == State::sense && t.pads > 0) blind = false;
+    if (t.state == State::estimate) estimate = &t;
+    if (t.state == State::query) query = &t;
+    if (t.state == State::explore) explore = &t;
+    if (t.state == State::give_up) give_up = &t;
+  }
+  if (blind) return LossReason::pads_blind;
+  if (give_up) {
+    if (give_up->note == kCapReached) return LossReason::capped;
+    if (give_up->note.rfind(kExplorationFailed, 0) == 0 || give_up->note == kPlannedStartInCollision)
+      return LossReason::exploration_failed;
+    return LossReason::gave_up;
+  }
+  if (estimate && estimate->stable == 1) return LossReason::false_stable;
+  if ((query && query->decision == "close_enough") || (explore && explore->note == "kept_current"))
+    return LossReason::false_close;
+  return LossReason::fell;
+}
 
 State parse_state(const std::string& name) {
   for (int i = 0; i < kNumStates; ++i)
@@ -102,7 +140,7 @@ class Loop {
       sense();
       if (opt_.mode == Mode::conventional) return finish(true, t_start);
       if (estimate()) return finish(true, t_start);
-      if (res_.adjustments >= opt_.max_adjustments) return give_up("adjustment cap reached", t_start);
+      if (res_.adjustments >= opt_.max_adjustments) return give_up(kCapReached, t_start);
       const std::string why = step();
       if (why == "close_enough" || why == "kept_current") return finish(true, t_start);
       if (!why.empty()) return give_up(why, t_start);
@@ -229,7 +267,7 @@ class Loop {
   // rather than giving up; the identity (no experience, as in exploration_only) gives up.
   std::string explore_and_apply(const experience::Adjustment& fallback) {
     auto failed = [&](const std::string& why) {
-      return fallback.is_identity() ? "exploration: " + why : apply_experience(fallback, "after failed exploration: ");
+      return fallback.is_identity() ? kExplorationFailed + why : apply_experience(fallback, "after failed exploration: ");
     };
     const auto t0 = Clock::now();
     const planning::ExplorePlanResult r =
@@ -252,7 +290,7 @@ class Loop {
         sim::execute_adjustment(hand_, scene_.world(), set.T_world_frame * plan.T_frame_goal, plan.goal_dofs, exec_);
     TraceStep& m = push(State::adjust, t1);
     m.note = std::string("planned:") + sim::status_name(next.status);
-    if (next.status == sim::AutograspStatus::in_collision_at_start) return "planned start in collision";
+    if (next.status == sim::AutograspStatus::in_collision_at_start) return kPlannedStartInCollision;
     moved(std::move(next));
     ++res_.adjustments;
     res_.trace.back().adjustment = res_.adjustments;

@@ -75,6 +75,8 @@ struct ClosedLoopSummary {
   std::vector<double> stage_seconds;  ///< mean per pipeline trial, by State
   double mean_seconds = 0, baseline_mean_seconds = 0;  ///< wall time per trial
   std::vector<int> adjustment_histogram;  ///< trials by adjustments (0 .. max_adjustments)
+  /// Trials by pipeline::LossReason (index 0, none: held), with and without adjustment.
+  std::vector<int> losses, baseline_losses;
 };
 
 struct ClosedLoopResult {

@@ -54,6 +54,10 @@ struct MeshLoadResult {
 /// Read, repair and optionally scale/recentre a mesh file (see the header comment).
 MeshLoadResult load_mesh(const std::string& path, const MeshLoadOptions& options = {});
 
+/// What load_mesh does after the repair: units, scale or scale_to, recentring (sets scale,
+/// T_mesh_file and the report). `name` stands for the mesh in errors.
+void scale_loaded_mesh(MeshLoadResult& r, const MeshLoadOptions& options, const std::string& name);
+
 /// Read a file into a polygon soup with no checks beyond parsing.
 PolygonSoup read_polygon_soup(const std::string& path);
 

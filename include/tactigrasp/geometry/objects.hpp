@@ -16,6 +16,14 @@
 //       friction: 1.0             # Coulomb coefficient against the rubber-covered hand
 //       dimensions_m: [x, y, z]   # bounding-box sides (informative)
 //       description: "..."
+//       scale_to: 0.15            # optional: the mesh scaled so its largest side is this (m),
+//                                 # centre of mass at the origin (a scan in other units)
+//     - name: vase_s7             # a procedural object (geometry/families.hpp) instead of a file,
+//       family: vase              # generated when loaded; mass_kg optional (default: the
+//       seed: 7                   # family's density)
+//       index: 0
+//   include: [../other/objects.yaml]   # optional: other catalogs' objects join this one
+//                                      # (relative to this file; names stay unique)
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
@@ -35,6 +43,12 @@ struct ObjectInfo {
   double friction = 1.0;
   Vec3 dimensions = Vec3::Zero();  ///< bounding-box sides, m
   std::string description;
+  double scale_to = 0;             ///< > 0: the file's mesh is scaled to this largest side (m) and recentred
+  /// Non-empty: a procedural object, make_family_object(family, family_seed, family_index);
+  /// `file` is then empty.
+  std::string family;
+  std::uint64_t family_seed = 1;
+  int family_index = 0;
 };
 
 struct GeneratedObject {
@@ -58,8 +72,9 @@ struct ObjectCatalog {
   const ObjectInfo* find(const std::string& name) const;
 };
 
-/// Read a catalog YAML; errors name the file and the field. Files become paths
-/// relative to the YAML's folder (they need not exist yet).
+/// Read a catalog YAML and the catalogs it includes; errors name the file and the field.
+/// Files become paths relative to their YAML's folder (they need not exist yet: a missing
+/// one is an error naming the catalog and field when the object is resolved).
 ObjectCatalog load_object_catalog(const std::string& yaml_path);
 
 struct ResolveOptions {

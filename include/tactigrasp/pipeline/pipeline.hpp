@@ -119,6 +119,31 @@ struct TrialResult {
   std::vector<double> stage_seconds() const;
 };
 
+/// Why a trial scored below 1 (the failure taxonomy of every run's report), read from what
+/// the trial records (its trace, lift status and score); the first rule that applies:
+///   none                 held (score 1)
+///   unstable_simulation  lifted, the lift test stopped (status not ok: out of physical
+///                        bounds, an ODE error, a crashed child); score 0
+///   moved_in_hand        lifted, score 0.5
+///   pads_blind           no sense step of the trial read a pad (only links without pads touched)
+///   capped               gave up: the adjustment cap was reached
+///   exploration_failed   gave up: exploration fitted no patch or found no plan and the
+///                        experience had no adjustment, or the planned move's start collided
+///   gave_up              gave up for another reason (identity adjustment, the adjustment's
+///                        start in collision)
+///   false_stable         lifted because the last estimate said stable; fell
+///   false_close          lifted because the experience was within t1 (close_enough) or the
+///                        exploration kept the current grasp; fell
+///   fell                 lifted without an estimate (the conventional baseline); fell
+/// docs/formats.md repeats the rules.
+enum class LossReason {
+  none, unstable_simulation, moved_in_hand, pads_blind, capped, exploration_failed, gave_up,
+  false_stable, false_close, fell
+};
+constexpr int kLossReasons = 10;
+const char* to_string(LossReason r);
+LossReason loss_reason(const TrialResult& r);
+
 /// What one object's trials share besides the scene (read-only, shared by threads).
 struct TrialContext {
   const sim::GraspQuality* quality = nullptr;               ///< the true quality (the database's settings)

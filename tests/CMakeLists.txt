@@ -93,6 +93,12 @@ foreach(job dataset experience run lift_batch)
   set_tests_properties(kill_resume_${job} PROPERTIES TIMEOUT 300)
 endforeach()
 
+# The generalization suite on two of its objects, one pose error each: the report's sections
+# and the failure taxonomy's counts (against trials.csv and the rules applied to traces.csv).
+add_test(NAME generalization_small COMMAND ${TG_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/generalization_test.py
+  $<TARGET_FILE:tactigrasp_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generalization_small)
+set_tests_properties(generalization_small PROPERTIES TIMEOUT 120)
+
 # The CLI tests run the tactigrasp binary.
 if(TARGET test_cli)
   add_dependencies(test_cli tactigrasp_cli)

@@ -7,6 +7,7 @@
 #include "geometry/fixtures.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/units.hpp"
+#include "tactigrasp/geometry/families.hpp"
 #include "tactigrasp/geometry/mass_properties.hpp"
 #include "tactigrasp/geometry/objects.hpp"
 #include "tactigrasp/geometry/solid_ops.hpp"
@@ -153,4 +154,82 @@ TEST(Objects, CatalogErrorsNameFileAndField) {
                 .find("duplicate object name"),
             std::string::npos);
   EXPECT_NE(error_of("things: []\n").find("missing field 'objects'"), std::string::npos);
+}
+
+TEST(Objects, CatalogFamilyEntriesScalesAndIncludes) {
+  if (!fs::exists(kModels / "objects.yaml")) GTEST_SKIP() << "no models/objects/objects.yaml";
+  const auto dir = tg::test::scratch_dir();
+  const std::string box = (kModels / "box.off").string();
+  const std::string p = tg::test::write_file(
+      dir / "objects.yaml", "include: [" + (kModels / "objects.yaml").string() +
+                                "]\nobjects:\n"
+                                "  - {name: jar_a, family: jar, seed: 7, index: 2}\n"
+                                "  - {name: jar_b, family: jar, seed: 7, index: 2, mass_kg: 0.5}\n"
+                                "  - {name: small_box, file: " + box + ", scale_to: 0.105, mass_kg: 0.2}\n");
+  const ObjectCatalog cat = load_object_catalog(p);
+  ASSERT_EQ(cat.objects.size(), 3u + 9u);  // its own, then the included catalog's
+  EXPECT_EQ(cat.objects[0].name, "jar_a");
+  EXPECT_NE(cat.find("mug"), nullptr);
+  ResolveOptions o;
+  o.catalog_path = p;
+
+  // A family entry is the family's object: same mesh, the family's mass unless given.
+  const GeneratedObject jar = make_family_object("jar", 7, 2);
+  const ResolvedObject a = resolve_object("jar_a", o);
+  ASSERT_EQ(a.mesh.num_vertices(), jar.mesh.num_vertices());
+  EXPECT_TRUE(a.mesh.vertices[5].isApprox(jar.mesh.vertices[5], 0));
+  EXPECT_NEAR(a.mass.mass, jar.info.mass_kg, 1e-12);
+  EXPECT_NEAR(resolve_object("jar_b", o).mass.mass, 0.5, 1e-12);
+
+  // scale_to: the box (210 mm) at half size; mass_kg is the scaled object's, and a caller's
+  // scale_to keeps the density from there.
+  const ResolvedObject s = resolve_object("small_box", o);
+  EXPECT_NEAR(s.mesh.bounding_box().sizes().maxCoeff(), 0.105, 1e-12);
+  EXPECT_NEAR(s.mesh.bounding_box().sizes().minCoeff(), 0.030, 1e-9);
+  EXPECT_NEAR(s.mass.mass, 0.2, 1e-12);
+  EXPECT_TRUE(s.mass.center_of_mass.isZero(1e-12));
+  o.scale_to = 0.21;
+  EXPECT_NEAR(resolve_object("small_box", o).mass.mass, 1.6, 1e-9);
+  o.scale_to = 0;
+
+  // An included catalog's objects resolve as in their own catalog.
+  EXPECT_NEAR(resolve_object("mug", o).mass.mass, cat.find("mug")->mass_kg, 1e-12);
+}
+
+TEST(Objects, CatalogFamilyAndIncludeErrorsNameTheField) {
+  const auto dir = tg::test::scratch_dir();
+  auto error_of = [&](const std::string& text) {
+    const std::string p = tg::test::write_file(dir / "objects.yaml", text);
+    try {
+      load_object_catalog(p);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error_of("objects:\n  - {name: a, family: teapot}\n").find("objects[0].family"), std::string::npos);
+  EXPECT_NE(error_of("objects:\n  - {name: a, family: teapot}\n").find("known: bottle"), std::string::npos);
+  EXPECT_NE(error_of("objects:\n  - {name: a, family: jar, file: a.off, mass_kg: 1}\n").find("either `file`"),
+            std::string::npos);
+  EXPECT_NE(error_of("objects:\n  - {name: a, family: jar, scale_to: 0.1}\n").find("objects[0].scale_to"),
+            std::string::npos);
+  EXPECT_NE(error_of("objects:\n  - {name: a, file: a.off, mass_kg: 1, scale_to: -1}\n").find("positive length"),
+            std::string::npos);
+  EXPECT_NE(error_of("include: [missing.yaml]\nobjects: []\n").find("include[0]"), std::string::npos);
+  EXPECT_NE(error_of("include: [objects.yaml]\nobjects: []\n").find("includes itself"), std::string::npos);
+  EXPECT_NE(error_of("include: [" + (kModels / "objects.yaml").string() + "]\nobjects:\n  - {name: mug, family: jar}\n")
+                .find("duplicate object name"),
+            std::string::npos);
+
+  // A catalog file that is not there: named with the catalog and the field when loaded.
+  const std::string p = tg::test::write_file(dir / "objects.yaml", "objects:\n  - {name: a, file: gone.off, mass_kg: 1}\n");
+  ResolveOptions o;
+  o.catalog_path = p;
+  try {
+    resolve_object("a", o);
+    FAIL();
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(p + ": object 'a': file: no mesh at"), std::string::npos) << m;
+  }
 }

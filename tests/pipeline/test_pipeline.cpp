@@ -81,6 +81,8 @@ TEST(Pipeline, StableAtOnceLiftsWithoutAdjustment) {
   EXPECT_EQ(r.adjustments, 0);
   // Without a pose error the planned grasp is the stable grasp the database recorded.
   EXPECT_NEAR(r.epsilon, g.epsilon, 1e-6);
+  // Without ODE a lifted trial scores 0: the taxonomy calls it a false stable estimate.
+  EXPECT_EQ(loss_reason(r), LossReason::false_stable);
 }
 
 TEST(Pipeline, CloseToExperienceIsTheT1Branch) {
@@ -95,6 +97,7 @@ TEST(Pipeline, CloseToExperienceIsTheT1Branch) {
   EXPECT_FALSE(r.gave_up);
   EXPECT_EQ(r.adjustments, 0);
   EXPECT_EQ(first(r, State::explore), nullptr);
+  EXPECT_EQ(loss_reason(r), LossReason::false_close);
 }
 
 TEST(Pipeline, WithinT2AdjustsFromExperienceTowardTheStableGrasp) {
@@ -118,6 +121,7 @@ TEST(Pipeline, WithinT2AdjustsFromExperienceTowardTheStableGrasp) {
   EXPECT_TRUE(r.gave_up);
   EXPECT_FALSE(r.lifted);
   EXPECT_EQ(r.trace.back().state, State::give_up);
+  EXPECT_EQ(loss_reason(r), LossReason::capped);
   // The adjustment brings the tactile signature closer to the stable grasp's (Eq. 6).
   PipelineOptions o2 = o;
   o2.max_adjustments = 2;
@@ -196,6 +200,65 @@ TEST(Pipeline, ConventionalLiftsWithoutEstimating) {
   const TrialResult r = run(no_ode(Mode::conventional));
   EXPECT_EQ(states(r), (std::vector<State>{State::execute, State::sense}));
   EXPECT_TRUE(r.lifted);
+  ASSERT_GT(r.trace[1].pads, 0);
+  EXPECT_EQ(loss_reason(r), LossReason::fell);
+}
+
+// The taxonomy's rules and their order on constructed traces.
+TEST(PipelineLossReason, FirstRuleThatApplies) {
+  auto step = [](State s) {
+    TraceStep t;
+    t.state = s;
+    return t;
+  };
+  auto sense = [&](int pads) {
+    TraceStep t = step(State::sense);
+    t.pads = pads;
+    return t;
+  };
+  auto give_up = [&](const std::string& note) {
+    TraceStep t = step(State::give_up);
+    t.note = note;
+    return t;
+  };
+  auto trial = [](std::vector<TraceStep> trace, bool lifted, double score) {
+    TrialResult r;
+    r.trace = std::move(trace);
+    r.lifted = lifted;
+    r.gave_up = !r.trace.empty() && r.trace.back().state == State::give_up;
+    r.score = score;
+    return r;
+  };
+  TraceStep stable = step(State::estimate);
+  stable.stable = 1;
+  TraceStep unstable = step(State::estimate);
+  unstable.stable = 0;
+
+  EXPECT_EQ(loss_reason(trial({sense(0)}, true, 1.0)), LossReason::none);  // held, even blind
+  TrialResult stopped = trial({sense(2), stable}, true, 0.0);
+  stopped.lift_status = physics::LiftStatus::unstable_simulation;
+  EXPECT_EQ(loss_reason(stopped), LossReason::unstable_simulation);
+  stopped.lift_status = physics::LiftStatus::crashed;
+  EXPECT_EQ(loss_reason(stopped), LossReason::unstable_simulation);
+  EXPECT_EQ(loss_reason(trial({sense(0)}, true, 0.5)), LossReason::moved_in_hand);
+  // Blind throughout outranks how the loop ended; one pad seen once is not blind.
+  EXPECT_EQ(loss_reason(trial({sense(0), unstable, sense(0), give_up("adjustment cap reached")}, false, 0)),
+            LossReason::pads_blind);
+  EXPECT_EQ(loss_reason(trial({sense(1), unstable, sense(0), give_up("adjustment cap reached")}, false, 0)),
+            LossReason::capped);
+  EXPECT_EQ(loss_reason(trial({sense(2), unstable, give_up("exploration: no patch fitted")}, false, 0)),
+            LossReason::exploration_failed);
+  EXPECT_EQ(loss_reason(trial({sense(2), unstable, give_up("planned start in collision")}, false, 0)),
+            LossReason::exploration_failed);
+  EXPECT_EQ(loss_reason(trial({sense(2), unstable, give_up("identity adjustment")}, false, 0)), LossReason::gave_up);
+  // A give-up lifted anyway (lift_on_give_up) that fell keeps its give-up reason.
+  EXPECT_EQ(loss_reason(trial({sense(2), unstable, give_up("identity adjustment")}, true, 0)), LossReason::gave_up);
+  EXPECT_EQ(loss_reason(trial({sense(2), unstable, sense(3), stable}, true, 0)), LossReason::false_stable);
+  TraceStep kept = step(State::explore);
+  kept.note = "kept_current";
+  EXPECT_EQ(loss_reason(trial({sense(2), unstable, kept}, true, 0)), LossReason::false_close);
+  EXPECT_EQ(loss_reason(trial({sense(2)}, true, 0)), LossReason::fell);
+  for (int i = 0; i < kLossReasons; ++i) EXPECT_STRNE(to_string(static_cast<LossReason>(i)), "");
 }
 
 TEST(Pipeline, ModesThatNeedAClassifierSayIt) {

@@ -258,7 +258,11 @@ ExperienceSpec spec_from_version1_json(const nlohmann::json& j) {
 }
 
 ExperienceSpec load_experience_spec(const std::string& path, const std::vector<std::string>& overrides) {
-  return load_problem_file(experience_spec_schema(), path, overrides);
+  ExperienceSpec s = load_problem_file(experience_spec_schema(), path, overrides);
+  // Said here, with the field, rather than as an unreadable file when the first object loads.
+  if (!s.catalog.empty() && !std::filesystem::is_regular_file(s.catalog))
+    throw Error(path + ": catalog: no catalog file " + s.catalog);
+  return s;
 }
 
 }  // namespace tg::experience

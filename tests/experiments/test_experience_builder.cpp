@@ -403,6 +403,9 @@ TEST(ExperienceErrors, BadFilesNameTheFileAndField) {
   std::ofstream(spec) << "stable_grasps_per_object: 3\nplanner: {candidates: 2}\n";
   const std::string m4 = message([&] { load_experience_spec(spec).validate(); });
   EXPECT_NE(m4.find("candidates"), std::string::npos) << m4;
+  std::ofstream(spec) << "catalog: nowhere/objects.yaml\n";
+  const std::string m5 = message([&] { load_experience_spec(spec); });
+  EXPECT_NE(m5.find("bad.yaml: catalog: no catalog file"), std::string::npos) << m5;
   std::ofstream(spec) << "trials: 0\n";
   const std::string m3 = message([&] { load_adjust_experiment_spec(spec); });
   EXPECT_NE(m3.find("trials"), std::string::npos) << m3;
@@ -410,6 +413,7 @@ TEST(ExperienceErrors, BadFilesNameTheFileAndField) {
   EXPECT_NE(message([&] { load_adjust_experiment_spec(spec); }).find("scope"), std::string::npos);
   // The shipped specs load.
   EXPECT_EQ(load_experience_spec(std::string(TG_SOURCE_DIR) + "/problems/paper/experience.yaml").space.size(), 4563u);
+  EXPECT_EQ(load_experience_spec(std::string(TG_SOURCE_DIR) + "/problems/generalization/experience.yaml").objects.size(), 14u);
   EXPECT_EQ(load_adjust_experiment_spec(std::string(TG_SOURCE_DIR) + "/problems/paper/simulation.yaml").trials, 110);
 }
 

@@ -412,8 +412,13 @@ void read_catalog(const std::string& yaml_path, ObjectCatalog& cat, std::vector<
       o.family_seed = e.get<std::uint64_t>("seed", 1);
       o.family_index = e.get<int>("index", 0);
       try {
-        // Checked here so the error names the field; the mesh is generated when resolved.
-        make_family_object(o.family, o.family_seed, o.family_index);
+        // Generated here for the error to name the field and for the entry's metadata; the
+        // mesh is generated again when resolved.
+        const GeneratedObject g = make_family_object(o.family, o.family_seed, o.family_index);
+        o.mass_kg = g.info.mass_kg;
+        o.dimensions = g.info.dimensions;
+        o.material = g.info.material;
+        o.description = g.info.description;
       } catch (const Error& x) {
         e["family"].fail(x.what());
       }
@@ -424,14 +429,14 @@ void read_catalog(const std::string& yaml_path, ObjectCatalog& cat, std::vector<
       o.mass_kg = e["mass_kg"].as_finite();
       if (!(o.mass_kg > 0)) e["mass_kg"].fail("expected a positive mass in kg");
     }
-    o.material = e.get<std::string>("material", "");
+    o.material = e.get<std::string>("material", o.material);
     o.friction = e.has("friction") ? e["friction"].as_finite() : 1.0;
     if (!(o.friction > 0)) e["friction"].fail("expected a positive friction coefficient");
     if (e.has("dimensions_m")) {
       const auto d = e["dimensions_m"].as_numbers(3);
       o.dimensions = Vec3(d[0], d[1], d[2]);
     }
-    o.description = e.get<std::string>("description", "");
+    o.description = e.get<std::string>("description", o.description);
     if (e.has("scale_to")) {
       if (!o.family.empty()) e["scale_to"].fail("applies to mesh files, not to a family object");
       o.scale_to = e["scale_to"].as_finite();
@@ -510,7 +515,6 @@ ResolvedObject resolve_object(const std::string& name_or_file, const ResolveOpti
   MeshLoadResult r;
   if (!out.info.family.empty()) {
     GeneratedObject g = make_family_object(out.info.family, out.info.family_seed, out.info.family_index);
-    if (!(out.info.mass_kg > 0)) out.info.mass_kg = g.info.mass_kg;
     r.report = analyze_mesh(g.mesh);
     r.mesh = std::move(g.mesh);
     scale_loaded_mesh(r, load, out.info.name);

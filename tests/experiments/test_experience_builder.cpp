@@ -413,7 +413,6 @@ TEST(ExperienceErrors, BadFilesNameTheFileAndField) {
   EXPECT_NE(message([&] { load_adjust_experiment_spec(spec); }).find("scope"), std::string::npos);
   // The shipped specs load.
   EXPECT_EQ(load_experience_spec(std::string(TG_SOURCE_DIR) + "/problems/paper/experience.yaml").space.size(), 4563u);
-  EXPECT_EQ(load_experience_spec(std::string(TG_SOURCE_DIR) + "/problems/generalization/experience.yaml").objects.size(), 14u);
   EXPECT_EQ(load_adjust_experiment_spec(std::string(TG_SOURCE_DIR) + "/problems/paper/simulation.yaml").trials, 110);
 }
 

@@ -13,6 +13,7 @@
 #include "experience_fixtures.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/experience/database.hpp"
+#include "tactigrasp/geometry/objects.hpp"
 #include "tactigrasp/experiments/adjust.hpp"
 #include "tactigrasp/experiments/closed_loop.hpp"
 #include "tactigrasp/experiments/dataset.hpp"
@@ -268,6 +269,9 @@ TEST(ShippedProblems, EveryFileLoads) {
   const std::filesystem::path root = std::filesystem::path(TG_SOURCE_DIR) / "problems";
   const std::string catalog = std::string(TG_SOURCE_DIR) + "/models/objects/objects.yaml";
   const std::map<std::string, std::function<void(const std::string&)>> readers = {
+      {"generalization/experience.yaml", [](const std::string& p) { experience::load_experience_spec(p); }},
+      {"generalization/objects.yaml", [](const std::string& p) { geometry::load_object_catalog(p); }},
+      {"generalization/pipeline.yaml", [](const std::string& p) { load_closed_loop_spec(p); }},
       {"paper/experience.yaml", [](const std::string& p) { experience::load_experience_spec(p); }},
       {"paper/patches.yaml", [](const std::string& p) { load_patches_experiment_spec(p); }},
       {"paper/pipeline.yaml", [](const std::string& p) { load_closed_loop_spec(p); }},

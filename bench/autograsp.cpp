@@ -20,6 +20,8 @@
 // data/meshes/ to skip extracting /usr/share/doc/libcgal-dev/data.tar.gz.
 #include <benchmark/benchmark.h>
 
+#include "bench_util.hpp"
+
 #include <algorithm>
 #include <ctime>
 #include <cstdio>
@@ -39,17 +41,8 @@ using namespace tg;
 
 namespace {
 
-// Thread CPU time: the machine is shared, so wall time per grasp includes preemption.
-double cpu_ms() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
-}
-
-const hand::HandModel& barrett() {
-  static const hand::HandModel h = hand::HandModel::load(TG_SOURCE_DIR "/models/hands/barrett_bh8_280");
-  return h;
-}
+using bench::barrett;
+using bench::cpu_ms;
 
 // The libcgal-demo meshes, extracted once next to the binary.
 std::string cgal_mesh(const std::string& name) {

@@ -18,6 +18,8 @@
 //              (the mean over all 1,280 errors), averaged over the grasps.
 #include <benchmark/benchmark.h>
 
+#include "bench_util.hpp"
+
 #include <cmath>
 #include <ctime>
 #include <map>
@@ -38,16 +40,8 @@ constexpr const char* kObjects[] = {"snapple_bottle", "box", "detergent_bottle",
 constexpr int kNs[] = {4, 8, 16, 32, 64};
 constexpr int kSeeds = 20;
 
-double cpu_ms() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
-}
-
-const hand::HandModel& barrett() {
-  static const hand::HandModel h = hand::HandModel::load(TG_SOURCE_DIR "/models/hands/barrett_bh8_280");
-  return h;
-}
+using bench::barrett;
+using bench::cpu_ms;
 
 struct Planned {
   sim::Scene scene;

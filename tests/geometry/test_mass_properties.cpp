@@ -109,16 +109,9 @@ TEST(MassProperties, OpenMeshFallbacks) {
   EXPECT_NE(flat.message.find("no convex hull"), std::string::npos) << flat.message;
 }
 
-// The convex-hull fallback gives the same hull, and so the same mass properties to the
-// last bit, whatever order the points come in and however often it runs in a process
-// (CGAL's own output order follows its records' addresses).
-TEST(MassProperties, ConvexHullIsCanonical) {
-  std::mt19937_64 rng(3);
-  std::normal_distribution<double> normal;
-  std::vector<Vec3> points;
-  for (int i = 0; i < 2000; ++i) points.push_back(Vec3(normal(rng), normal(rng), normal(rng)) * 0.05);
-  const TriMesh first = convex_hull(points);
-  EXPECT_TRUE(std::is_sorted(first.faces.begin(), first.faces.end()));
+// The hull of `points` in 5 other orders, each after other allocations (CGAL's own output
+// follows its records' addresses), equals `first` to the last bit.
+void expect_same_hull_in_any_order(std::vector<Vec3> points, const TriMesh& first, std::mt19937_64& rng) {
   const MassProperties m0 = compute_mass_properties(first);
   for (int round = 0; round < 5; ++round) {
     std::shuffle(points.begin(), points.end(), rng);
@@ -130,6 +123,18 @@ TEST(MassProperties, ConvexHullIsCanonical) {
     EXPECT_EQ(m.volume, m0.volume);
     EXPECT_EQ(m.center_of_mass, m0.center_of_mass);
   }
+}
+
+// The convex-hull fallback gives the same hull, and so the same mass properties to the
+// last bit, whatever order the points come in and however often it runs in a process.
+TEST(MassProperties, ConvexHullIsCanonical) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> normal;
+  std::vector<Vec3> points;
+  for (int i = 0; i < 2000; ++i) points.push_back(Vec3(normal(rng), normal(rng), normal(rng)) * 0.05);
+  const TriMesh first = convex_hull(points);
+  EXPECT_TRUE(std::is_sorted(first.faces.begin(), first.faces.end()));
+  expect_same_hull_in_any_order(points, first, rng);
   // Still closed and outward: positive volume, every edge used twice.
   EXPECT_GT(signed_volume(first), 0);
   EXPECT_TRUE(analyze_mesh(first).closed);
@@ -149,13 +154,7 @@ TEST(MassProperties, ConvexHullOfCoplanarPointsIsCanonical) {
   EXPECT_EQ(first.faces.size(), 12u);
   EXPECT_EQ(signed_volume(first), 1.0);
   EXPECT_TRUE(analyze_mesh(first).closed);
-  for (int round = 0; round < 5; ++round) {
-    std::shuffle(points.begin(), points.end(), rng);
-    std::vector<TriMesh> keep(round + 1, first);  // different heap layouts between rounds
-    const TriMesh again = convex_hull(points);
-    ASSERT_EQ(again.vertices, first.vertices);
-    ASSERT_EQ(again.faces, first.faces);
-  }
+  expect_same_hull_in_any_order(points, first, rng);
   // A cylinder's rim (a flat base and top of 64 points each, 4 points down each side):
   // the same hull whatever the order, closed, and its volume the prism's.
   std::vector<Vec3> rim;
@@ -168,12 +167,7 @@ TEST(MassProperties, ConvexHullOfCoplanarPointsIsCanonical) {
   EXPECT_EQ(prism.vertices.size(), 128u);
   EXPECT_NEAR(signed_volume(prism), 64 / 2.0 * std::sin(2 * M_PI / 64), 1e-12);
   EXPECT_TRUE(analyze_mesh(prism).closed);
-  for (int round = 0; round < 5; ++round) {
-    std::shuffle(rim.begin(), rim.end(), rng);
-    const TriMesh again = convex_hull(rim);
-    ASSERT_EQ(again.vertices, prism.vertices);
-    ASSERT_EQ(again.faces, prism.faces);
-  }
+  expect_same_hull_in_any_order(rim, prism, rng);
 }
 
 TEST(MassProperties, EmptyAndInvalid) {

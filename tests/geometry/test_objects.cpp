@@ -133,17 +133,20 @@ TEST(Objects, CatalogLoadsAndResolves) {
   }
 }
 
+// The error of loading `text` as DIR/objects.yaml (empty: none).
+std::string catalog_error(const std::filesystem::path& dir, const std::string& text) {
+  const std::string p = tg::test::write_file(dir / "objects.yaml", text);
+  try {
+    load_object_catalog(p);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return {};
+}
+
 TEST(Objects, CatalogErrorsNameFileAndField) {
   const auto dir = tg::test::scratch_dir();
-  auto error_of = [&](const std::string& text) {
-    const std::string p = tg::test::write_file(dir / "objects.yaml", text);
-    try {
-      load_object_catalog(p);
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  auto error_of = [&](const std::string& text) { return catalog_error(dir, text); };
   const std::string p = (dir / "objects.yaml").string();
   EXPECT_NE(error_of("objects:\n  - name: a\n    file: a.off\n").find(p + ": missing field 'objects[0].mass_kg'"),
             std::string::npos);
@@ -198,15 +201,7 @@ TEST(Objects, CatalogFamilyEntriesScalesAndIncludes) {
 
 TEST(Objects, CatalogFamilyAndIncludeErrorsNameTheField) {
   const auto dir = tg::test::scratch_dir();
-  auto error_of = [&](const std::string& text) {
-    const std::string p = tg::test::write_file(dir / "objects.yaml", text);
-    try {
-      load_object_catalog(p);
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  auto error_of = [&](const std::string& text) { return catalog_error(dir, text); };
   EXPECT_NE(error_of("objects:\n  - {name: a, family: teapot}\n").find("objects[0].family"), std::string::npos);
   EXPECT_NE(error_of("objects:\n  - {name: a, family: teapot}\n").find("known: bottle"), std::string::npos);
   EXPECT_NE(error_of("objects:\n  - {name: a, family: jar, file: a.off, mass_kg: 1}\n").find("either `file`"),

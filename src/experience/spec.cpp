@@ -164,7 +164,7 @@ const Schema<ExperienceSpec>& planner_block_schema() {
     d.field("algorithm", &S::algorithm, "a planner of planning::PlannerRegistry");
     d.field("measure", &S::measure, "the quality maximised: epsilon, volume, graspit or robust_epsilon");
     d.block("robustness", &S::robustness, sim::robustness_schema(), "pose errors and statistic of robust_epsilon");
-    d.field("max_evaluations", &S::max_evaluations, "quality evaluations per start");
+    d.field("max_evaluations", &S::max_evaluations, "quality evaluations in all, shared by the starts");
     d.renamed("evaluations", "max_evaluations");
     d.field("starts", &S::starts, "planner restarts");
     d.field("candidates", &S::candidates, "distinct planned grasps re-executed on the table");

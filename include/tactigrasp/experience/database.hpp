@@ -88,7 +88,7 @@ struct ExperienceSpec {
   /// (robust_epsilon) also ranks the re-executed candidates by its value.
   std::string measure = "epsilon";
   sim::RobustnessOptions robustness;  ///< of a robust measure; errors in the table's world
-  int max_evaluations = 600;  ///< per start
+  int max_evaluations = 600;  ///< over all starts
   int starts = 2;
   int candidates = 8;   ///< distinct plans re-executed (>= stable_grasps_per_object)
   int min_pads = 2;     ///< pads in contact a kept stable grasp needs (fewer: a warning, best kept)

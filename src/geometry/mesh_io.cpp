@@ -181,20 +181,49 @@ std::string ply_problem(const std::string& path) {
 // scanner does (comment lines skipped, one element a line, the line's leading numbers).
 // Empty when fine, else the problem. Indices past the vertex count are the soup's check.
 std::string off_problem(const std::string& path) {
+  // Every vertex takes at least 12 bytes in binary ("x y z" and a newline: 6 in ASCII);
+  // every face 4 bytes in binary (2 in ASCII).
+  const auto bytes = static_cast<double>(std::filesystem::file_size(path));
+  auto too_many = [&](double count, double min_bytes, const char* what) -> std::string {
+    if (!(count * min_bytes > bytes)) return {};
+    const bool whole = count == std::floor(count) && count < 1e18;
+    return "the header claims " + (whole ? std::to_string(static_cast<std::uint64_t>(count)) : number_text(count)) +
+           " " + what + ", more than the file's " +
+           std::to_string(static_cast<std::uint64_t>(bytes)) + " bytes can hold";
+  };
+  {
+    // CGAL's header parser itself computes an int from the ASCII counts (undefined past
+    // 2^31), so they are read here first: an optional keyword (and nOFF's dimension), then
+    // the counts. Binary counts are int32 and left to CGAL.
+    std::ifstream text(path, std::ios::binary);
+    std::vector<std::string> words;
+    for (std::string line; words.size() < 5 && std::getline(text, line);) {
+      std::istringstream w(line.substr(0, line.find('#')));
+      for (std::string word; w >> word;) words.push_back(word);
+    }
+    std::size_t i = 0;
+    if (!words.empty() && !std::isdigit(static_cast<unsigned char>(words[0][0]))) {
+      const std::string& keyword = words[0];
+      i = 1;
+      if (keyword.size() >= 4 && keyword.compare(keyword.size() - 4, 4, "nOFF") == 0) ++i;
+    }
+    const bool binary = words.size() > 1 && words[1] == "BINARY";
+    if (!binary && i + 1 < words.size()) {
+      const std::string counts[2] = {too_many(std::strtod(words[i].c_str(), nullptr), 6, "vertices"),
+                                     too_many(std::strtod(words[i + 1].c_str(), nullptr), 2, "faces")};
+      for (const std::string& problem : counts)
+        if (!problem.empty()) return problem;
+    }
+  }
   std::ifstream in(path, std::ios::binary);
   CGAL::File_header_OFF header(false);
   in >> header;
   if (!in) return {};  // CGAL refuses it the same way
-  // Every vertex takes at least 12 bytes in binary ("x y z" and a newline: 6 in ASCII);
-  // every face 4 bytes in binary (2 in ASCII).
-  const auto bytes = static_cast<double>(std::filesystem::file_size(path));
   const double vertex_bytes = header.binary() ? 12 : 6, face_bytes = header.binary() ? 4 : 2;
-  if (static_cast<double>(header.size_of_vertices()) * vertex_bytes > bytes)
-    return "the header claims " + std::to_string(header.size_of_vertices()) + " vertices, more than the file's " +
-           std::to_string(static_cast<std::uint64_t>(bytes)) + " bytes can hold";
-  if (static_cast<double>(header.size_of_facets()) * face_bytes > bytes)
-    return "the header claims " + std::to_string(header.size_of_facets()) + " faces, more than the file's " +
-           std::to_string(static_cast<std::uint64_t>(bytes)) + " bytes can hold";
+  for (const std::string& problem :
+       {too_many(static_cast<double>(header.size_of_vertices()), vertex_bytes, "vertices"),
+        too_many(static_cast<double>(header.size_of_facets()), face_bytes, "faces")})
+    if (!problem.empty()) return problem;
   if (header.binary()) return {};  // binary sizes and indices are int32: no cast to check
   // The next element's leading numbers, as CGAL's scanner reads them.
   std::vector<double> entries;

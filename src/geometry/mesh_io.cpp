@@ -219,12 +219,12 @@ std::string off_problem(const std::string& path) {
   CGAL::File_header_OFF header(false);
   in >> header;
   if (!in) return {};  // CGAL refuses it the same way
-  const double vertex_bytes = header.binary() ? 12 : 6, face_bytes = header.binary() ? 4 : 2;
-  for (const std::string& problem :
-       {too_many(static_cast<double>(header.size_of_vertices()), vertex_bytes, "vertices"),
-        too_many(static_cast<double>(header.size_of_facets()), face_bytes, "faces")})
-    if (!problem.empty()) return problem;
-  if (header.binary()) return {};  // binary sizes and indices are int32: no cast to check
+  if (header.binary()) {  // the ASCII counts were checked above; binary sizes and indices are int32
+    for (const std::string& problem : {too_many(static_cast<double>(header.size_of_vertices()), 12, "vertices"),
+                                       too_many(static_cast<double>(header.size_of_facets()), 4, "faces")})
+      if (!problem.empty()) return problem;
+    return {};
+  }
   // The next element's leading numbers, as CGAL's scanner reads them.
   std::vector<double> entries;
   auto next_element = [&]() {

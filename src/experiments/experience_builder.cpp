@@ -206,6 +206,14 @@ BuildSummary build_experience(const ExperienceSpec& spec, const hand::HandModel&
   const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
   const Ranks& ranks = options.ranks;
   const bool progress_shown = options.progress && ranks.root();
+  // The objects load before the file is made: an object that does not load leaves no
+  // database behind whose spec a corrected spec would not match.
+  std::vector<sim::Scene> scenes;
+  for (const std::string& object : spec.objects) {
+    geometry::ResolveOptions ro;
+    ro.catalog_path = catalog;
+    scenes.push_back(sim::Scene::on_table(hand, sim::load_object(object, ro)));
+  }
   std::optional<ExperienceStore> store;  // rank 0's
   if (ranks.root()) {
     store.emplace(out, true);
@@ -214,7 +222,6 @@ BuildSummary build_experience(const ExperienceSpec& spec, const hand::HandModel&
   const auto sel = selected_dofs(hand);
   const sim::TactileSensor sensor(hand);
   BuildSummary sum;
-  std::vector<sim::Scene> scenes;
   std::vector<int> planned;  // objects whose stable grasps an earlier run stored (one transaction)
   if (ranks.root())
     for (const auto& g : store->stable_grasps())
@@ -222,10 +229,7 @@ BuildSummary build_experience(const ExperienceSpec& spec, const hand::HandModel&
   share(ranks, planned);
   std::vector<int> to_plan;
   for (std::size_t o = 0; o < spec.objects.size(); ++o) {
-    geometry::ResolveOptions ro;
-    ro.catalog_path = catalog;
-    scenes.push_back(sim::Scene::on_table(hand, sim::load_object(spec.objects[o], ro)));
-    const sim::Scene& sc = scenes.back();
+    const sim::Scene& sc = scenes[o];
     if (ranks.root())
       store->insert_object({static_cast<int>(o), spec.objects[o], catalog, sc.nominal_object_pose(),
                             sc.object().mass.center_of_mass});

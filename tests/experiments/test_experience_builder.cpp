@@ -410,6 +410,27 @@ TEST(AdjustExperiment, SameResultsWhateverTheThreadCount) {
   EXPECT_DOUBLE_EQ(a.overall.fraction_stable[0], stable0 / 4.0);
 }
 
+TEST(ExperienceErrors, AnObjectThatDoesNotLoadLeavesNoDatabase) {
+  const std::string out = temp_file("unloadable.sqlite");
+  fs::remove(out);
+  ExperienceSpec bad = small_spec();
+  bad.objects.push_back("no_such_object");
+  try {
+    build_experience(bad, test::barrett(), kCatalog, out, quiet(1));
+    ADD_FAILURE() << "an unknown object built";
+  } catch (const tg::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_object"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(out));
+  // So the corrected spec builds in the same place, as one that never failed does.
+  build_experience(small_spec(), test::barrett(), kCatalog, out, quiet(2));
+  const ExperienceData rebuilt = load_experience(out), reference = load_experience(built());
+  EXPECT_EQ(rebuilt.stable.size(), reference.stable.size());
+  ASSERT_EQ(rebuilt.local.size(), reference.local.size());
+  for (std::size_t i = 0; i < rebuilt.local.size(); ++i)
+    EXPECT_EQ(rebuilt.local[i].signatures.size(), reference.local[i].signatures.size());
+}
+
 TEST(ExperienceErrors, BadFilesNameTheFileAndField) {
   auto message = [](auto&& f) {
     try {

@@ -14,7 +14,7 @@ objects: []                 # every object of the database
 mode: full
 baseline: conventional
 max_adjustments: 10
-lift_on_give_up: false
+give_up_lift: none
 adjust: {k: 20, local: 5, t1: 0.010, t2: 0.030}
 execution: {standoff: 0.05, max_backoff: 0.25}
 stall_adjustments: 3

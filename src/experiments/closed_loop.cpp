@@ -37,6 +37,9 @@ const Schema<ClosedLoopSpec>& closed_loop_spec_schema() {
     std::vector<std::pair<std::string, Mode>> modes;
     for (Mode m : {Mode::full, Mode::conventional, Mode::ground_truth, Mode::experience_only, Mode::exploration_only})
       modes.emplace_back(to_string(m), m);
+    std::vector<std::pair<std::string, GiveUpLift>> give_up_lifts;
+    for (GiveUpLift g : {GiveUpLift::none, GiveUpLift::current, GiveUpLift::best})
+      give_up_lifts.emplace_back(to_string(g), g);
     Schema<S> s("Closed-loop problem",
                 "The problem file of `tactigrasp run` (`experiments::ClosedLoopSpec`, the closed loop of "
                 "Fig. 2 against a baseline, Sec. 5.2.4, Table 4): per object, pose errors drawn over the "
@@ -58,8 +61,10 @@ const Schema<ClosedLoopSpec>& closed_loop_spec_schema() {
             "explore after this many experience adjustments that get no closer (0: never)");
     s.field("stall_distance", [](auto& x) -> auto& { return x.options.stall_distance; }, unit::m,
             "an adjustment gets closer when Eq. 6 falls by more than this");
-    s.field("lift_on_give_up", [](auto& x) -> auto& { return x.options.lift_on_give_up; },
-            "lift when the loop gives up (false: not lifted, score 0)");
+    s.choice("give_up_lift", [](auto& x) -> auto& { return x.options.give_up_lift; },
+             give_up_lifts,
+             "what the loop lifts when it gives up: none (not lifted, score 0), the current grasp, or the "
+             "grasp of the trial's best estimate (the hand returns to it)");
     s.block("adjust", [](auto& x) -> auto& { return x.options.adjust; }, adjust_block_schema(),
             "Algorithm 1's settings");
     s.block("execution", [](auto& x) -> auto& { return x.options.execution; }, execution_block_schema(),

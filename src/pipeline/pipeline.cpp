@@ -17,6 +17,7 @@ namespace tg::pipeline {
 namespace {
 
 constexpr const char* kModes[] = {"full", "conventional", "ground_truth", "experience_only", "exploration_only"};
+constexpr const char* kGiveUpLifts[] = {"none", "current", "best"};
 constexpr const char* kStates[] = {"execute", "sense", "estimate", "query", "adjust", "explore", "lift", "give_up"};
 constexpr int kNumStates = 8;
 constexpr const char* kLossNames[] = {"none",    "unstable_simulation", "moved_in_hand", "pads_blind",  "capped",
@@ -40,6 +41,8 @@ Mode parse_mode(const std::string& name) {
   throw Error("unknown pipeline mode '" + name +
               "' (full, conventional, ground_truth, experience_only, exploration_only)");
 }
+
+const char* to_string(GiveUpLift g) { return kGiveUpLifts[static_cast<int>(g)]; }
 
 const char* to_string(State s) { return kStates[static_cast<int>(s)]; }
 
@@ -203,6 +206,9 @@ class Loop {
     t.estimate = value;
     t.stable = stable ? 1 : 0;
     t.note = note;
+    if (value > best_.estimate)
+      best_ = {value, static_cast<int>(res_.trace.size()) - 1, res_.adjustments, grasp_, reading_, res_.epsilon,
+               res_.volume};
     return stable;
   }
 
@@ -300,7 +306,19 @@ class Loop {
   TrialResult give_up(const std::string& why, Clock::time_point t_start) {
     push(State::give_up, Clock::now()).note = why;
     res_.gave_up = true;
-    return finish(opt_.lift_on_give_up, t_start);
+    if (opt_.give_up_lift == GiveUpLift::best && best_.step >= 0 && best_.adjustments != res_.adjustments)
+      return_to_best();
+    return finish(opt_.give_up_lift != GiveUpLift::none, t_start);
+  }
+
+  // The hand goes back to the grasp of the best estimate (see GiveUpLift::best).
+  void return_to_best() {
+    const auto t0 = Clock::now();
+    reading_ = best_.reading;
+    res_.epsilon = best_.epsilon;
+    res_.volume = best_.volume;
+    push(State::adjust, t0).note = "returned to step " + std::to_string(best_.step) + " (best estimate)";
+    moved(best_.grasp);
   }
 
   TrialResult finish(bool lift, Clock::time_point t_start) {
@@ -345,6 +363,15 @@ class Loop {
   TrialResult res_;
   double best_distance_ = std::numeric_limits<double>::infinity();
   int stalled_ = 0;
+  // The grasp of the best estimate so far, with what was sensed of it.
+  struct Felt {
+    double estimate = -std::numeric_limits<double>::infinity();
+    int step = -1;  ///< its estimate's index in the trace
+    int adjustments = 0;  ///< adjustments made before it (the hand holds it while no other is made)
+    sim::AutograspResult grasp;
+    sim::TactileReading reading;
+    double epsilon = 0, volume = 0;
+  } best_;
 };
 
 }  // namespace

@@ -2,6 +2,7 @@
 // the box, and the trace CSV round trip.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -133,6 +134,48 @@ TEST(Pipeline, WithinT2AdjustsFromExperienceTowardTheStableGrasp) {
   EXPECT_LT(d[1], d[0]);
 }
 
+TEST(Pipeline, AGiveUpLiftsTheGraspOfTheBestEstimate) {
+  PipelineOptions o = no_ode(Mode::ground_truth);
+  o.stable_epsilon = 10;  // nothing is stable: the loop adjusts up to the cap and gives up
+  o.adjust.t1 = 0;
+  o.adjust.t2 = 1.0;
+  o.stall_adjustments = 0;
+  o.max_adjustments = 3;
+  sim::PoseError e;  // off the database's grid: the third adjustment loses force closure
+  e.x = -0.02;
+  e.y = -0.015;
+  e.theta = deg_to_rad(15);
+  const TrialResult none = run(o, e);
+  EXPECT_TRUE(none.gave_up);
+  EXPECT_FALSE(none.lifted);
+  o.give_up_lift = GiveUpLift::current;
+  const TrialResult current = run(o, e);
+  EXPECT_TRUE(current.lifted);
+  EXPECT_EQ(states(current), states(none));
+  o.give_up_lift = GiveUpLift::best;
+  const TrialResult best = run(o, e);
+  EXPECT_TRUE(best.lifted);
+  EXPECT_TRUE(best.gave_up);
+  // In ground_truth the estimate is epsilon - stable_epsilon: the best is the sense step of
+  // the largest true epsilon, the earliest on ties.
+  std::vector<double> felt;
+  for (const auto& t : none.trace)
+    if (t.state == State::sense) felt.push_back(t.epsilon);
+  ASSERT_EQ(felt.size(), 4u);
+  const auto top = std::max_element(felt.begin(), felt.end());
+  ASSERT_NE(top, felt.end() - 1) << "the case must make the last grasp not the best";
+  EXPECT_EQ(top, felt.begin());  // here the planned grasp, which the conventional baseline lifts
+  EXPECT_EQ(current.epsilon, felt.back());
+  EXPECT_EQ(best.epsilon, *top);
+  // The same loop up to the give-up, then the return to that grasp.
+  ASSERT_EQ(best.trace.size(), none.trace.size() + 1);
+  for (std::size_t i = 0; i < none.trace.size(); ++i) EXPECT_EQ(best.trace[i].state, none.trace[i].state);
+  EXPECT_EQ(best.trace.back().state, State::adjust);
+  EXPECT_EQ(best.trace.back().note.rfind("returned to step ", 0), 0u) << best.trace.back().note;
+  EXPECT_EQ(best.adjustments, none.adjustments);
+  EXPECT_EQ(loss_reason(best), LossReason::capped);  // lifted without ODE: scores 0, keeps its reason
+}
+
 TEST(Pipeline, FarFromExperienceExplores) {
   PipelineOptions o = no_ode(Mode::ground_truth);
   o.stable_epsilon = 10;
@@ -251,7 +294,7 @@ TEST(PipelineLossReason, FirstRuleThatApplies) {
   EXPECT_EQ(loss_reason(trial({sense(2), unstable, give_up("planned start in collision")}, false, 0)),
             LossReason::exploration_failed);
   EXPECT_EQ(loss_reason(trial({sense(2), unstable, give_up("identity adjustment")}, false, 0)), LossReason::gave_up);
-  // A give-up lifted anyway (lift_on_give_up) that fell keeps its give-up reason.
+  // A give-up lifted anyway (give_up_lift) that fell keeps its give-up reason.
   EXPECT_EQ(loss_reason(trial({sense(2), unstable, give_up("identity adjustment")}, true, 0)), LossReason::gave_up);
   EXPECT_EQ(loss_reason(trial({sense(2), unstable, sense(3), stable}, true, 0)), LossReason::false_stable);
   TraceStep kept = step(State::explore);

@@ -203,7 +203,7 @@ TEST(Replay, ATrialReplaysToTheRunsTraceWithTheHandAtEveryStep) {
   spec.options.adjust.t1 = 0;
   spec.options.adjust.t2 = 1.0;
   spec.options.max_adjustments = 2;
-  spec.options.lift_on_give_up = true;
+  spec.options.give_up_lift = pipeline::GiveUpLift::current;
   experiments::ExperimentOptions ro;
   ro.progress = false;
   ro.threads = 1;

@@ -12,7 +12,7 @@ objects: []                 # empty: every object of the database
 mode: full                  # full | ground_truth | experience_only | exploration_only
 baseline: conventional      # no estimation, no adjustment
 max_adjustments: 10
-lift_on_give_up: false      # a trial the pipeline gives up on is not lifted (score 0)
+give_up_lift: none          # none | current | best: a trial the loop gives up on is not lifted (score 0)
 adjust: {k: 20, local: 5, t1: 0.010, t2: 0.030}   # Algorithm 1; t1, t2 of Eq. 6 in metres
 execution: {standoff: 0.05, max_backoff: 0.25}    # Sec. 4.6
 stall_adjustments: 3        # explore after 3 experience adjustments that get no closer

@@ -15,7 +15,7 @@
 //   mode: full                         # full | ground_truth | experience_only | exploration_only
 //   baseline: conventional             # the same modes; conventional: no adjustment
 //   max_adjustments: 10
-//   lift_on_give_up: false
+//   give_up_lift: none
 //   adjust: {k: 20, local: 5, t1: 0.010, t2: 0.030}
 //   execution: {standoff: 0.05, max_backoff: 0.25}
 //   lift: {squeeze_torque: 1.0, shake_deg: 60}

@@ -27,7 +27,16 @@
 // no adjustment either) it
 // gives up: the object is not lifted and the trial scores 0, as the paper counts its
 // detergent trials that were never lifted (Table 4: 8 of 10 lifted) -- unless
-// `lift_on_give_up`.
+// `give_up_lift` says which grasp to lift instead:
+//   current  the grasp the hand holds when the loop gives up;
+//   best     the grasp of the trial's best estimate (the classifier's decision value, or
+//            Eq. 9's margin in ground_truth; ties: the earliest, so a trial whose estimates
+//            never rose lifts its planned grasp). The hand returns to it: the object does
+//            not move while the hand adjusts (the hand closes kinematically), so the grasp
+//            recorded at that step is the grasp the hand finds again.
+//            With `best`, a give-up never ends worse than the robot's own estimate of the
+//            grasps it has felt, and never worse than the conventional baseline when no
+//            adjustment raised the estimate.
 //
 // Modes (the baselines and ablations):
 //   full              as above
@@ -58,6 +67,10 @@ const char* to_string(Mode m);
 /// Throws tg::Error listing the valid names.
 Mode parse_mode(const std::string& name);
 
+/// Which grasp a trial lifts when the loop gives up (see above).
+enum class GiveUpLift { none, current, best };
+const char* to_string(GiveUpLift g);
+
 /// States of Fig. 2 as they appear in a trace.
 enum class State { execute, sense, estimate, query, adjust, explore, lift, give_up };
 const char* to_string(State s);
@@ -71,7 +84,7 @@ struct PipelineOptions {
   double stable_epsilon = 0.07; ///< Eq. 9, mode ground_truth
   double stable_volume = 0.1;   ///< Eq. 9, mode ground_truth
   int min_pads = 2;             ///< fewer pads in contact: estimated unstable (Sec. 5.1 rejects them)
-  bool lift_on_give_up = false; ///< lift anyway when the loop gives up (default: not lifted, score 0)
+  GiveUpLift give_up_lift = GiveUpLift::none;  ///< what a give-up lifts (default: nothing, score 0)
   bool lift_test = true;        ///< false: stop where the lift would start (tests without ODE)
   bool isolate_lift = true;     ///< run ODE in a forked child (physics::run_lift_test_isolated)
   experience::AdjustOptions adjust;     ///< k, local, t1 = 10 mm, t2 = 30 mm

@@ -96,7 +96,12 @@ void add_objects_commands(CLI::App& app) {
   info->add_flag("--json", *as_json, "JSON output");
   info->callback([=] {
     if (target->empty()) {
-      const ObjectCatalog cat = load_object_catalog(*catalog);
+      ObjectCatalog cat = load_object_catalog(*catalog);
+      // A mesh entry that gives no dimensions_m (one scaled by scale_to, say) is measured.
+      ResolveOptions measure;
+      measure.catalog_path = *catalog;
+      for (auto& o : cat.objects)
+        if (o.dimensions.isZero()) o.dimensions = resolve_object(o.name, measure).info.dimensions;
       json j = json::array();
       for (const auto& o : cat.objects)
         j.push_back({{"name", o.name}, {"file", o.file}, {"mass_kg", o.mass_kg}, {"material", o.material},

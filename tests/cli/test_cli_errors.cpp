@@ -187,6 +187,16 @@ TEST_F(Cli, ValidTetrahedronIsAccepted) {
   EXPECT_NEAR(j.at("volume").get<double>(), 1.0 / 6.0, 1e-12);
 }
 
+TEST_F(Cli, CatalogListingMeasuresMeshEntriesWithoutDimensions) {
+  file("tet.off", kTetOff);  // the unit corner tetrahedron: a 1 x 1 x 1 box
+  const fs::path cat = file("cat.yaml", "objects:\n  - {name: tet, file: tet.off, scale_to: 0.05, mass_kg: 0.1}\n");
+  const RunResult r = run({"objects", "info", "--catalog", cat.string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  ASSERT_EQ(j.size(), 1u);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(j[0].at("dimensions")[k].get<double>(), 0.05, 1e-9) << k;
+}
+
 // ---------------------------------------------------------------- grasp files
 
 TEST_F(Cli, BadGraspFilesNameTheFileFieldAndLine) {

@@ -27,7 +27,9 @@ namespace tg::experiments {
 using namespace pipeline;
 
 void ClosedLoopSpec::validate() const {
-  if (trials < 1) throw Error("pipeline::RunSpec.trials: expected >= 1");
+  if (trials < 1) throw Error("experiments::ClosedLoopSpec.trials: expected >= 1");
+  if (!(error_scale >= 0 && std::isfinite(error_scale)))
+    throw Error("experiments::ClosedLoopSpec.error_scale: expected a finite value >= 0");
   options.validate();
 }
 
@@ -52,6 +54,8 @@ const Schema<ClosedLoopSpec>& closed_loop_spec_schema() {
            "the stability classifier's folder (relative to the problem file); empty: the shipped one");
     s.field("seed", &S::seed, "pose errors and ODE seeds are drawn from it per object and trial");
     s.field("trials", &S::trials, "pose errors per object");
+    s.field("error_scale", &S::error_scale, unit::none,
+            "pose errors are the database space's draws times this (0: none; 2: twice its range)");
     s.field("objects", &S::objects, "subset of the database's objects; empty: all");
     s.choice("mode", [](auto& x) -> auto& { return x.options.mode; }, modes, "the pipeline's mode");
     s.choice("baseline", &S::baseline, modes, "the mode it is compared with (conventional: no adjustment)");
@@ -228,7 +232,9 @@ void draw_trial(const ClosedLoopSpec& spec, const experience::ExperienceData& da
                 ClosedLoopTrial& tr) {
   const auto item = (static_cast<std::uint64_t>(object_id) << 32) | static_cast<std::uint64_t>(tr.trial);
   Rng rng = Rng::for_item(spec.seed, item);
-  tr.error = data.spec.space.sample(rng).error;
+  sim::PoseError& e = tr.error;
+  e = data.spec.space.sample(rng).error;
+  for (double* v : {&e.x, &e.y, &e.z, &e.roll, &e.pitch, &e.theta}) *v *= spec.error_scale;
   tr.lift_seed = rng.next_u64();
 }
 

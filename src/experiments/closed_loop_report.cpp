@@ -200,10 +200,16 @@ void write_closed_loop_report(const std::string& path, const ClosedLoopSpec& spe
      << "Problem `" << provenance.problem << "`, seed " << spec.seed << ", " << r.overall.grasps << " trials ("
      << (r.objects.empty() ? 0 : r.overall.grasps / static_cast<int>(r.objects.size())) << " per object), mode `"
      << pipeline::to_string(spec.options.mode) << "` against `" << pipeline::to_string(spec.baseline) << "`, at most "
-     << spec.options.max_adjustments << " adjustments. Experience `" << provenance.database << "`, classifier `"
+     << spec.options.max_adjustments << " adjustments"
+     << (spec.error_scale != 1 ? ", pose errors " + fmt("%g", spec.error_scale) + " times the database's range" : "")
+     << ". Experience `" << provenance.database << "`, classifier `"
      << (provenance.model.empty() ? "none" : provenance.model) << "`. Wall time " << fmt("%.1f", r.seconds) << " s.\n\n"
-     << "Scores are the ODE lift-and-shake's (0 fell, 0.5 moved in the hand, 1 held); a trial the pipeline "
-        "never lifted (it gave up) scores 0. Paper values (real robot, Table 4) in parentheses. "
+     << "Scores are the ODE lift-and-shake's (0 fell, 0.5 moved in the hand, 1 held); "
+     << (spec.options.give_up_lift == pipeline::GiveUpLift::none
+             ? "a trial the pipeline never lifted (it gave up) scores 0"
+             : std::string("a trial the pipeline gave up on lifts its ") +
+                   (spec.options.give_up_lift == pipeline::GiveUpLift::best ? "best-estimated grasp" : "current grasp"))
+     << ". Paper values (real robot, Table 4) in parentheses. "
         "± : 95 % interval (normal approximation), shown from 30 trials.\n\n"
      << closed_loop_table(r) << "\n";
   md << "## With against without adjustment, per object\n\n"

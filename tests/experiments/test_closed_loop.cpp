@@ -47,6 +47,35 @@ TEST(ClosedLoop, ProblemFileAndErrors) {
   }
 }
 
+TEST(ClosedLoop, ErrorScaleScalesEveryTrialsPoseError) {
+  ClosedLoopSpec s;
+  s.trials = 3;
+  s.options.mode = Mode::ground_truth;
+  s.options.lift_test = false;  // the errors are drawn before any lift
+  ExperimentOptions ro;
+  ro.progress = false;
+  ro.threads = 1;
+  const ClosedLoopResult one = run_closed_loop(s, data(), test::barrett(), test::catalog(), nullptr, ro);
+  s.error_scale = 2;
+  const ClosedLoopResult two = run_closed_loop(s, data(), test::barrett(), test::catalog(), nullptr, ro);
+  s.error_scale = 0;
+  const ClosedLoopResult none = run_closed_loop(s, data(), test::barrett(), test::catalog(), nullptr, ro);
+  ASSERT_EQ(one.trials.size(), 3u);
+  for (std::size_t i = 0; i < one.trials.size(); ++i) {
+    const sim::PoseError &a = one.trials[i].error, &b = two.trials[i].error, &z = none.trials[i].error;
+    EXPECT_NE(a.x, 0.0);
+    EXPECT_EQ(b.x, 2 * a.x);
+    EXPECT_EQ(b.y, 2 * a.y);
+    EXPECT_EQ(b.theta, 2 * a.theta);
+    EXPECT_EQ(z.x, 0.0);
+    EXPECT_EQ(z.y, 0.0);
+    EXPECT_EQ(z.theta, 0.0);
+    EXPECT_EQ(one.trials[i].lift_seed, two.trials[i].lift_seed);
+  }
+  s.error_scale = -1;
+  EXPECT_THROW(s.validate(), Error);
+}
+
 TEST(ClosedLoop, ShortEndToEndIsDeterministicWhateverTheThreadsAndResumes) {
   ClosedLoopSpec s;
   s.trials = 2;

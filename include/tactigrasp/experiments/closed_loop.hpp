@@ -37,6 +37,9 @@ struct ClosedLoopSpec {
   std::string stability_model;  ///< absolute after loading (empty: none)
   std::uint64_t seed = 1;
   int trials = 10;
+  /// Pose errors are the database space's draws times this (0: none; 2: twice its range),
+  /// for scores against the size of the error.
+  double error_scale = 1;
   std::vector<std::string> objects;
   pipeline::Mode baseline = pipeline::Mode::conventional;
   pipeline::PipelineOptions options;      ///< options.mode: the pipeline's mode

@@ -7,7 +7,7 @@ function(tg_bench name)
   target_compile_definitions(bench_${name} PRIVATE TG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 
-foreach(b autograsp experience explore robust_quality throughput)
+foreach(b autograsp experience explore robust_quality throughput warm_start)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${b}.cpp)
     tg_bench(${b})
   endif()

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "tactigrasp/core/pose.hpp"
+#include "tactigrasp/experience/database.hpp"
 #include "tactigrasp/geometry/objects.hpp"
 #include "tactigrasp/hand/hand_model.hpp"
 #include "tactigrasp/quality/quality.hpp"
@@ -64,6 +65,12 @@ struct Hand {
 
 struct Object {
   std::shared_ptr<const geometry::ResolvedObject> resolved;
+};
+
+/// A tactile-experience database as read (Scene.plan warm-starts from it, ExperienceDB.query).
+struct ExperienceDB {
+  std::shared_ptr<const experience::ExperienceData> data;
+  std::string path;
 };
 
 /// A scene and the hand it points to; the sensor is read-only and shared by copies.

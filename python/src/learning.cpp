@@ -19,11 +19,6 @@ struct Model {
   std::string path;
 };
 
-struct ExperienceDB {
-  std::shared_ptr<const experience::ExperienceData> data;
-  std::string path;
-};
-
 struct Query {
   experience::AdjustResult result;
   std::vector<int> stable_ids;  ///< the database ids of result.stable

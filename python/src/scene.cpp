@@ -13,6 +13,7 @@
 #include "tactigrasp/physics/lift_json.hpp"
 #include "tactigrasp/physics/lift_test.hpp"
 #include "tactigrasp/physics/lift_yaml.hpp"
+#include "tactigrasp/pipeline/warm_start.hpp"
 #include "tactigrasp/planning/scene_plan.hpp"
 #include "tactigrasp/quality/measure.hpp"
 #include "tactigrasp/sim/grasp_quality.hpp"
@@ -205,7 +206,7 @@ Lift lift(const Scene& s, const py::object& grasp, std::uint64_t seed, const py:
 Plan plan(const Scene& s, const std::string& mode, const std::string& algorithm, int max_evaluations,
           std::uint64_t seed, const py::object& from_grasp, double target_epsilon, const std::string& measure,
           int starts, int num_best, int threads, double max_seconds, const py::object& approach_dir, double roll,
-          std::optional<double> spread, bool approach) {
+          std::optional<double> spread, bool approach, const py::object& experience, int k_starts) {
   planning::ScenePlanOptions o;
   o.mode = planning::plan_mode_from_string(mode);
   o.measure = measure;
@@ -222,9 +223,26 @@ Plan plan(const Scene& s, const std::string& mode, const std::string& algorithm,
   if (o.mode == planning::PlanMode::global && !(from_grasp.is_none() && approach_dir.is_none()))
     throw py::value_error("mode 'global' samples approach directions itself; drop from_grasp and approach_dir");
   const sim::GraspSpec reference = start_of(s, approach_dir, roll, spread, from_grasp);
+  if (experience.is_none()) {
+    py::gil_scoped_release release;
+    std::lock_guard lock(*s.mutex);
+    return {s.hand, planning::plan_in_scene(*s.scene, reference, o), o.mode};
+  }
+  // As `tactigrasp plan --experience DB --from-grasp G`: the failed grasp executed and read,
+  // then starts from the database's nearest stable grasps moved by their adjustments.
+  if (!py::isinstance<ExperienceDB>(experience))
+    throw py::value_error("experience: expected a tactigrasp.ExperienceDB (ExperienceDB.open)");
+  if (from_grasp.is_none()) throw py::value_error("experience: needs from_grasp (the failed grasp)");
+  const ExperienceDB& db = experience.cast<const ExperienceDB&>();
+  pipeline::ExperiencePlanOptions eo;
+  eo.k_starts = k_starts;
+  eo.plan = o;
+  eo.validate();
   py::gil_scoped_release release;
+  const experience::ExperienceIndex index =
+      pipeline::replanning_index(*db.data, db.path, *s.hand, s.scene->object().info.name);
   std::lock_guard lock(*s.mutex);
-  return {s.hand, planning::plan_in_scene(*s.scene, reference, o), o.mode};
+  return {s.hand, pipeline::plan_from_experience(*s.scene, index, reference, eo).plan, o.mode};
 }
 
 // The C++ side of bench/python_bindings.py: what Scene.grasp does (the start from the
@@ -446,10 +464,12 @@ void bind_scene(py::module_& m) {
            py::arg("target_epsilon") = 0.0, py::arg("measure") = "epsilon", py::arg("starts") = 0,
            py::arg("num_best") = 5, py::arg("threads") = 0, py::arg("max_seconds") = 0.0,
            py::arg("approach_dir") = py::none(), py::arg("roll") = 0.0, py::arg("spread") = py::none(),
-           py::arg("approach") = true,
+           py::arg("approach") = true, py::arg("experience") = py::none(), py::arg("k_starts") = 4,
            "Plans a grasp (as `tactigrasp plan`): mode local (around the start), warm (tight bounds around "
            "from_grasp) or global; the start is from_grasp (a path, Grasp or PlannedGrasp) or the palm from "
-           "approach_dir, roll and spread.")
+           "approach_dir, roll and spread. With experience (an ExperienceDB) and from_grasp a failed grasp: "
+           "also from the k_starts nearest stable grasps (Eq. 6), each moved by the adjustment its local "
+           "experience infers (Algorithm 1), as `plan --experience`.")
       .def("lift", &lift, py::arg("grasp"), py::kw_only(), py::arg("seed") = 1,
            "The ODE lift-and-shake test of a grasp of this scene (as `tactigrasp lift`, in a forked process); "
            "keyword arguments set any lift option by its schema name (`tactigrasp schema lift-options`), e.g. "

@@ -228,6 +228,8 @@ class Scene:
         roll: float = 0.0,
         spread: Optional[float] = None,
         approach: bool = True,
+        experience: Optional[ExperienceDB] = None,
+        k_starts: int = 4,
     ) -> PlanResult: ...
     def lift(self, grasp: Grasp, *, seed: int = 1, **lift_options: Any) -> LiftResult: ...
 

@@ -1,5 +1,6 @@
 """The same inputs and seed give bit-identical figures from Python and `tactigrasp ... --json`."""
 import numpy as np
+import pytest
 
 import tactigrasp as tg
 from conftest import cli, cli_json
@@ -103,3 +104,24 @@ def test_experience_query(small_experience, scene_of):
     if "adjustment" in j:
         assert q.selected_change.tolist() == j["adjustment"]["selected_change"]
         assert q.used == j["adjustment"]["used"]
+
+
+def test_plan_from_experience(small_experience, scene_of, tmp_path):
+    """Scene.plan(experience=...) re-plans from the database's neighbours as `plan --experience`."""
+    _, db = small_experience
+    failed = tmp_path / "failed.yaml"
+    cli("plan", "--object", "box", "--table", "--approach-dir", "1,0.1,0", "--max-evaluations", "5",
+        "--out", str(failed))
+    common = ("--object", "box", "--table", "--from-grasp", str(failed), "--max-evaluations", "24", "--threads", "1")
+    j = cli_json("plan", *common, "--experience", str(db), "--k-starts", "1")
+    assert j["experience"]["k_starts"] == 1 and len(j["experience"]["neighbours"]) == 1
+    assert j["starts"] == 2  # the neighbour's, then the failed grasp's
+    r = scene_of("box", table=True).plan(mode="warm", from_grasp=str(failed), experience=tg.ExperienceDB.open(str(db)),
+                                         k_starts=1, max_evaluations=24, threads=1)
+    assert r.evaluations == j["evaluations"]
+    assert [b.epsilon for b in r.best] == [b["epsilon"] for b in j["best"]]
+    # Without the database: one start, the failed grasp's.
+    assert cli_json("plan", *common)["starts"] == 1
+    with pytest.raises(ValueError, match="k_starts"):
+        scene_of("box", table=True).plan(mode="warm", from_grasp=str(failed),
+                                         experience=tg.ExperienceDB.open(str(db)), k_starts=0)

@@ -19,6 +19,8 @@
 #include "tactigrasp/core/rng.hpp"
 #include "tactigrasp/core/units.hpp"
 #include "tactigrasp/core/yaml.hpp"
+#include "tactigrasp/experience/database.hpp"
+#include "tactigrasp/pipeline/warm_start.hpp"
 #include "tactigrasp/planning/patch_planning.hpp"
 #include "tactigrasp/planning/planner.hpp"
 #include "tactigrasp/planning/scene_plan.hpp"
@@ -67,6 +69,8 @@ json trace_json(const std::vector<planning::TracePoint>& trace) {
 struct PlanArgs {
   GraspArgs grasp;
   std::string warm_file;
+  std::string experience;  ///< with --from-grasp: also start from the database's neighbours
+  std::optional<int> k_starts;
   std::string measure = "epsilon";
   std::vector<std::string> robustness;  ///< key=value on the robust measure's options
   bool local = false, global = false;
@@ -157,8 +161,12 @@ void run_plan(PlanArgs a) {
   }
   if (a.global && (!a.grasp.grasp_file.empty() || !a.grasp.approach_dir.empty()))
     throw Error("--global samples approach directions itself; drop --grasp/--from-grasp/--approach-dir");
+  if (!a.experience.empty() && a.warm_file.empty())
+    throw Error("--experience: needs --from-grasp (the failed grasp the database's neighbours are found for)");
+  if (a.k_starts && a.experience.empty()) throw Error("--k-starts: only with --experience");
+  if (a.k_starts && *a.k_starts < 1) throw Error("--k-starts: expected >= 1, got " + std::to_string(*a.k_starts));
   const hand::HandModel hand = hand::HandModel::load(a.grasp.hand);
-  const sim::Scene scene = grasp_scene(a.grasp, hand);
+  sim::Scene scene = grasp_scene(a.grasp, hand);
   const auto& obj = scene.object();
 
   planning::ScenePlanOptions so;
@@ -182,7 +190,36 @@ void run_plan(PlanArgs a) {
   so.rolls = a.rolls;
   so.starts = a.starts.value_or(0);
   so.planner = a.planner;
-  const planning::ScenePlan sp = planning::plan_in_scene(scene, start_grasp(a.grasp, scene), so);
+  std::optional<pipeline::ExperiencePlan> ep;
+  json experience_json;
+  if (!a.experience.empty()) {
+    const experience::ExperienceData data = experience::load_experience(a.experience);
+    std::vector<int> ids;
+    const experience::ExperienceIndex index = pipeline::replanning_index(data, a.experience, hand, obj.info.name, &ids);
+    pipeline::ExperiencePlanOptions eo;
+    if (a.k_starts) eo.k_starts = *a.k_starts;
+    eo.plan = so;
+    ep = pipeline::plan_from_experience(scene, index, start_grasp(a.grasp, scene), eo);
+    json nb = json::array();
+    for (const auto& g : ep->goals) {
+      const auto& s = data.stable[ids[g.neighbour.stable.index]];
+      std::string object = std::to_string(s.object_id);
+      for (const auto& o : data.objects)
+        if (o.id == s.object_id) object = o.name;
+      nb.push_back({{"stable_id", s.id},
+                    {"object", object},
+                    {"distance", g.neighbour.stable.distance},
+                    {"used", g.neighbour.used},
+                    {"identity", g.neighbour.adjustment.is_identity()}});
+    }
+    experience_json = {{"database", a.experience},
+                       {"k_starts", eo.k_starts},
+                       {"failed_status", sim::status_name(ep->failed.status)},
+                       {"tactile_contacts", ep->tactile_contacts},
+                       {"pads_in_contact", ep->pads_in_contact},
+                       {"neighbours", nb}};
+  }
+  const planning::ScenePlan sp = ep ? ep->plan : planning::plan_in_scene(scene, start_grasp(a.grasp, scene), so);
   const planning::PlanResult& r = sp.result;
   const std::vector<planning::SearchSpace>& spaces = sp.spaces;
   const planning::PlannerOptions& po = so.planner;
@@ -235,6 +272,7 @@ void run_plan(PlanArgs a) {
                       {"first_target_evaluation", s.first_target_evaluation},
                       {"stop", s.stop}});
   j["starts_detail"] = starts;
+  if (ep) j["experience"] = experience_json;
   if (!a.out.empty() && !r.best.empty()) j["grasp_file"] = a.out;
   j["replay"] = "tactigrasp quality --object " + a.grasp.object + " --grasp " + (a.out.empty() ? "G.yaml" : a.out) +
                 (a.grasp.scale_to > 0 ? " --scale-to " + std::to_string(a.grasp.scale_to) : "") +
@@ -254,6 +292,12 @@ void add_plan_commands(CLI::App& app) {
   cmd->add_option("--from-grasp", a->warm_file,
                   "Warm start from a grasp file (a failed or a nearby grasp), with shrunk bounds (±10 mm, ±7°, "
                   "amplitudes ±0.3) unless --local");
+  cmd->add_option("--experience", a->experience,
+                  "With --from-grasp (a failed grasp): also start from the --k-starts nearest stable grasps of this "
+                  "experience database (Eq. 6), each moved by the adjustment its local experience infers "
+                  "(Algorithm 1); the object's stable grasps when the database holds it, else all");
+  cmd->add_option_function<int>("--k-starts", [a](int v) { a->k_starts = v; },
+                                "With --experience: stable neighbours, one start each (default 4)");
   cmd->add_option("--algorithm", p.algorithm,
                   "LN_SBPLX, LN_BOBYQA, LN_COBYLA, LN_NELDERMEAD, GN_CRS2_LM, GN_ISRES, GN_DIRECT_L, GN_ESCH, "
                   "GN_MLSL_LDS, SA (GraspIt! simulated annealing) or RANDOM")

@@ -131,6 +131,24 @@ Adjustment weighted_transformation(const std::vector<double>& distances, const s
   return out;
 }
 
+namespace {
+
+// Algorithm 1 line 12: Algorithm 3 on a neighbourhood's nearest entries (ranked), against
+// the distance of its stable grasp to Gx.
+Adjustment neighbourhood_adjustment(const ExperienceIndex& index, const Neighbour& stable,
+                                    const std::vector<Neighbour>& ranked, std::vector<LocalMatch>& matches, int& used) {
+  std::vector<double> d;
+  std::vector<Adjustment> adj;
+  for (const auto& n : ranked) {
+    matches.push_back({n.index, n.distance});
+    d.push_back(n.distance);
+    adj.push_back(index.local_adjustment(stable.index, n.index));
+  }
+  return weighted_transformation(d, adj, stable.distance, &used);
+}
+
+}  // namespace
+
 AdjustResult compute_adjustment(const ExperienceIndex& index, const GraspSignature& gx, const AdjustOptions& options) {
   options.validate();
   if (index.stable().size() == 0) throw Error("experience::compute_adjustment: the experience database is empty");
@@ -205,16 +223,30 @@ AdjustResult compute_adjustment(const ExperienceIndex& index, const GraspSignatu
     r.decision = Decision::adjust;
   if (!std::isfinite(r.reference[best])) return r;  // no local experience at all: identity
   r.chosen = r.stable[best].index;
-  // Line 12: Algorithm 3 on the chosen neighbourhood's nearest entries.
-  std::vector<double> d;
-  std::vector<Adjustment> adj;
-  for (const auto& n : ranked[best]) {
-    r.matches.push_back({n.index, n.distance});
-    d.push_back(n.distance);
-    adj.push_back(index.local_adjustment(r.chosen, n.index));
-  }
-  r.adjustment = weighted_transformation(d, adj, r.stable[best].distance, &r.used);
+  r.adjustment = neighbourhood_adjustment(index, r.stable[best], ranked[best], r.matches, r.used);
   return r;
+}
+
+std::vector<NeighbourAdjustment> neighbour_adjustments(const ExperienceIndex& index, const GraspSignature& gx,
+                                                       const AdjustOptions& options) {
+  options.validate();
+  if (index.stable().size() == 0) throw Error("experience::neighbour_adjustments: the experience database is empty");
+  std::vector<NeighbourAdjustment> out;
+  if (gx.points.empty()) return out;  // as compute_adjustment: nothing locates the grasp
+  // Algorithm 1 line 1, then lines 4-8 and 12 on each neighbourhood alone.
+  for (const Neighbour& s : options.brute_force ? index.stable().brute_force_knn(gx, options.k)
+                                                : index.stable().knn(gx, options.k)) {
+    NeighbourAdjustment n;
+    n.stable = s;
+    n.adjustment.selected = Eigen::VectorXd::Zero(gx.selected.size());
+    const SignatureIndex& local = index.local(s.index);
+    if (local.size() > 0)
+      n.adjustment = neighbourhood_adjustment(
+          index, s, options.brute_force ? local.brute_force_knn(gx, options.local) : local.knn(gx, options.local),
+          n.matches, n.used);
+    out.push_back(std::move(n));
+  }
+  return out;
 }
 
 std::vector<int> selected_dofs(const hand::HandModel& hand) {

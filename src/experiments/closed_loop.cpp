@@ -58,6 +58,9 @@ const Schema<ClosedLoopSpec>& closed_loop_spec_schema() {
             "explore after this many experience adjustments that get no closer (0: never)");
     s.field("stall_distance", [](auto& x) -> auto& { return x.options.stall_distance; }, unit::m,
             "an adjustment gets closer when Eq. 6 falls by more than this");
+    s.field("experience_starts", [](auto& x) -> auto& { return x.options.experience_starts; },
+            "exploration's plan on the patches also starts from the adjustments of this many nearest stable "
+            "grasps (Eq. 6, Algorithm 1 per neighbour); 0: from the current grasp alone");
     s.field("lift_on_give_up", [](auto& x) -> auto& { return x.options.lift_on_give_up; },
             "lift when the loop gives up (false: not lifted, score 0)");
     s.block("adjust", [](auto& x) -> auto& { return x.options.adjust; }, adjust_block_schema(),

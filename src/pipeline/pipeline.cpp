@@ -6,11 +6,13 @@
 #include <cstdio>
 #include <cmath>
 #include <fstream>
+#include <span>
 #include <sstream>
 
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/file.hpp"
 #include "tactigrasp/core/units.hpp"
+#include "tactigrasp/pipeline/warm_start.hpp"
 
 namespace tg::pipeline {
 
@@ -93,6 +95,7 @@ void PipelineOptions::validate() const {
     throw Error("pipeline::PipelineOptions.stable_volume: expected a finite value >= 0");
   if (min_pads < 0) throw Error("pipeline::PipelineOptions.min_pads: expected >= 0");
   if (stall_adjustments < 0) throw Error("pipeline::PipelineOptions.stall_adjustments: expected >= 0");
+  if (experience_starts < 0) throw Error("pipeline::PipelineOptions.experience_starts: expected >= 0 (0: off)");
   if (!(stall_distance >= 0 && std::isfinite(stall_distance)))
     throw Error("pipeline::PipelineOptions.stall_distance: expected a finite value >= 0 (m)");
   adjust.validate();
@@ -211,10 +214,10 @@ class Loop {
   std::string step() {
     bool explore = opt_.mode == Mode::exploration_only;
     experience::AdjustResult a;
+    experience::GraspSignature gx;
     if (!explore) {
       const auto t0 = Clock::now();
-      const experience::GraspSignature gx =
-          experience::signature(reading_.contacts, experience::selected_values(sel_, grasp_.state.dofs));
+      gx = experience::signature(reading_.contacts, experience::selected_values(sel_, grasp_.state.dofs));
       a = experience::compute_adjustment(*ctx_.experience, gx, opt_.adjust);
       TraceStep& t = push(State::query, t0);
       t.distance = a.stable.empty() ? std::numeric_limits<double>::quiet_NaN() : a.stable.front().distance;
@@ -232,7 +235,14 @@ class Loop {
     if (!explore) return apply_experience(a.adjustment);
     best_distance_ = std::numeric_limits<double>::infinity();
     stalled_ = 0;
-    return explore_and_apply(a.adjustment);
+    // The plan on the patches also starts from the experience's goals, in the start palm
+    // frame (the patch set's), when asked and when there is experience to ask.
+    std::vector<sim::GraspSpec> goals;
+    if (opt_.experience_starts > 0 && opt_.mode != Mode::exploration_only)
+      for (const ExperienceGoal& g : experience_goals(hand_, *ctx_.experience, gx, Pose::Identity(), grasp_.state.dofs,
+                                                      opt_.experience_starts, opt_.adjust.local))
+        goals.push_back(g.goal);
+    return explore_and_apply(a.adjustment, goals);
   }
 
   // Counts the experience adjustments in a row that did not improve on the best distance.
@@ -265,13 +275,13 @@ class Loop {
   // own adjustment, which Algorithm 1 proposes beyond t2 too (on the box, whose pose errors
   // put the tactile contacts beyond t2, it recovers most grasps in the adjustment experiment),
   // rather than giving up; the identity (no experience, as in exploration_only) gives up.
-  std::string explore_and_apply(const experience::Adjustment& fallback) {
+  std::string explore_and_apply(const experience::Adjustment& fallback, std::span<const sim::GraspSpec> goals) {
     auto failed = [&](const std::string& why) {
       return fallback.is_identity() ? kExplorationFailed + why : apply_experience(fallback, "after failed exploration: ");
     };
     const auto t0 = Clock::now();
     const planning::ExplorePlanResult r =
-        planning::explore_and_plan(scene_, grasp_.T_world_palm, grasp_.state.dofs, explore_, opt_.fit, plan_);
+        planning::explore_and_plan(scene_, grasp_.T_world_palm, grasp_.state.dofs, explore_, opt_.fit, plan_, goals);
     ++res_.explorations;
     if (!r.fitted) {
       push(State::explore, t0).note = "no patch fitted";

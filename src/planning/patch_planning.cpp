@@ -33,20 +33,31 @@ void AdjustmentPlanOptions::validate() const {
 
 AdjustmentPlan plan_adjustment(const hand::HandModel& hand, const geometry::TriMesh& mesh, const Vec3& torque_centre,
                                const Pose& T_frame_palm, const Eigen::VectorXd& dofs,
-                               const AdjustmentPlanOptions& options) {
+                               const AdjustmentPlanOptions& options, std::span<const sim::GraspSpec> more_goals) {
   options.validate();
-  if (dofs.size() != hand.num_dofs())
-    throw Error("plan_adjustment: expected " + std::to_string(hand.num_dofs()) + " DOF values, got " +
-                std::to_string(dofs.size()));
+  auto check_dofs = [&](const Eigen::VectorXd& d) {
+    if (d.size() != hand.num_dofs())
+      throw Error("plan_adjustment: expected " + std::to_string(hand.num_dofs()) + " DOF values, got " +
+                  std::to_string(d.size()));
+  };
+  check_dofs(dofs);
+  for (const sim::GraspSpec& g : more_goals) check_dofs(g.dofs);
   const auto t0 = std::chrono::steady_clock::now();
   const Objective objective(hand, mesh, torque_centre, options.objective);
-  Pose T_reference = T_frame_palm;
-  T_reference.translation() -= options.backoff * (T_frame_palm.linear() * hand.approach_direction.normalized());
-  const Eigen::VectorXd open = sim::opened_state(hand, dofs).dofs;
-  const SearchSpace space = make_search_space(hand, T_reference, open, torque_centre, options.bounds);
+  // A search space around each goal: the palm backed off along its approach, the fingers open.
+  auto space_behind = [&](const Pose& T_frame_goal, const Eigen::VectorXd& goal_dofs) {
+    Pose T_reference = T_frame_goal;
+    T_reference.translation() -= options.backoff * (T_frame_goal.linear() * hand.approach_direction.normalized());
+    return make_search_space(hand, T_reference, sim::opened_state(hand, goal_dofs).dofs, torque_centre,
+                             options.bounds);
+  };
+  std::vector<SearchSpace> spaces{space_behind(T_frame_palm, dofs)};
+  for (const sim::GraspSpec& g : more_goals) spaces.push_back(space_behind(g.T_object_palm, g.dofs));
+  PlannerOptions po = options.planner;
+  po.starts = std::max(po.starts, static_cast<int>(spaces.size()));
 
   AdjustmentPlan a;
-  a.plan = plan(objective, std::span<const SearchSpace>(&space, 1), options.planner);
+  a.plan = plan(objective, spaces, po);
   a.status = a.plan.status;
   a.message = a.plan.message;
   a.torque_centre = torque_centre;
@@ -118,7 +129,8 @@ PatchObject patch_object(const PatchSet& set) {
   return o;
 }
 
-AdjustmentPlan plan_on_patches(const hand::HandModel& hand, const PatchSet& set, const AdjustmentPlanOptions& options) {
+AdjustmentPlan plan_on_patches(const hand::HandModel& hand, const PatchSet& set, const AdjustmentPlanOptions& options,
+                               std::span<const sim::GraspSpec> more_goals) {
   if (set.hand != hand.name)
     throw Error("planning on patches: the patches were explored with hand '" + set.hand + "', not '" + hand.name + "'");
   if (set.dofs.size() != hand.num_dofs())
@@ -130,7 +142,7 @@ AdjustmentPlan plan_on_patches(const hand::HandModel& hand, const PatchSet& set,
   o.objective.use_table = set.has_table;
   o.objective.table_normal = set.table_normal;
   o.objective.table_offset = set.table_offset;
-  return plan_adjustment(hand, object.mesh, object.torque_centre, set.T_frame_palm, set.dofs, o);
+  return plan_adjustment(hand, object.mesh, object.torque_centre, set.T_frame_palm, set.dofs, o, more_goals);
 }
 
 ExecutedGrasp evaluate_on_object(sim::AutograspResult grasp, const geometry::TriMesh& mesh, const Vec3& center_of_mass,
@@ -168,7 +180,7 @@ SurfaceError surface_error(std::span<const Vec3> points, const geometry::TriMesh
 
 ExplorePlanResult explore_and_plan(const sim::Scene& scene, const Pose& T_world_palm, const Eigen::VectorXd& dofs,
                                    const ExploreOptions& explore_options, const PatchFitOptions& fit_options,
-                                   AdjustmentPlanOptions plan_options) {
+                                   AdjustmentPlanOptions plan_options, std::span<const sim::GraspSpec> more_goals) {
   using Clock = std::chrono::steady_clock;
   auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
   const hand::HandModel& hand = scene.hand();
@@ -187,7 +199,7 @@ ExplorePlanResult explore_and_plan(const sim::Scene& scene, const Pose& T_world_
   }
   t0 = Clock::now();
   plan_options.objective.mu = scene.friction();
-  r.plan = plan_on_patches(hand, r.set, plan_options);
+  r.plan = plan_on_patches(hand, r.set, plan_options, more_goals);
   r.plan_seconds = since(t0);
   return r;
 }

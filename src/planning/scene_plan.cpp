@@ -46,8 +46,11 @@ ObjectiveOptions scene_objective_options(const sim::Scene& scene, const ScenePla
   return oo;
 }
 
-ScenePlan plan_in_scene(const sim::Scene& scene, const sim::GraspSpec& reference, const ScenePlanOptions& o) {
+ScenePlan plan_in_scene(const sim::Scene& scene, const sim::GraspSpec& reference, const ScenePlanOptions& o,
+                        std::span<const sim::GraspSpec> more_starts) {
   o.validate();
+  if (o.mode == PlanMode::global && !more_starts.empty())
+    throw Error("plan_in_scene: more starts are searched around in local or warm mode, not in global mode");
   const auto& hand = scene.hand();
   const auto& obj = scene.object();
   const Vec3& com = obj.mass.center_of_mass;
@@ -56,8 +59,11 @@ ScenePlan plan_in_scene(const sim::Scene& scene, const sim::GraspSpec& reference
   ScenePlan out;
   if (o.mode == PlanMode::global)
     out.spaces = global_search_spaces(hand, obj.mesh, com, reference.dofs, o.directions, o.rolls, bounds);
-  else
-    out.spaces.push_back(make_search_space(hand, reference.T_object_palm, reference.dofs, com, bounds));
+  else {
+    std::vector<sim::GraspSpec> seeds{reference};
+    seeds.insert(seeds.end(), more_starts.begin(), more_starts.end());
+    out.spaces = warm_start_spaces(hand, seeds, com, bounds);
+  }
   PlannerOptions po = o.planner;
   po.starts = o.starts > 0 ? o.starts : static_cast<int>(out.spaces.size());
   out.starts = po.starts;

@@ -159,3 +159,32 @@ TEST(Explore, BadInputGetsClearErrors) {
   po.backoff = -0.1;
   EXPECT_THROW(po.validate(), Error);
 }
+
+// More goals (an experience database's, in the loop): one search space and at least one
+// start each, within the same budget; each start begins behind its own goal.
+TEST(Explore, MoreGoalsAddAStartBehindEachGoal) {
+  const auto& h = barrett();
+  const Grasped s = grasped(geometry::make_sphere(0.045, 4));
+  const Eigen::VectorXd dofs = s.grasp.state.dofs;
+  const planning::ExplorationResult e = planning::explore(s.scene, s.grasp.T_world_palm, dofs, coarse_grid());
+  const planning::PatchSet set = planning::make_patch_set(s.scene, e, dofs, planning::fit_patches(h, e), {});
+  planning::AdjustmentPlanOptions o;
+  o.planner.max_evaluations = 30;
+  o.planner.target_epsilon = 0;  // every start uses its share of the budget
+  o.planner.threads = 1;
+  const planning::AdjustmentPlan alone = planning::plan_on_patches(h, set, o);
+  ASSERT_EQ(alone.plan.starts.size(), 2u);  // planner.starts
+  // The current grasp again, and a goal half a metre off to the side (nothing to touch).
+  const sim::GraspSpec same{set.T_frame_palm, dofs};
+  const sim::GraspSpec away{set.T_frame_palm * Eigen::Translation3d(0.5, 0, 0), dofs};
+  const std::vector<sim::GraspSpec> goals{same, away};
+  const planning::AdjustmentPlan more = planning::plan_on_patches(h, set, o, goals);
+  ASSERT_EQ(more.plan.starts.size(), 3u);
+  EXPECT_EQ(more.plan.evaluations, 30);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(more.plan.starts[i].space, i);
+  // A start's first evaluation is its space's start point: the same grasp gives the same energy.
+  const auto first_energy = [](const planning::StartResult& r) { return r.trace.front().best_energy; };
+  EXPECT_EQ(first_energy(more.plan.starts[1]), first_energy(more.plan.starts[0]));
+  EXPECT_NE(first_energy(more.plan.starts[2]), first_energy(more.plan.starts[0]));
+  EXPECT_EQ(first_energy(alone.plan.starts[0]), first_energy(more.plan.starts[0]));
+}

@@ -99,6 +99,22 @@ Adjustment weighted_transformation(const std::vector<double>& distances, const s
 /// tg::Error), except for a query without tactile contacts: explore, identity, chosen -1.
 AdjustResult compute_adjustment(const ExperienceIndex& index, const GraspSignature& gx, const AdjustOptions& options = {});
 
+/// A stable neighbour of Gx (Algorithm 1 line 1) with the adjustment its own local
+/// experience proposes: lines 4-8 and 12 on that neighbourhood alone, i.e. what
+/// compute_adjustment returns when that neighbour is the one chosen.
+struct NeighbourAdjustment {
+  Neighbour stable;                 ///< index into the stable set, Eq. 6 distance to Gx
+  std::vector<LocalMatch> matches;  ///< its `local` nearest entries, ascending (none: no local experience)
+  int used = 0;                     ///< Algorithm 3's M
+  Adjustment adjustment;            ///< identity when used == 0
+};
+
+/// The options.k nearest stable grasps to gx (ascending), each with its adjustment
+/// (options.local entries, Algorithm 3). Empty when gx has no tactile contact (nothing
+/// locates it); tg::Error for an empty database or invalid options.
+std::vector<NeighbourAdjustment> neighbour_adjustments(const ExperienceIndex& index, const GraspSignature& gx,
+                                                       const AdjustOptions& options = {});
+
 /// The DOF values to close with after an adjustment: `dofs` with the selected DOFs moved by
 /// the adjustment's change and clamped to their limits.
 Eigen::VectorXd adjusted_dofs(const hand::HandModel& hand, const std::vector<int>& selected_dofs,

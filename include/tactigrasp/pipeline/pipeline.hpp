@@ -18,6 +18,8 @@
 //             stable grasp no closer than the best distance so far minus `stall_distance`,
 //             the next unstable grasp is explored (the irregular rock otherwise circles at
 //             18-20 mm, between t1 and t2, until the cap).
+//             With experience_starts, that plan also starts from the goals the k nearest
+//             stable grasps' adjustments propose (warm_start.hpp).
 //             When exploration finds no patch or no plan, the experience's adjustment
 //             (Algorithm 1 proposes one beyond t2 too) is applied instead, if it is not the
 //             identity (not in exploration_only).
@@ -68,6 +70,9 @@ struct PipelineOptions {
   int max_adjustments = 10;     ///< adjustments (experience or exploration) per trial
   int stall_adjustments = 3;    ///< explore after this many non-improving experience adjustments (0: never; not experience_only)
   double stall_distance = 1e-3; ///< m; an adjustment improves when Eq. 6 falls by more than this
+  /// Exploration's plan on the patches also starts from the goals of this many nearest
+  /// stable grasps (warm_start.hpp; not exploration_only); 0: from the current grasp alone
+  int experience_starts = 0;
   double stable_epsilon = 0.07; ///< Eq. 9, mode ground_truth
   double stable_volume = 0.1;   ///< Eq. 9, mode ground_truth
   int min_pads = 2;             ///< fewer pads in contact: estimated unstable (Sec. 5.1 rejects them)

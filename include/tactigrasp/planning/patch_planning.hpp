@@ -76,11 +76,16 @@ struct AdjustmentPlan {
 };
 
 /// Plans in local mode around the current palm pose T_frame_palm (DOFs `dofs`) on `mesh`
-/// (in the frame) with quality torque centre `torque_centre`. Throws tg::Error for
+/// (in the frame) with quality torque centre `torque_centre`, and around each of
+/// `more_goals` (palm poses in the frame where a grasp would close, with its DOFs, e.g. the
+/// goals an experience database proposes), each backed off and opened as the current grasp
+/// is: one search space each, after the current grasp's, and at least one start per space
+/// (planner.starts or more) within the same planner.max_evaluations. Throws tg::Error for
 /// invalid options or DOF vectors of the wrong size.
 AdjustmentPlan plan_adjustment(const hand::HandModel& hand, const geometry::TriMesh& mesh, const Vec3& torque_centre,
                                const Pose& T_frame_palm, const Eigen::VectorXd& dofs,
-                               const AdjustmentPlanOptions& options = {});
+                               const AdjustmentPlanOptions& options = {},
+                               std::span<const sim::GraspSpec> more_goals = {});
 
 /// The patches as a planning object: merged mesh, torque centre and scale (file comment).
 struct PatchObject {
@@ -95,7 +100,8 @@ PatchObject patch_object(const PatchSet& set);
 /// plan_adjustment on the patch set's patches, grasp and table. Throws tg::Error for a
 /// set made with another hand, a DOF vector of the wrong size or no usable patch.
 AdjustmentPlan plan_on_patches(const hand::HandModel& hand, const PatchSet& set,
-                               const AdjustmentPlanOptions& options = {});
+                               const AdjustmentPlanOptions& options = {},
+                               std::span<const sim::GraspSpec> more_goals = {});
 
 /// A grasp executed on the real object and its epsilon there.
 struct ExecutedGrasp {
@@ -128,9 +134,11 @@ struct ExplorePlanResult {
   AdjustmentPlan plan;
   double explore_seconds = 0, fit_seconds = 0, plan_seconds = 0;
 };
+/// `more_goals`: plan_on_patches' more goals, in the start palm frame (the patch set's).
 ExplorePlanResult explore_and_plan(const sim::Scene& scene, const Pose& T_world_palm, const Eigen::VectorXd& dofs,
                                    const ExploreOptions& explore_options, const PatchFitOptions& fit_options,
-                                   AdjustmentPlanOptions plan_options);
+                                   AdjustmentPlanOptions plan_options,
+                                   std::span<const sim::GraspSpec> more_goals = {});
 
 /// How far a patch set lies from the true surface of the scene's object (at its current
 /// pose): the patch meshes' vertices, and the fitted surfaces above the explored points.

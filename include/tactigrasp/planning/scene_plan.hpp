@@ -4,6 +4,7 @@
 // around a reference grasp, and plan(). The command line and the Python bindings both
 // call it, so the same options give the same grasps.
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -54,7 +55,10 @@ ObjectiveOptions scene_objective_options(const sim::Scene& scene, const ScenePla
 
 /// Plans on the scene's object in its own frame (the object at the origin; the scene's
 /// table, if any, mapped into that frame) around `reference` (palm start pose in the object
-/// frame and pre-shape DOFs, e.g. sim::request_start). Throws tg::Error for invalid options.
-ScenePlan plan_in_scene(const sim::Scene& scene, const sim::GraspSpec& reference, const ScenePlanOptions& options);
+/// frame and pre-shape DOFs, e.g. sim::request_start) and, in local or warm mode, around
+/// each of `more_starts` too (one search space each, after the reference's; starts 0: one
+/// per space). Throws tg::Error for invalid options or more starts in global mode.
+ScenePlan plan_in_scene(const sim::Scene& scene, const sim::GraspSpec& reference, const ScenePlanOptions& options,
+                        std::span<const sim::GraspSpec> more_starts = {});
 
 }  // namespace tg::planning

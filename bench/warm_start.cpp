@@ -4,11 +4,13 @@
 //
 //   bench_warm_start DB OUT.csv [failed=30] [seed=19] [budget=400] [k=4] [draws=300]
 //                    [catalog=models/objects/objects.yaml] [objects=a,b,...] [scope=object|all]
+//                    [below=0.1]
 //
 // Per object of the database, on the table: pose errors drawn uniformly over the
 // database's uncertainty space (Rng::for_item(seed, object id << 32 | draw)); the object's
 // planned grasp (its first stable grasp, as the closed loop executes it) under that error is
-// a failed grasp when the planner's own epsilon of it (the first evaluation) is below 0.1;
+// a failed grasp when the planner's own epsilon of it (the first evaluation) is below
+// `below` (0.1: it reaches neither target; 0.2: not the upper one);
 // the first `failed` of them are re-planned three ways, LN_BOBYQA, `budget` evaluations in
 // all, every start stopping at epsilon 0.2, planner seed seed + draw:
 //   warm        from the failed grasp in warm bounds (plan --from-grasp)
@@ -101,7 +103,7 @@ int main(int argc, char** argv) try {
   const std::string db = argv[1], out = argv[2];
   std::map<std::string, std::string> kv{{"failed", "30"}, {"seed", "19"}, {"budget", "400"}, {"k", "4"},
                                         {"draws", "300"}, {"catalog", TG_SOURCE_DIR "/models/objects/objects.yaml"},
-                                        {"objects", ""}, {"scope", "object"}};
+                                        {"objects", ""}, {"scope", "object"}, {"below", "0.1"}};
   for (int i = 3; i < argc; ++i) {
     const std::string a = argv[i];
     const auto eq = a.find('=');
@@ -111,6 +113,7 @@ int main(int argc, char** argv) try {
   const int failed_wanted = std::stoi(kv["failed"]), budget = std::stoi(kv["budget"]), k = std::stoi(kv["k"]),
             draws = std::stoi(kv["draws"]);
   const std::uint64_t seed = std::stoull(kv["seed"]);
+  const double below = std::stod(kv["below"]);
   if (kv["scope"] != "object" && kv["scope"] != "all") throw Error("scope: expected object or all");
   std::vector<std::string> only;
   for (std::stringstream ss(kv["objects"]); ss.good();) {
@@ -156,7 +159,7 @@ int main(int argc, char** argv) try {
       return sim::GraspSpec{scene.object_pose().inverse() * scene.nominal_object_pose() * failed.T_object_palm,
                             failed.dofs};
     };
-    // Pass 1: which draws are failed grasps (the planner's epsilon of the start < 0.1).
+    // Pass 1: which draws are failed grasps (the planner's epsilon of the start < below).
     std::vector<double> start_epsilon(draws, 1.0);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(2)
     for (int d = 0; d < draws; ++d) {
@@ -167,9 +170,9 @@ int main(int argc, char** argv) try {
     }
     std::vector<int> chosen;
     for (int d = 0; d < draws && static_cast<int>(chosen.size()) < failed_wanted; ++d)
-      if (start_epsilon[d] < kTargets[0]) chosen.push_back(d);
+      if (start_epsilon[d] < below) chosen.push_back(d);
     std::fprintf(stderr, "%s: %zu failed grasps in %d draws\n", o.name.c_str(), chosen.size(),
-                 chosen.empty() ? 0 : chosen.back() + 1);
+                 static_cast<int>(chosen.size()) < failed_wanted ? draws : chosen.back() + 1);
     // Pass 2: the three ways on each failed grasp.
     std::vector<Run> mine(chosen.size() * 3);
     Progress progress("warm start " + o.name, mine.size());
@@ -209,31 +212,37 @@ int main(int argc, char** argv) try {
         << r.total_evaluations << ',' << r.query_seconds << '\n';
 
   // Summary: per object (and all) and way, success within the budget (Wilson 95 %), median
-  // evaluations and seconds to each target over the successful re-plans.
+  // evaluations and seconds to each target over the successful re-plans, and the mean
+  // evaluations counting a re-plan that never reached the target as the whole budget.
   std::vector<std::string> objects;
   for (const Run& r : runs)
     if (std::find(objects.begin(), objects.end(), r.object) == objects.end()) objects.push_back(r.object);
   objects.push_back("all");
-  std::printf("| object | way | n | success eps>=0.1 | median evals | median s | success eps>=0.2 | median evals | median s |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| object | way | n | success eps>=0.1 | median evals | mean evals | median s | success eps>=0.2 | "
+              "median evals | mean evals | median s |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& object : objects)
     for (const char* way : kWays) {
       int n = 0, ok[2] = {0, 0};
       std::vector<double> evals[2], secs[2];
+      double sum[2] = {0, 0};
       for (const Run& r : runs) {
         if ((object != "all" && r.object != object) || r.way != way) continue;
         ++n;
-        for (int t = 0; t < 2; ++t)
+        for (int t = 0; t < 2; ++t) {
+          sum[t] += r.evaluations[t] > 0 ? static_cast<double>(r.evaluations[t]) : budget;
           if (r.evaluations[t] > 0) {
             ++ok[t];
             evals[t].push_back(static_cast<double>(r.evaluations[t]));
             secs[t].push_back(r.seconds[t]);
           }
+        }
       }
       std::printf("| %s | %s | %d", object.c_str(), way, n);
       for (int t = 0; t < 2; ++t) {
         const auto [lo, hi] = wilson(ok[t], n);
-        std::printf(" | %d/%d (%.2f-%.2f) | %.1f | %.3f", ok[t], n, lo, hi, median(evals[t]), median(secs[t]));
+        std::printf(" | %d/%d (%.2f-%.2f) | %.1f | %.1f | %.3f", ok[t], n, lo, hi, median(evals[t]),
+                    n > 0 ? sum[t] / n : std::nan(""), median(secs[t]));
       }
       std::printf(" |\n");
     }

@@ -22,7 +22,8 @@
 // Evaluations and seconds to a target are read from the plan's trace (the starts as if run
 // one after another, which is how the first start to reach it stops a sequential run);
 // experience's seconds include executing and reading the failed grasp and the query.
-// OUT.csv: one row per object, draw and way; stdout: a Markdown summary.
+// OUT.csv: one row per object, draw and way (experience: the nearest neighbour's Eq. 6
+// distance and Algorithm 3's M); stdout: a Markdown summary.
 #include <omp.h>
 
 #include <algorithm>
@@ -61,6 +62,8 @@ struct Run {
   double best_epsilon = 0;
   long total_evaluations = 0;
   double query_seconds = 0;
+  int neighbour_used = -1;          // experience: Algorithm 3's M of the nearest neighbour
+  double neighbour_distance = -1;   // experience: its Eq. 6 distance to the failed grasp
 };
 
 // The first evaluation and seconds of the trace at which the best epsilon reached `target`.
@@ -130,10 +133,9 @@ int main(int argc, char** argv) try {
   for (const experience::ObjectRecord& o : data.objects) {
     if (!only.empty() && std::find(only.begin(), only.end(), o.name) == only.end()) continue;
     std::vector<int> ids;
-    const experience::ExperienceIndex object_index = pipeline::replanning_index(data, db, hand, o.name, &ids);
+    experience::ExperienceIndex index = pipeline::replanning_index(data, db, hand, o.name, &ids);
     if (ids.empty()) continue;
-    const experience::ExperienceIndex all_index = experience::make_index(data);
-    const experience::ExperienceIndex& index = kv["scope"] == "all" ? all_index : object_index;
+    if (kv["scope"] == "all") index = experience::make_index(data);
     const experience::StableGrasp& planned = data.stable[ids.front()];
     const sim::GraspSpec failed{planned.T_object_start, planned.start_dofs};
     const sim::Scene base = sim::Scene::on_table(hand, sim::load_object(o.name, ro));
@@ -159,18 +161,22 @@ int main(int argc, char** argv) try {
       return sim::GraspSpec{scene.object_pose().inverse() * scene.nominal_object_pose() * failed.T_object_palm,
                             failed.dofs};
     };
-    // Pass 1: which draws are failed grasps (the planner's epsilon of the start < below).
+    // Pass 1: which draws are failed grasps (the planner's epsilon of the start < below),
+    // in blocks of draws until enough are found.
     std::vector<double> start_epsilon(draws, 1.0);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(2)
-    for (int d = 0; d < draws; ++d) {
-      const sim::Scene scene = displaced(d);
-      const planning::ScenePlan p =
-          planning::plan_in_scene(scene, failed_start(scene), options(planning::PlanMode::warm, d, 1));
-      start_epsilon[d] = p.result.trace.front().best_epsilon;
-    }
     std::vector<int> chosen;
-    for (int d = 0; d < draws && static_cast<int>(chosen.size()) < failed_wanted; ++d)
-      if (start_epsilon[d] < below) chosen.push_back(d);
+    for (int begin = 0; begin < draws && static_cast<int>(chosen.size()) < failed_wanted; begin += 64) {
+      const int end = std::min(draws, begin + 64);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(2)
+      for (int d = begin; d < end; ++d) {
+        const sim::Scene scene = displaced(d);
+        const planning::ScenePlan p =
+            planning::plan_in_scene(scene, failed_start(scene), options(planning::PlanMode::warm, d, 1));
+        start_epsilon[d] = p.result.trace.front().best_epsilon;
+      }
+      for (int d = begin; d < end && static_cast<int>(chosen.size()) < failed_wanted; ++d)
+        if (start_epsilon[d] < below) chosen.push_back(d);
+    }
     std::fprintf(stderr, "%s: %zu failed grasps in %d draws\n", o.name.c_str(), chosen.size(),
                  static_cast<int>(chosen.size()) < failed_wanted ? draws : chosen.back() + 1);
     // Pass 2: the three ways on each failed grasp.
@@ -196,6 +202,10 @@ int main(int argc, char** argv) try {
         const pipeline::ExperiencePlan p = pipeline::plan_from_experience(scene, index, failed, eo);
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         first_reaching(p.plan.result, std::max(0.0, wall - p.plan.result.seconds), run);
+        if (!p.goals.empty()) {
+          run.neighbour_used = p.goals[0].neighbour.used;
+          run.neighbour_distance = p.goals[0].neighbour.stable.distance;
+        }
       }
       progress.advance();
     }
@@ -205,11 +215,12 @@ int main(int argc, char** argv) try {
 
   std::ofstream csv(out);
   csv << "object,draw,way,failed_epsilon,evaluations_to_0.1,seconds_to_0.1,evaluations_to_0.2,seconds_to_0.2,"
-         "best_epsilon,evaluations,query_seconds\n";
+         "best_epsilon,evaluations,query_seconds,neighbour_used,neighbour_distance\n";
   for (const Run& r : runs)
     csv << r.object << ',' << r.draw << ',' << r.way << ',' << r.failed_epsilon << ',' << r.evaluations[0] << ','
         << r.seconds[0] << ',' << r.evaluations[1] << ',' << r.seconds[1] << ',' << r.best_epsilon << ','
-        << r.total_evaluations << ',' << r.query_seconds << '\n';
+        << r.total_evaluations << ',' << r.query_seconds << ',' << r.neighbour_used << ',' << r.neighbour_distance
+        << '\n';
 
   // Summary: per object (and all) and way, success within the budget (Wilson 95 %), median
   // evaluations and seconds to each target over the successful re-plans, and the mean

@@ -380,6 +380,12 @@ TEST_F(Cli, OutOfRangeOptionValuesAreRejected) {
   expect_input_error(run({lift, hand, kBarrett, object, "cylinder", "--spread", "7"}), {"spread", "outside"});
   expect_input_error(run({lift, hand, kBarrett, object, "cylinder", "--mu", "-1"}), {"mu"});
   expect_input_error(run({lift, hand, kBarrett, object, "cylinder", "--mu", "nan"}), {"mu"});
+  // Re-planning from experience: a failed grasp to start from, at least one neighbour.
+  const std::string g = file("g.yaml", "").string();
+  expect_input_error(run({"plan", object, "box", "--experience", g}), {"--experience", "--from-grasp"});
+  expect_input_error(run({"plan", object, "box", "--experience", g, "--from-grasp", g, "--k-starts", "0"}),
+                     {"--k-starts"});
+  expect_input_error(run({"plan", object, "box", "--from-grasp", g, "--k-starts", "2"}), {"--k-starts"});
   // The stable share of the re-weighted figures is a share strictly between 0 and 1.
   const std::string db = file("none.sqlite", "").string();
   for (const char* w : {"0", "1", "nan"}) {

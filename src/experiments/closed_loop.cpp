@@ -65,6 +65,9 @@ const Schema<ClosedLoopSpec>& closed_loop_spec_schema() {
             "explore after this many experience adjustments that get no closer (0: never)");
     s.field("stall_distance", [](auto& x) -> auto& { return x.options.stall_distance; }, unit::m,
             "an adjustment gets closer when Eq. 6 falls by more than this");
+    s.field("experience_starts", [](auto& x) -> auto& { return x.options.experience_starts; },
+            "exploration's plan on the patches also starts from the adjustments of this many nearest stable "
+            "grasps (Eq. 6, Algorithm 1 per neighbour); 0: from the current grasp alone");
     s.choice("give_up_lift", [](auto& x) -> auto& { return x.options.give_up_lift; },
              give_up_lifts,
              "what the loop lifts when it gives up: none (not lifted, score 0), the current grasp, or the "

@@ -131,6 +131,19 @@ set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 CONFIG QUIET)
 option(TG_BUILD_PYTHON "Build the Python package (needs pybind11-dev, python3-dev)" ${pybind11_FOUND})
 
+# MuJoCo is optional and for validation only: found (Debian's libmujoco-dev), the lift test's
+# scene is rebuilt in it (bench/mujoco_scene.cpp) for the cross-check of the ODE lift test
+# (bench/mujoco_crosscheck.cpp, tests/mujoco); the product keeps ODE.
+find_package(mujoco QUIET)
+option(TG_WITH_MUJOCO "Build the MuJoCo cross-check of the lift test (needs libmujoco-dev)" ${mujoco_FOUND})
+if(TG_WITH_MUJOCO)
+  find_package(mujoco REQUIRED)
+  add_library(tg_mujoco_scene STATIC bench/mujoco_scene.cpp)
+  target_link_libraries(tg_mujoco_scene PUBLIC tactigrasp::tactigrasp mujoco::mujoco PRIVATE CGAL::CGAL)
+  target_include_directories(tg_mujoco_scene PUBLIC ${PROJECT_SOURCE_DIR}/bench)
+  target_compile_options(tg_mujoco_scene PRIVATE ${TG_WARNINGS})
+endif()
+
 if(TG_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -22,6 +22,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev  # libFuzzer + sanitizer runtimes for the fuzz targets (fuzz/, `make fuzz`)
   libqhull-dev           # bench-only baseline; the library never links it
+  libmujoco-dev          # MuJoCo 2.2.2, optional: the lift test's cross-check in a second simulator (bench/mujoco_crosscheck.cpp); the product keeps ODE
   libcgal-demo           # real meshes (bunny, elephant, ...) for tests and benchmarks
   python3-matplotlib     # plots in bench/
   pybind11-dev python3-pybind11 python3-dev  # the Python package (python/), for /usr/bin/python3

@@ -32,6 +32,9 @@ tg_module_tests(experiments)
 tg_module_tests(cli)
 tg_module_tests(viz)
 tg_module_tests(limits)
+if(TG_WITH_MUJOCO)
+  tg_module_tests(mujoco DEPS tg_mujoco_scene)  # the lift scene in MuJoCo (bench/mujoco_scene.hpp)
+endif()
 
 # The viewer's pages in headless Chromium (tests/viz/browser_test.py; skipped, exit 77, when
 # chromium is missing: cmake/install-deps.sh installs it).

@@ -1,4 +1,5 @@
-// The lift-and-shake protocol (Dang & Allen 2014, Sec. 5.2.4) on an OdeScene.
+// The lift-and-shake protocol (Dang & Allen 2014, Sec. 5.2.4) on a LiftSimulator; run_lift_test
+// runs it on an OdeScene.
 #include "tactigrasp/physics/lift_test.hpp"
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <sstream>
 
 #include "physics/ode_scene.hpp"
+#include "tactigrasp/physics/lift_protocol.hpp"
 #include "tactigrasp/core/error.hpp"
 #include "tactigrasp/core/file.hpp"
 
@@ -215,10 +217,10 @@ class PalmPath {
   LiftOptions o_;
 };
 
-void simulate(const hand::HandModel& hand, const LiftObject& object, const Pose& T_world_palm,
-              const hand::HandState& state, const LiftOptions& opt, LiftResult& r) {
-  const Eigen::VectorXd q0 = hand.joint_values(state);
-  detail::OdeScene scene(hand, object, T_world_palm, q0, opt);
+}  // namespace
+
+void run_lift_protocol(const hand::HandModel& hand, LiftSimulator& scene, const Pose& T_world_palm,
+                       const Eigen::VectorXd& q0, const LiftOptions& opt, LiftResult& r) {
   const double h = opt.time_step;
 
   std::vector<DofDrive> drives(hand.dofs.size());
@@ -487,6 +489,15 @@ void simulate(const hand::HandModel& hand, const LiftObject& object, const Pose&
               : r.fell ? (r.final_hand_contacts == 0 ? "fell: the object left the hand"
                                                      : "fell: the object ended near the table")
                        : (r.moved ? "held, but moved relative to the palm" : "held still");
+}
+
+namespace {
+
+void simulate(const hand::HandModel& hand, const LiftObject& object, const Pose& T_world_palm,
+              const hand::HandState& state, const LiftOptions& opt, LiftResult& r) {
+  const Eigen::VectorXd q0 = hand.joint_values(state);
+  detail::OdeScene scene(hand, object, T_world_palm, q0, opt);
+  run_lift_protocol(hand, scene, T_world_palm, q0, opt, r);
 }
 
 }  // namespace

@@ -39,31 +39,14 @@ Mat3 from_ode(const dReal* R) {
 
 Vec3 vec(const dReal* v) { return Vec3(v[0], v[1], v[2]); }
 
-// A link's collision shape as the ODE primitive that replaces it, in the link frame.
-struct Primitive {
-  hand::Shape::Type type = hand::Shape::Type::box;
-  Vec3 size = Vec3::Zero();  // box: full extents
-  double radius = 0, length = 0;
-  Pose T_link_prim = Pose::Identity();
-  double volume() const {
-    switch (type) {
-      case hand::Shape::Type::cylinder: return M_PI * radius * radius * length;
-      case hand::Shape::Type::sphere: return 4.0 / 3.0 * M_PI * radius * radius * radius;
-      default: return size.prod();
-    }
-  }
-};
-
-Primitive primitive_of(const hand::Shape& s) {
-  Primitive p;
+LinkPrimitive primitive_of(const hand::Shape& s) {
+  LinkPrimitive p;
   p.type = s.type;
   p.size = s.box_size;
   p.radius = s.radius;
   p.length = s.length;
   p.T_link_prim = s.T_link_shape;
   if (s.type == hand::Shape::Type::mesh) {
-    // Meshes become their bounding box in the shape frame: a box collides robustly with
-    // the object trimesh, a trimesh-trimesh pair needs 4-20x the time and many contacts.
     const auto box = s.mesh.bounding_box();
     p.type = hand::Shape::Type::box;
     p.size = box.sizes();
@@ -99,6 +82,63 @@ int cull_contacts(dContactGeom* c, int n, int keep) {
 bool finite(const dReal* v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
 
 }  // namespace
+
+}  // namespace tg::physics::detail
+
+namespace tg::physics {
+
+double LinkPrimitive::volume() const {
+  switch (type) {
+    case hand::Shape::Type::cylinder: return M_PI * radius * radius * length;
+    case hand::Shape::Type::sphere: return 4.0 / 3.0 * M_PI * radius * radius * radius;
+    default: return size.prod();
+  }
+}
+
+// ODE's mass functions compute the bodies, so that the ODE scene's bodies are exactly these.
+std::vector<LinkBody> lift_link_bodies(const hand::HandModel& hand, double link_density) {
+  std::vector<LinkBody> bodies(hand.links.size());
+  for (std::size_t l = 0; l < hand.links.size(); ++l) {
+    const auto& link = hand.links[l];
+    LinkBody& body = bodies[l];
+    double volume = 0;
+    for (const auto& s : link.collision) {
+      body.primitives.push_back(detail::primitive_of(s));
+      volume += body.primitives.back().volume();
+    }
+    body.mass = link.mass > 0 ? link.mass : std::max(link_density * volume, 1e-3);
+    dMass total;
+    dMassSetZero(&total);
+    if (volume <= 0) {
+      dMassSetSphereTotal(&total, body.mass, 0.01);
+    } else {
+      for (const auto& p : body.primitives) {
+        dMass pm;
+        const double m = body.mass * p.volume() / volume;
+        switch (p.type) {
+          case hand::Shape::Type::cylinder: dMassSetCylinderTotal(&pm, m, 3, p.radius, p.length); break;
+          case hand::Shape::Type::sphere: dMassSetSphereTotal(&pm, m, p.radius); break;
+          default: dMassSetBoxTotal(&pm, m, p.size.x(), p.size.y(), p.size.z()); break;
+        }
+        dMatrix3 Rp;
+        detail::to_ode(p.T_link_prim.linear(), Rp);
+        dMassRotate(&pm, Rp);
+        const Vec3 t = p.T_link_prim.translation();
+        dMassTranslate(&pm, t.x(), t.y(), t.z());
+        dMassAdd(&total, &pm);
+      }
+    }
+    const Vec3 c(total.c[0], total.c[1], total.c[2]);
+    dMassTranslate(&total, -c.x(), -c.y(), -c.z());
+    body.center_of_mass = c;
+    body.inertia = detail::from_ode(total.I);
+  }
+  return bodies;
+}
+
+}  // namespace tg::physics
+
+namespace tg::physics::detail {
 
 void ensure_ode_ready() {
   static std::once_flag once;
@@ -195,38 +235,13 @@ void OdeScene::build(const LiftObject& object, const Pose& T_world_palm, const E
   const int num_links = static_cast<int>(hand.links.size());
   link_bodies_.resize(num_links);
   link_com_.resize(num_links);
+  const std::vector<LinkBody> bodies = lift_link_bodies(hand, opt_.link_density);
   for (int l = 0; l < num_links; ++l) {
-    const auto& link = hand.links[l];
-    std::vector<Primitive> prims;
-    double volume = 0;
-    for (const auto& s : link.collision) {
-      prims.push_back(primitive_of(s));
-      volume += prims.back().volume();
-    }
-    const double mass = link.mass > 0 ? link.mass : std::max(opt_.link_density * volume, 1e-3);
+    const LinkBody& lb = bodies[l];
+    const Mat3& I = lb.inertia;
     dMass total;
-    dMassSetZero(&total);
-    if (volume <= 0) {
-      dMassSetSphereTotal(&total, mass, 0.01);
-    } else {
-      for (const auto& p : prims) {
-        dMass pm;
-        const double m = mass * p.volume() / volume;
-        switch (p.type) {
-          case hand::Shape::Type::cylinder: dMassSetCylinderTotal(&pm, m, 3, p.radius, p.length); break;
-          case hand::Shape::Type::sphere: dMassSetSphereTotal(&pm, m, p.radius); break;
-          default: dMassSetBoxTotal(&pm, m, p.size.x(), p.size.y(), p.size.z()); break;
-        }
-        dMatrix3 Rp;
-        to_ode(p.T_link_prim.linear(), Rp);
-        dMassRotate(&pm, Rp);
-        const Vec3 t = p.T_link_prim.translation();
-        dMassTranslate(&pm, t.x(), t.y(), t.z());
-        dMassAdd(&total, &pm);
-      }
-    }
-    const Vec3 c(total.c[0], total.c[1], total.c[2]);
-    dMassTranslate(&total, -c.x(), -c.y(), -c.z());
+    dMassSetParameters(&total, lb.mass, 0, 0, 0, I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2));
+    const Vec3 c = lb.center_of_mass;
     link_com_[l] = c;
     dBodyID body = dBodyCreate(world_);
     dBodySetMass(body, &total);
@@ -238,7 +253,7 @@ void OdeScene::build(const LiftObject& object, const Pose& T_world_palm, const E
     dBodySetPosition(body, pos.x(), pos.y(), pos.z());
     dBodySetRotation(body, R);
     link_bodies_[l] = body;
-    for (const auto& p : prims) {
+    for (const auto& p : lb.primitives) {
       dGeomID g = nullptr;
       switch (p.type) {
         case hand::Shape::Type::cylinder: g = dCreateCylinder(space_, p.radius, p.length); break;
@@ -281,7 +296,7 @@ void OdeScene::build(const LiftObject& object, const Pose& T_world_palm, const E
       dJointSetHingeAxis(d.id, axis.x(), axis.y(), axis.z());
     }
     dJointSetFeedback(d.id, &joint_feedback_[j]);
-    set_drive(static_cast<int>(j), 0.0, 0.0);
+    set_drive(static_cast<int>(j), 0.0, 0.0, 0.0);
   }
 
   const std::size_t link_geoms = tags_.size();

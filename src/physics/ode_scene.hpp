@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "tactigrasp/physics/lift_test.hpp"
+#include "tactigrasp/physics/lift_protocol.hpp"
 
 namespace tg::physics::detail {
 
@@ -38,7 +38,7 @@ struct JointDrive {
   double q0 = 0.0;         ///< joint value at creation (ODE's zero)
 };
 
-class OdeScene {
+class OdeScene final : public LiftSimulator {
  public:
   OdeScene(const hand::HandModel& hand, const LiftObject& object, const Pose& T_world_palm,
            const Eigen::VectorXd& joint_values, const LiftOptions& options);
@@ -48,33 +48,33 @@ class OdeScene {
 
   /// Collides, steps once (QuickStep) and clears the contacts. Per-link normal forces on
   /// the object of this step are in link_normal_force() afterwards.
-  void step();
+  void step() override;
 
-  double joint_value(int j) const;       ///< HandModel convention (q0 + ODE's reading)
-  double joint_rate(int j) const;
+  double joint_value(int j) const override;       ///< HandModel convention (q0 + ODE's reading)
+  double joint_rate(int j) const override;
   /// Motor torque (revolute) or force (prismatic) the joint delivered in the last step,
   /// about its axis and anchor as they were when the step began (ODE's feedback frame).
-  double joint_effort(int j) const;
+  double joint_effort(int j) const override;
   /// The joint's one drive row (ODE's hinge or slider motor): reach `velocity` in this step
   /// with at most `limit` of torque (force) either way; `cfm` softens the row (a spring
   /// with the stop mapping), 0 keeps the world's. Joints have no other row about their axis
   /// (no ODE stops: their reaction would be unbounded), so `limit` bounds what the joint
   /// exerts whatever blocks it.
-  void set_drive(int j, double velocity, double limit, double cfm = 0.0);
+  void set_drive(int j, double velocity, double limit, double cfm) override;
 
   /// Kinematic palm: velocities that bring it to `target` in one step.
-  void track_palm(const Pose& T_world_palm_target);
-  Pose palm_pose() const;    ///< T_world_palm (the palm link frame)
-  Pose object_pose() const;  ///< T_world_object (the mesh's frame)
+  void track_palm(const Pose& T_world_palm_target) override;
+  Pose palm_pose() const override;    ///< T_world_palm (the palm link frame)
+  Pose object_pose() const override;  ///< T_world_object (the mesh's frame)
   Pose link_pose(int link) const;
-  Vec3 object_com() const;
+  Vec3 object_com() const override;
   /// False if any body's state is non-finite or faster than max_speed.
-  bool healthy(double max_speed) const;
+  bool healthy(double max_speed) const override;
   /// The object's kinetic energy (translation and rotation) per kilogram, J/kg.
-  double object_specific_energy() const;
+  double object_specific_energy() const override;
 
-  const std::vector<double>& link_normal_force() const { return link_normal_; }
-  int hand_contacts() const { return hand_contacts_; }
+  const std::vector<double>& link_normal_force() const override { return link_normal_; }
+  int hand_contacts() const override { return hand_contacts_; }
 
  private:
   void build(const LiftObject& object, const Pose& T_world_palm, const Eigen::VectorXd& joint_values);

@@ -43,7 +43,7 @@ void expect_links_follow_kinematics(const hand::HandModel& hand, const Eigen::Ve
   const Eigen::VectorXd q0 = hand.joint_values(hand.state_from_dofs(dofs));
   detail::OdeScene scene(hand, obj, T_world_palm, q0, o);
   for (int n = 0; n < 200; ++n) {
-    for (int j = 0; j < hand.num_joints(); ++j) scene.set_drive(j, 0.3, 50.0);  // every joint toward upper
+    for (int j = 0; j < hand.num_joints(); ++j) scene.set_drive(j, 0.3, 50.0, 0.0);  // every joint toward upper
     scene.track_palm(T_world_palm);
     scene.step();
   }

@@ -259,9 +259,9 @@ std::string lift_mjcf(const hand::HandModel& hand, const physics::LiftObject& ob
   x << "<mujoco model=\"lift\">\n"
     << "<compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
     << "<option timestep=\"" << num(opt.time_step) << "\" gravity=\"0 0 " << num(-opt.gravity)
-    << "\" integrator=\"implicit\" cone=\"elliptic\" impratio=\"" << num(kImpratio) << "\" solver=\"Newton\" iterations=\"100\" tolerance=\"1e-10\">\n"
+    << "\" integrator=\"implicit\" cone=\"elliptic\" impratio=\"" << num(kImpratio) << "\" noslip_iterations=\"" << kNoslipIterations << "\" solver=\"Newton\" iterations=\"100\" tolerance=\"1e-10\">\n"
     << "<flag multiccd=\"enable\"/>\n</option>\n"
-    << "<size njmax=\"4000\" nconmax=\"1000\"/>\n<asset>\n";
+    << "<size njmax=\"800\" nconmax=\"250\"/>\n<asset>\n";
   for (std::size_t p = 0; p < pieces.pieces.size(); ++p) {
     x << "<mesh name=\"piece" << p << "\" vertex=\"";
     for (const Vec3& v : pieces.pieces[p]) x << vec3(v) << ' ';

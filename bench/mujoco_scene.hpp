@@ -45,6 +45,8 @@ constexpr double kPalmArmature = 1e6;
 /// Frictional over normal constraint impedance: MuJoCo's soft friction lets a squeezed object
 /// creep down at impratio 1; 10 holds it as Coulomb friction does.
 constexpr double kImpratio = 10;
+/// Iterations of MuJoCo's no-slip post-solve of the friction forces (0: off).
+constexpr int kNoslipIterations = 10;
 /// kg m^2 (kg); a drive rotor's armature: it turns at the commanded velocity whatever loads it.
 constexpr double kRotorArmature = 1e6;
 

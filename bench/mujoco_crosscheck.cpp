@@ -4,7 +4,7 @@
 // values after the close), in MuJoCo with the same protocol (bench/mujoco_scene.hpp).
 //
 //   bench_mujoco_crosscheck --spec problems/physics/lift_crosscheck.yaml [--jobs 2] [--out DIR]
-//                           [--pieces 64]
+//                           [--pieces 64] [--contact-time 0.005]
 // stdout: the summary JSON: the analytic pinch's critical force in both simulators; per
 // object grasps, fell-vs-held agreement, Cohen's kappa, score agreement; the convex pieces'
 // volumes; the disagreements' classes. Each disagreement is lifted again in both simulators
@@ -67,6 +67,7 @@ int run(int argc, char** argv) {
   std::string spec_path, out_dir;
   int jobs = 2;
   crosscheck::DecompositionOptions dopt;
+  crosscheck::MujocoContact contact;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -77,11 +78,13 @@ int run(int argc, char** argv) {
     else if (a == "--out") out_dir = value();
     else if (a == "--jobs") jobs = std::stoi(value());
     else if (a == "--pieces") dopt.pieces = std::stoi(value());
-    else throw Error("unknown argument '" + a + "' (expected --spec, --jobs, --out, --pieces)");
+    else if (a == "--contact-time") contact.time_constant = std::stod(value());
+    else throw Error("unknown argument '" + a + "' (expected --spec, --jobs, --out, --pieces, --contact-time)");
   }
   if (spec_path.empty()) throw Error("--spec: expected a lift-batch spec");
   if (jobs < 1) throw Error("--jobs: expected >= 1");
   dopt.validate();
+  contact.validate(physics::LiftOptions{}.time_step);
   const experiments::LiftBatchSpec spec =
       experiments::load_lift_batch_spec(spec_path, std::string(TG_SOURCE_DIR) + "/models/objects/objects.yaml");
   const hand::HandModel hand = hand::HandModel::load(spec.hand);
@@ -115,7 +118,7 @@ int run(int argc, char** argv) {
       const std::size_t i = lifted[m];
       const auto& item = ode.items[i];
       mj[i] = crosscheck::run_mujoco_lift_test(hand, objects[i], pieces.at(item.object), item.grasp.T_world_palm,
-                                               item.grasp.state, item.options);
+                                               item.grasp.state, item.options, contact);
       progress.advance();
     }
   }
@@ -163,7 +166,7 @@ int run(int argc, char** argv) {
       again[t / 4][t % 4] =
           t % 2 == 0 ? physics::run_lift_test_isolated(hand, objects[i], item.grasp.T_world_palm, item.grasp.state, o)
                      : crosscheck::run_mujoco_lift_test(hand, objects[i], pieces.at(item.object), item.grasp.T_world_palm,
-                                                        item.grasp.state, o);
+                                                        item.grasp.state, o, contact);
       progress.advance();
     }
   }
@@ -195,7 +198,7 @@ int run(int argc, char** argv) {
     o.mu = pinch_mu;
     o.squeeze_force = 0.5 * (lo + hi);
     const bool held = !crosscheck::run_mujoco_lift_test(gripper, pinch.object, pinch_pieces, pinch.T_world_palm,
-                                                        pinch.state, o).fell;
+                                                        pinch.state, o, contact).fell;
     (held ? hi : lo) = o.squeeze_force;
   }
   const double mujoco_critical = hi;
@@ -204,6 +207,8 @@ int run(int argc, char** argv) {
 
   json j;
   j["spec"] = spec_path;
+  j["mujoco_contact"] = {{"time_constant", contact.time_constant}, {"impratio", contact.impratio},
+                         {"noslip_iterations", contact.noslip_iterations}};
   j["pinch"] = {{"object", "cube"},
                 {"mu", pinch_mu},
                 {"analytic_n", analytic},

@@ -195,6 +195,12 @@ void DecompositionOptions::validate() const {
   if (iterations < 0) throw Error("decomposition options: iterations must be >= 0");
 }
 
+void MujocoContact::validate(double time_step) const {
+  if (!(time_constant >= 2 * time_step)) throw Error("MuJoCo contact: time_constant must be >= 2 time steps (s)");
+  if (!(impratio >= 1)) throw Error("MuJoCo contact: impratio must be >= 1");
+  if (noslip_iterations < 0) throw Error("MuJoCo contact: noslip_iterations must be >= 0");
+}
+
 ConvexPieces convex_pieces(const geometry::TriMesh& mesh, const DecompositionOptions& opt) {
   opt.validate();
   if (mesh.empty()) throw Error("convex pieces: the mesh has no faces");
@@ -251,15 +257,16 @@ ConvexPieces convex_pieces(const geometry::TriMesh& mesh, const DecompositionOpt
 }
 
 std::string lift_mjcf(const hand::HandModel& hand, const physics::LiftObject& object, const ConvexPieces& pieces,
-                      const Pose& T_world_palm, const physics::LiftOptions& opt) {
+                      const Pose& T_world_palm, const physics::LiftOptions& opt, const MujocoContact& mc) {
+  mc.validate(opt.time_step);
   std::ostringstream x;
   const bool torsion = opt.torsion > 0;
-  const std::string contact = "solref=\"" + num(kContactTimeConstant) + " 1\" friction=\"" + num(opt.mu) + " " +
+  const std::string contact = "solref=\"" + num(mc.time_constant) + " 1\" friction=\"" + num(opt.mu) + " " +
                               num(opt.torsion) + " 0\" condim=\"" + (torsion ? "4" : "3") + "\"";
   x << "<mujoco model=\"lift\">\n"
     << "<compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
     << "<option timestep=\"" << num(opt.time_step) << "\" gravity=\"0 0 " << num(-opt.gravity)
-    << "\" integrator=\"implicit\" cone=\"elliptic\" impratio=\"" << num(kImpratio) << "\" noslip_iterations=\"" << kNoslipIterations << "\" solver=\"Newton\" iterations=\"100\" tolerance=\"1e-10\">\n"
+    << "\" integrator=\"implicit\" cone=\"elliptic\" impratio=\"" << num(mc.impratio) << "\" noslip_iterations=\"" << mc.noslip_iterations << "\" solver=\"Newton\" iterations=\"100\" tolerance=\"1e-10\">\n"
     << "<flag multiccd=\"enable\"/>\n</option>\n"
     << "<size njmax=\"800\" nconmax=\"250\"/>\n<asset>\n";
   for (std::size_t p = 0; p < pieces.pieces.size(); ++p) {
@@ -271,7 +278,7 @@ std::string lift_mjcf(const hand::HandModel& hand, const physics::LiftObject& ob
   if (opt.table)
     x << "<geom name=\"table\" type=\"plane\" size=\"10 10 0.1\" pos=\"0 0 " << num(opt.table_height)
       << "\" contype=\"" << kTable << "\" conaffinity=\"" << (kFinger | kObject) << "\" priority=\"1\" friction=\""
-      << num(opt.table_mu) << " 0 0\" condim=\"3\" solref=\"" << num(kContactTimeConstant) << " 1\"/>\n";
+      << num(opt.table_mu) << " 0 0\" condim=\"3\" solref=\"" << num(mc.time_constant) << " 1\"/>\n";
   x << "<body name=\"object\" " << pose_attrs(object.T_world_object) << ">\n<freejoint/>\n"
     << inertial(object.mass.mass, object.mass.center_of_mass, object.mass.inertia);
   for (std::size_t p = 0; p < pieces.pieces.size(); ++p)
@@ -324,10 +331,11 @@ std::string lift_mjcf(const hand::HandModel& hand, const physics::LiftObject& ob
 }
 
 MujocoScene::MujocoScene(const hand::HandModel& hand, const physics::LiftObject& object, const ConvexPieces& pieces,
-                         const Pose& T_world_palm, const Eigen::VectorXd& q0, const physics::LiftOptions& options)
+                         const Pose& T_world_palm, const Eigen::VectorXd& q0, const physics::LiftOptions& options,
+                         const MujocoContact& contact)
     : hand_(hand), opt_(options) {
   mju_user_error = &mujoco_error;
-  const std::string xml = lift_mjcf(hand, object, pieces, T_world_palm, options);
+  const std::string xml = lift_mjcf(hand, object, pieces, T_world_palm, options, contact);
   auto vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());
   const char* name = "lift.xml";
@@ -368,7 +376,13 @@ MujocoScene::~MujocoScene() {
 }
 
 void MujocoScene::step() {
-  for (std::size_t j = 0; j < rotor_rate_.size(); ++j) d_->qvel[m_->jnt_dofadr[joint_id_[j]]] = rotor_rate_[j];
+  // The rotor is the drive's reference, not a body that moves the link: a new rotor velocity
+  // leaves the joint's own rate (rotor plus drive joint) as it was.
+  for (std::size_t j = 0; j < rotor_rate_.size(); ++j) {
+    mjtNum& rotor = d_->qvel[m_->jnt_dofadr[joint_id_[j]]];
+    d_->qvel[drive_dof_[j]] -= rotor_rate_[j] - rotor;
+    rotor = rotor_rate_[j];
+  }
   mj_step(m_, d_);
   // mj_step leaves the poses and velocities of the state it started from; the protocol reads
   // the new state (the contacts and their forces stay those of the step).
@@ -475,12 +489,13 @@ double MujocoScene::object_specific_energy() const {
 
 physics::LiftResult run_mujoco_lift_test(const hand::HandModel& hand, const physics::LiftObject& object,
                                          const ConvexPieces& pieces, const Pose& T_world_palm,
-                                         const hand::HandState& state, const physics::LiftOptions& options) {
+                                         const hand::HandState& state, const physics::LiftOptions& options,
+                                         const MujocoContact& contact) {
   options.validate();
   const auto start = std::chrono::steady_clock::now();
   physics::LiftResult r;
   const Eigen::VectorXd q0 = hand.joint_values(state);
-  MujocoScene scene(hand, object, pieces, T_world_palm, q0, options);
+  MujocoScene scene(hand, object, pieces, T_world_palm, q0, options, contact);
   try {
     physics::run_lift_protocol(hand, scene, T_world_palm, q0, options, r);
   } catch (const Error& e) {

@@ -24,7 +24,7 @@
 //   table   a plane at LiftOptions::table_height.
 // Contacts: elliptic friction cones, hand-object mu (torsion as MuJoCo's torsional
 // coefficient, condim 4, when > 0), table_mu with the table, multi-point convex collision
-// (multiccd), solref (kContactTimeConstant, 1); Newton solver; implicit integrator at
+// (multiccd), MujocoContact; Newton solver; implicit integrator at
 // LiftOptions::time_step. The protocol itself is physics::run_lift_protocol, unchanged.
 #include <mujoco/mujoco.h>
 
@@ -36,17 +36,23 @@
 
 namespace tg::crosscheck {
 
-/// s; MuJoCo's contact time constant (its default is 0.02 s, soft for a grasp; 2 time steps
-/// is its floor).
-constexpr double kContactTimeConstant = 0.005;
+/// MuJoCo's contact model: the settings that have no ODE counterpart.
+struct MujocoContact {
+  /// s; the contacts' time constant (solref, critically damped). MuJoCo's default 0.02 s is
+  /// soft for a grasp; 2 time steps is its floor.
+  double time_constant = 0.005;
+  /// Frictional over normal impedance: at 1 MuJoCo's soft friction lets a squeezed object
+  /// creep down; 10 holds it as Coulomb friction does.
+  double impratio = 10;
+  /// Iterations of the no-slip post-solve of the friction forces (0: off): without it a held
+  /// Barrett grasp crept 1-8 mm relative to the palm.
+  int noslip_iterations = 10;
+  void validate(double time_step) const;  ///< throws tg::Error naming the field
+};
+
 /// kg m^2 (kg); the palm's armature: the contacts and the fingers move it by under 1e-6 of
 /// what the tracking sets.
 constexpr double kPalmArmature = 1e6;
-/// Frictional over normal constraint impedance: MuJoCo's soft friction lets a squeezed object
-/// creep down at impratio 1; 10 holds it as Coulomb friction does.
-constexpr double kImpratio = 10;
-/// Iterations of MuJoCo's no-slip post-solve of the friction forces (0: off).
-constexpr int kNoslipIterations = 10;
 /// kg m^2 (kg); a drive rotor's armature: it turns at the commanded velocity whatever loads it.
 constexpr double kRotorArmature = 1e6;
 
@@ -78,14 +84,16 @@ ConvexPieces convex_pieces(const geometry::TriMesh& mesh, const DecompositionOpt
 /// The MJCF of the lift scene (header comment) with the palm at T_world_palm and every hand
 /// joint at 0 (MujocoScene sets the executed joint values).
 std::string lift_mjcf(const hand::HandModel& hand, const physics::LiftObject& object, const ConvexPieces& pieces,
-                      const Pose& T_world_palm, const physics::LiftOptions& options);
+                      const Pose& T_world_palm, const physics::LiftOptions& options,
+                      const MujocoContact& contact = {});
 
 /// One lift scene in MuJoCo; owns its mjModel and mjData.
 class MujocoScene final : public physics::LiftSimulator {
  public:
   /// Throws tg::Error with MuJoCo's message if the generated model does not compile.
   MujocoScene(const hand::HandModel& hand, const physics::LiftObject& object, const ConvexPieces& pieces,
-              const Pose& T_world_palm, const Eigen::VectorXd& joint_values, const physics::LiftOptions& options);
+              const Pose& T_world_palm, const Eigen::VectorXd& joint_values, const physics::LiftOptions& options,
+              const MujocoContact& contact = {});
   ~MujocoScene() override;
   MujocoScene(const MujocoScene&) = delete;
   MujocoScene& operator=(const MujocoScene&) = delete;
@@ -127,6 +135,7 @@ class MujocoScene final : public physics::LiftSimulator {
 /// warning (e.g. a diverged step) is the status ode_error ("simulator error") with its message.
 physics::LiftResult run_mujoco_lift_test(const hand::HandModel& hand, const physics::LiftObject& object,
                                          const ConvexPieces& pieces, const Pose& T_world_palm,
-                                         const hand::HandState& state, const physics::LiftOptions& options);
+                                         const hand::HandState& state, const physics::LiftOptions& options,
+                                         const MujocoContact& contact = {});
 
 }  // namespace tg::crosscheck

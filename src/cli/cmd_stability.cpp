@@ -146,6 +146,12 @@ void run_generate(const GenerateArgs& a) {
             {"rejected_autograsp", s.rejected_failed},
             {"seconds", s.seconds},
             {"attempt_seconds_per_attempt", s.attempts ? s.grasp_seconds / s.attempts : 0.0}};
+  for (const auto& [name, sampler] : {std::pair{"random", &s.random}, std::pair{"planned", &s.planned}})
+    j["samplers"][name] = {{"attempts", sampler->attempts},
+                           {"grasps", sampler->grasps},
+                           {"stable", sampler->stable},
+                           {"seconds", sampler->seconds}};
+  j["plan_seconds"] = s.plan_seconds;
   std::cout << j.dump(2) << "\n";
 }
 
@@ -308,10 +314,10 @@ void run_eval(const EvalArgs& a) {
   if (!a.predictions.empty()) {
     std::ostringstream f;
     f.precision(17);
-    f << "object,family,grasp_index,label,decision_value,predicted\n";
+    f << "object,family,grasp_index,label,decision_value,predicted,sampler\n";
     for (std::size_t i = 0; i < grasps.size(); ++i)
       f << grasps[i].object << ',' << grasps[i].family << ',' << grasps[i].grasp_index << ',' << grasps[i].label << ','
-        << dv[i] << ',' << (dv[i] > m.threshold ? 1 : -1) << '\n';
+        << dv[i] << ',' << (dv[i] > m.threshold ? 1 : -1) << ',' << learning::to_string(grasps[i].sampler) << '\n';
     write_file(a.predictions, f.str());
   }
   // The criterion from the training report, when there is one.

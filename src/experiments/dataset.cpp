@@ -23,10 +23,13 @@
 #include "tactigrasp/geometry/families.hpp"
 #include "tactigrasp/geometry/surface_fit.hpp"
 #include "tactigrasp/learning/store.hpp"
+#include "tactigrasp/planning/scene_plan.hpp"
 #include "tactigrasp/sim/grasp_quality.hpp"
 #include "tactigrasp/quality/quality.hpp"
 #include "tactigrasp/sim/autograsp.hpp"
 #include "tactigrasp/sim/placement.hpp"
+#include "tactigrasp/sim/pose_error.hpp"
+#include "tactigrasp/sim/scene.hpp"
 #include "experiments/wire.hpp"
 
 namespace tg::experiments {
@@ -41,6 +44,8 @@ void DatasetSpec::validate() const {
   if (grasps_per_object < 1) throw Error("grasps_per_object: expected >= 1");
   if (max_attempts_per_object < grasps_per_object) throw Error("max_attempts_per_object: expected >= grasps_per_object");
   if (min_pads < 0) throw Error("min_pads: expected >= 0");
+  if (!(planned_fraction >= 0 && planned_fraction <= 1)) throw Error("planned_fraction: expected a share in [0, 1]");
+  planned.validate();
   const SamplingRanges& s = sampling;
   if (!(s.elevation_min >= -90 && s.elevation_min <= s.elevation_max && s.elevation_max <= 90))
     throw Error("sampling.elevation_deg: expected [lo, hi] within [-90, 90]");
@@ -49,6 +54,24 @@ void DatasetSpec::validate() const {
   if (!(s.aim_offset >= 0)) throw Error("sampling.aim_offset: expected >= 0");
   quality.validate();
   tactile.validate();
+}
+
+void PlannedSampling::validate() const {
+  if (grasps < 1) throw Error("planned.grasps: expected >= 1");
+  if (candidates < grasps) throw Error("planned.candidates: expected >= planned.grasps");
+  planning::PlannerRegistry::builtin().get(algorithm, "planned.algorithm");  // names the registered ones
+  if (max_evaluations < 1) throw Error("planned.evaluations: expected >= 1");
+  if (directions < 1) throw Error("planned.directions: expected >= 1");
+  if (rolls < 1) throw Error("planned.rolls: expected >= 1");
+  try {
+    pose_error.validate();
+  } catch (const Error& e) {
+    throw Error(std::string("planned: ") + e.what());
+  }
+}
+
+int DatasetSpec::planned_per_object() const {
+  return static_cast<int>(std::lround(planned_fraction * grasps_per_object));
 }
 
 namespace {
@@ -78,6 +101,25 @@ const Schema<SamplingRanges>& sampling_schema() {
     degree_range(d, "spread_deg", {&R::spread_min, &R::spread_max}, "the DOF of role spread, if the hand has one");
     d.field("aim_offset", &R::aim_offset, unit::m, "the approach aims at the centre of mass +- this on each axis");
     d.renamed("aim_offset_m", "aim_offset", "metres");
+    return d;
+  }();
+  return schema;
+}
+
+const Schema<PlannedSampling>& planned_schema() {
+  static const Schema<PlannedSampling> schema = [] {
+    using P = PlannedSampling;
+    Schema<P> d("planned", "The planned sampler: the planner's grasps on each object, executed at pose errors.");
+    d.field("grasps", &P::grasps, "distinct planned grasps per object, each executed at pose errors");
+    d.field("candidates", &P::candidates,
+            "the planner's best distinct grasps, executed on the unmoved object; the best in force closure with "
+            "min_pads pads are kept");
+    d.field("algorithm", &P::algorithm, "planner algorithm (planning::PlannerRegistry)");
+    d.field("evaluations", &P::max_evaluations, "planner evaluations per object, over all starts");
+    d.field("directions", &P::directions, "approach directions of the global search, one start each");
+    d.field("rolls", &P::rolls, "palm rolls per approach direction");
+    sim::pose_error_distribution_key(d, &P::distribution);
+    sim::pose_error_range_keys(d, &P::pose_error);
     return d;
   }();
   return schema;
@@ -120,8 +162,9 @@ const Schema<DatasetSpec>& dataset_spec_schema() {
     using S = DatasetSpec;
     Schema<S> d("Stability dataset spec",
                 "The spec of a grasp-stability dataset (`experiments::DatasetSpec`, Sec. 5.1): procedural objects, "
-                "grasps sampled around each, executed, read by the pads and labelled by Eq. 9. `tactigrasp "
-                "dataset generate --spec FILE`. Every key is optional.");
+                "grasps around each (drawn at random, or planned and executed at pose errors), executed, read by "
+                "the pads and labelled by Eq. 9. `tactigrasp dataset generate --spec FILE`. Every key is "
+                "optional.");
     d.field("seed", &S::seed, "every object's and grasp's draws derive from it");
     d.custom(
         "families", "all, or a list of names", unit::none,
@@ -135,9 +178,13 @@ const Schema<DatasetSpec>& dataset_spec_schema() {
         "procedural object families (geometry::family_names())");
     d.field("objects_per_family", &S::objects_per_family, "objects drawn per family");
     d.field("grasps_per_object", &S::grasps_per_object, "accepted grasps per object");
-    d.field("max_attempts_per_object", &S::max_attempts_per_object, "sampled grasps per object at most");
+    d.field("max_attempts_per_object", &S::max_attempts_per_object, "attempts per object and sampler at most");
     d.field("min_pads", &S::min_pads, "grasps with fewer pads in contact are rejected (Sec. 5.1.1)");
-    d.block("sampling", &S::sampling, sampling_schema(), "where grasps are sampled");
+    d.field("planned_fraction", &S::planned_fraction, unit::none,
+            "share of each object's grasps made by the planned sampler, round(planned_fraction x "
+            "grasps_per_object); the rest are random");
+    d.block("sampling", &S::sampling, sampling_schema(), "where the random sampler draws grasps");
+    d.block("planned", &S::planned, planned_schema(), "the planned sampler");
     d.block("quality", &S::quality, labels_schema(), "the labels (Eq. 9)");
     d.block("tactile", &S::tactile, tactile_schema(), "the pads' readings");
     return d;
@@ -145,7 +192,11 @@ const Schema<DatasetSpec>& dataset_spec_schema() {
   return schema;
 }
 
-std::string DatasetSpec::to_json() const { return dataset_spec_schema().to_json(*this).dump(); }
+std::string DatasetSpec::to_json() const {
+  nlohmann::json j = dataset_spec_schema().to_json(*this);
+  if (planned_per_object() == 0) j.erase("planned_fraction"), j.erase("planned");
+  return j.dump();
+}
 
 DatasetSpec load_dataset_spec(const std::string& path, const std::vector<std::string>& overrides) {
   return load_problem_file(dataset_spec_schema(), path, overrides);
@@ -173,7 +224,7 @@ struct LoadedObject {
   Vec3 com = Vec3::Zero();
 };
 
-LoadedObject load_object(const DatasetObject& o, std::uint64_t seed, const std::string& family_index) {
+LoadedObject load_object(const DatasetObject& o, std::uint64_t seed) {
   LoadedObject l;
   if (o.family == "file") {
     geometry::ResolveOptions ro;
@@ -182,7 +233,8 @@ LoadedObject load_object(const DatasetObject& o, std::uint64_t seed, const std::
     l.mass = r.mass.mass;
     l.com = r.mass.center_of_mass;
   } else {
-    const geometry::GeneratedObject g = geometry::make_family_object(o.family, seed, std::stoi(family_index));
+    const int index = std::stoi(o.source.substr(o.source.rfind(':') + 1));  // "family:<name>:<index>"
+    const geometry::GeneratedObject g = geometry::make_family_object(o.family, seed, index);
     l.mesh = g.mesh;
     l.mass = g.info.mass_kg;
     l.com = geometry::compute_mass_properties(g.mesh).center_of_mass;
@@ -191,6 +243,12 @@ LoadedObject load_object(const DatasetObject& o, std::uint64_t seed, const std::
 }
 
 }  // namespace
+
+// Found by argument-dependent lookup when an object's result travels between ranks.
+template <class A>
+void visit(A& a, SamplerSummary& s) {
+  a(s.attempts, s.grasps, s.stable, s.seconds);
+}
 
 namespace {
 
@@ -208,7 +266,7 @@ std::vector<int> open_dataset(GraspStore& store, const DatasetSpec& spec, const 
     throw Error(options.out + ": was generated with hand '" + h->second + "', not '" + options.hand_name + "'");
   if (it == meta.end()) {
     // One transaction: a file killed here holds all of them or none.
-    store.set_metadata({{"schema_version", "1"}, {"spec", spec_json}, {"hand", options.hand_name}, {"created_utc", utc_now()}});
+    store.set_metadata({{"schema_version", "2"}, {"spec", spec_json}, {"hand", options.hand_name}, {"created_utc", utc_now()}});
   }
   const std::set<int> done = store.finished_objects();
   std::vector<int> pending;
@@ -217,28 +275,139 @@ std::vector<int> open_dataset(GraspStore& store, const DatasetSpec& spec, const 
   return pending;
 }
 
+void add(SamplerSummary& sum, const SamplerSummary& s) {
+  sum.attempts += s.attempts;
+  sum.grasps += s.grasps;
+  sum.stable += s.stable;
+  sum.seconds += s.seconds;
+}
+
+// Executes grasps on one object in free space (the world is the object frame, as the
+// paper's simulated grasps) and labels them by Eq. 9; both samplers' attempts.
+class ObjectGrasper {
+ public:
+  enum class Outcome { accepted, failed, few_pads };
+  struct Attempt {
+    Outcome outcome = Outcome::failed;
+    learning::GraspRecord record;  ///< accepted: the execution's fields, label included
+  };
+
+  ObjectGrasper(const DatasetSpec& spec, const hand::HandModel& hand, const sim::TactileSensor& sensor,
+                const LoadedObject& obj)
+      : spec_(spec), hand_(hand), sensor_(sensor), world_(hand, obj.mesh), surface_(obj.mesh, spec.tactile.soft.fit.radius),
+        wrench_(sim::object_wrench_options(obj.mesh, obj.com)) {
+    wrench_.type = spec.quality.gws;
+  }
+
+  /// `start` (palm start pose in the object frame, pre-shape) executed on the object at
+  /// T_world_object.
+  Attempt execute(const sim::GraspSpec& start, const Pose& T_world_object) {
+    // Moved only when it moves: the random attempts' world stays as built.
+    if (T_world_object.matrix() != world_.object_pose().matrix()) world_.set_object_pose(T_world_object);
+    Attempt out;
+    const sim::AutograspResult g = sim::autograsp(hand_, world_, T_world_object * start.T_object_palm,
+                                                  hand_.state_from_dofs(start.dofs));
+    if (g.status != sim::AutograspStatus::ok) return out;
+    sim::TactileReading reading = sim::read_tactile(sensor_, surface_, world_.object_pose(), g);
+    if (reading.pads_in_contact < spec_.min_pads) {  // Sec. 5.1.1
+      out.outcome = Outcome::few_pads;
+      return out;
+    }
+    const auto qc = sim::quality_contacts(reading.soft_contacts, world_.object_pose(), spec_.quality.mu);
+    const quality::QualityResult q = quality::evaluate(qc, wrench_);
+    out.outcome = Outcome::accepted;
+    GraspRecord& r = out.record;
+    r.start = start;
+    r.T_object_palm = world_.object_pose().inverse() * g.T_world_palm;
+    r.dofs = g.state.dofs;
+    r.joints = g.joints;
+    r.frame = std::move(reading.frame.forces);
+    r.contacts = std::move(reading.contacts);
+    r.pads = reading.pads_in_contact;
+    r.epsilon = q.epsilon;
+    r.volume = q.volume;
+    r.label = stability_label(q.epsilon, q.volume, spec_.quality);
+    return out;
+  }
+
+ private:
+  const DatasetSpec& spec_;
+  const hand::HandModel& hand_;
+  const sim::TactileSensor& sensor_;
+  collision::World world_;
+  geometry::SurfaceIndex surface_;
+  quality::WrenchOptions wrench_;
+};
+
+// The planned sampler's seeds of an object (the planner's, the pose errors'): a stream of
+// their own, apart from the random sampler's items (seed, id * 2^24 + a).
+std::pair<std::uint64_t, std::uint64_t> planned_seeds(std::uint64_t seed, int object_id) {
+  Rng r = Rng::for_item(Rng::for_item(seed, ~std::uint64_t{0}).next_u64(), static_cast<std::uint64_t>(object_id));
+  const std::uint64_t planner = r.next_u64();
+  return {planner, r.next_u64()};
+}
+
+PlannedGrasps choose_planned_grasps(const DatasetSpec& spec, const hand::HandModel& hand, const DatasetObject& o,
+                                    const LoadedObject& obj, ObjectGrasper& grasper) {
+  const PlannedSampling& ps = spec.planned;
+  // The planner's scene: the object in free space, with the labels' friction.
+  auto object = std::make_shared<geometry::ResolvedObject>();
+  object->info.name = o.name;
+  object->info.friction = spec.quality.mu;
+  object->mesh = obj.mesh;
+  object->mass.mass = obj.mass;
+  object->mass.center_of_mass = obj.com;
+  const sim::Scene scene = sim::Scene::free_space(hand, object);
+  planning::ScenePlanOptions po;
+  po.mode = planning::PlanMode::global;
+  po.directions = ps.directions;
+  po.rolls = ps.rolls;
+  po.planner.algorithm = ps.algorithm;
+  po.planner.max_evaluations = ps.max_evaluations;
+  po.planner.seed = planned_seeds(spec.seed, o.id).first;
+  po.planner.num_best = ps.candidates;
+  po.planner.threads = 1;  // the objects run in parallel
+  const planning::ScenePlan plan = planning::plan_in_scene(scene, {Pose::Identity(), hand.default_dofs()}, po);
+  struct Chosen {
+    sim::GraspSpec grasp;
+    double epsilon = 0;
+  };
+  std::vector<Chosen> kept;
+  for (const planning::PlannedGrasp& p : plan.result.best) {
+    const ObjectGrasper::Attempt a = grasper.execute(p.grasp, Pose::Identity());
+    if (a.outcome == ObjectGrasper::Outcome::accepted && a.record.epsilon > 0) kept.push_back({p.grasp, a.record.epsilon});
+  }
+  std::stable_sort(kept.begin(), kept.end(), [](const Chosen& a, const Chosen& b) { return a.epsilon > b.epsilon; });
+  PlannedGrasps out;
+  out.candidates = static_cast<int>(plan.result.best.size());
+  out.evaluations = plan.result.evaluations;
+  for (std::size_t k = 0; k < kept.size() && k < static_cast<std::size_t>(ps.grasps); ++k) {
+    out.grasps.push_back(kept[k].grasp);
+    out.epsilons.push_back(kept[k].epsilon);
+  }
+  return out;
+}
+
 // One work unit: an object's row, its accepted grasps, and the time spent in attempts.
 struct ObjectResult {
   ObjectRow row;
   std::vector<GraspRecord> records;
   double grasp_seconds = 0;
+  SamplerSummary random, planned;
+  double plan_seconds = 0;
 };
 
 template <class A>
 void visit(A& a, ObjectResult& r) {
-  a(r.row, r.records, r.grasp_seconds);
+  a(r.row, r.records, r.grasp_seconds, r.random, r.planned, r.plan_seconds);
 }
 
 ObjectResult generate_object(const DatasetSpec& spec, const hand::HandModel& hand, const sim::TactileSensor& sensor,
                              const DatasetObject& o, Progress& progress) {
   const std::optional<int> spread = hand.dof_with_role(hand::DofRole::spread);  // none: not sampled
   const auto start = std::chrono::steady_clock::now();
-  const std::string index = o.family == "file" ? "" : o.source.substr(o.source.rfind(':') + 1);
-  const LoadedObject obj = load_object(o, spec.seed, index);
-  collision::World world(hand, obj.mesh);
-  const geometry::SurfaceIndex surface(obj.mesh, spec.tactile.soft.fit.radius);
-  quality::WrenchOptions wo = sim::object_wrench_options(obj.mesh, obj.com);
-  wo.type = spec.quality.gws;
+  const LoadedObject obj = load_object(o, spec.seed);
+  ObjectGrasper grasper(spec, hand, sensor, obj);
   ObjectResult out;
   ObjectRow& row = out.row;
   row.id = o.id;
@@ -247,9 +416,35 @@ ObjectResult generate_object(const DatasetSpec& spec, const hand::HandModel& han
   row.source = o.source;
   row.mass_kg = obj.mass;
   row.size = obj.mesh.bounding_box().sizes();
-  const SamplingRanges& sr = spec.sampling;
-  for (int a = 0; a < spec.max_attempts_per_object && row.grasps < spec.grasps_per_object; ++a) {
+  // One attempt of either sampler: counted, timed, and kept if accepted.
+  const auto attempt = [&](SamplerSummary& sampler, GraspSampler kind, int a, const sim::GraspSpec& grasp,
+                           const Pose& T_world_object) -> GraspRecord* {
     ++row.attempts;
+    ++sampler.attempts;
+    const auto ga = std::chrono::steady_clock::now();
+    ObjectGrasper::Attempt e = grasper.execute(grasp, T_world_object);
+    const double seconds = seconds_since(ga);
+    out.grasp_seconds += seconds;
+    sampler.seconds += seconds;
+    if (e.outcome != ObjectGrasper::Outcome::accepted) {
+      ++(e.outcome == ObjectGrasper::Outcome::failed ? row.rejected_failed : row.rejected_pads);
+      return nullptr;
+    }
+    GraspRecord& r = out.records.emplace_back(std::move(e.record));
+    r.object_id = o.id;
+    r.object = o.name;
+    r.family = o.family;
+    r.grasp_index = row.grasps++;
+    r.attempt = a;
+    r.sampler = kind;
+    ++sampler.grasps;
+    if (r.label == 1) ++sampler.stable;
+    progress.advance();
+    return &r;
+  };
+  const SamplingRanges& sr = spec.sampling;
+  const int random_wanted = spec.random_per_object();
+  for (int a = 0; a < spec.max_attempts_per_object && row.grasps < random_wanted; ++a) {
     Rng rng = Rng::for_item(spec.seed, (static_cast<std::uint64_t>(o.id) << 24) + static_cast<std::uint64_t>(a));
     // Direction uniform on the sphere's band of elevations.
     const double s0 = std::sin(deg_to_rad(sr.elevation_min)), s1 = std::sin(deg_to_rad(sr.elevation_max));
@@ -258,43 +453,34 @@ ObjectResult generate_object(const DatasetSpec& spec, const hand::HandModel& han
     const double roll = deg_to_rad(rng.uniform(sr.roll_min, sr.roll_max));
     const double spread_value = deg_to_rad(rng.uniform(sr.spread_min, sr.spread_max));
     const Vec3 aim = obj.com + draw3<Vec3>([&] { return rng.uniform(-1, 1); }) * sr.aim_offset;
-    Eigen::VectorXd dofs = hand.default_dofs();
-    if (spread) dofs[*spread] = std::clamp(spread_value, hand.dofs[*spread].lower, hand.dofs[*spread].upper);
-    const hand::HandState st = hand.state_from_dofs(dofs);
-    const Pose T = sim::palm_pose_from_direction(hand, st, obj.mesh, aim, dir, roll);
-    const auto ga = std::chrono::steady_clock::now();
-    const sim::AutograspResult g = sim::autograsp(hand, world, T, st);
-    if (g.status != sim::AutograspStatus::ok) {
-      ++row.rejected_failed;
-      out.grasp_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - ga).count();
-      continue;
+    sim::GraspSpec grasp{Pose::Identity(), hand.default_dofs()};
+    if (spread) grasp.dofs[*spread] = std::clamp(spread_value, hand.dofs[*spread].lower, hand.dofs[*spread].upper);
+    grasp.T_object_palm =
+        sim::palm_pose_from_direction(hand, hand.state_from_dofs(grasp.dofs), obj.mesh, aim, dir, roll);
+    attempt(out.random, GraspSampler::random, a, grasp, Pose::Identity());
+  }
+  const int planned_wanted = spec.planned_per_object();
+  if (planned_wanted > 0) {
+    const auto tp = std::chrono::steady_clock::now();
+    const PlannedGrasps planned = choose_planned_grasps(spec, hand, o, obj, grasper);
+    out.plan_seconds = seconds_since(tp);
+    out.planned.seconds += out.plan_seconds;
+    if (planned.grasps.empty())
+      std::fprintf(stderr, "warning: %s: none of the planner's %d grasps is in force closure with %d pads; no planned "
+                   "grasps (raise planned.evaluations)\n", o.name.c_str(), planned.candidates, spec.min_pads);
+    const std::vector<sim::PoseError> errors = sim::sample_pose_errors(
+        spec.planned.pose_error, spec.planned.distribution, spec.max_attempts_per_object, planned_seeds(spec.seed, o.id).second);
+    const int accepted_before = row.grasps;
+    for (int a = 0; a < spec.max_attempts_per_object && row.grasps - accepted_before < planned_wanted &&
+                    !planned.grasps.empty();
+         ++a) {
+      const int k = a % static_cast<int>(planned.grasps.size());
+      const Pose T_world_object = sim::apply_pose_error(Pose::Identity(), errors[a], obj.com);
+      if (GraspRecord* r = attempt(out.planned, GraspSampler::planned, a, planned.grasps[k], T_world_object)) {
+        r->planned_grasp = k;
+        r->pose_error = errors[a];
+      }
     }
-    sim::TactileReading reading = sim::read_tactile(sensor, surface, world.object_pose(), g);
-    if (reading.pads_in_contact < spec.min_pads) {  // Sec. 5.1.1
-      ++row.rejected_pads;
-      out.grasp_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - ga).count();
-      continue;
-    }
-    const auto qc = sim::quality_contacts(reading.soft_contacts, world.object_pose(), spec.quality.mu);
-    const quality::QualityResult q = quality::evaluate(qc, wo);
-    out.grasp_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - ga).count();
-    GraspRecord r;
-    r.object_id = o.id;
-    r.object = o.name;
-    r.family = o.family;
-    r.grasp_index = row.grasps++;
-    r.attempt = a;
-    r.T_object_palm = world.object_pose().inverse() * g.T_world_palm;
-    r.dofs = g.state.dofs;
-    r.joints = g.joints;
-    r.frame = std::move(reading.frame.forces);
-    r.contacts = std::move(reading.contacts);
-    r.pads = reading.pads_in_contact;
-    r.epsilon = q.epsilon;
-    r.volume = q.volume;
-    r.label = stability_label(q.epsilon, q.volume, spec.quality);
-    out.records.push_back(std::move(r));
-    progress.advance();
   }
   progress.advance(spec.grasps_per_object - row.grasps);
   row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -302,6 +488,14 @@ ObjectResult generate_object(const DatasetSpec& spec, const hand::HandModel& han
 }
 
 }  // namespace
+
+PlannedGrasps plan_dataset_grasps(const DatasetSpec& spec, const hand::HandModel& hand, const DatasetObject& o) {
+  spec.validate();
+  const sim::TactileSensor sensor(hand, spec.tactile);
+  const LoadedObject obj = load_object(o, spec.seed);
+  ObjectGrasper grasper(spec, hand, sensor, obj);
+  return choose_planned_grasps(spec, hand, o, obj, grasper);
+}
 
 GenerateSummary generate_dataset(const DatasetSpec& spec, const hand::HandModel& hand, const GenerateOptions& options) {
   spec.validate();
@@ -338,6 +532,9 @@ GenerateSummary generate_dataset(const DatasetSpec& spec, const hand::HandModel&
     sum.rejected_pads += r.row.rejected_pads;
     sum.rejected_failed += r.row.rejected_failed;
     sum.grasp_seconds += r.grasp_seconds;
+    add(sum.random, r.random);
+    add(sum.planned, r.planned);
+    sum.plan_seconds += r.plan_seconds;
   };
   // A file that cannot be written (a full disk) stops the job once the threads are done;
   // the objects committed resume.

@@ -49,8 +49,8 @@ void visit(A& a, ObjectRow& o) {
 }
 template <class A>
 void visit(A& a, GraspRecord& r) {
-  a(r.object_id, r.object, r.family, r.grasp_index, r.attempt, r.T_object_palm, r.dofs, r.joints, r.frame, r.contacts,
-    r.pads, r.epsilon, r.volume, r.label);
+  a(r.object_id, r.object, r.family, r.grasp_index, r.attempt, r.sampler, r.planned_grasp, r.start, r.pose_error,
+    r.T_object_palm, r.dofs, r.joints, r.frame, r.contacts, r.pads, r.epsilon, r.volume, r.label);
 }
 }  // namespace tg::learning
 

@@ -55,7 +55,7 @@ def command_table(src, out, given):
         "dataset": ([
             "dataset", "generate", "--spec", problems / "stability/dataset.yaml", "--out", out / "dataset.sqlite",
             *SMALL_DATASET, "--quiet"], "--threads", None,
-            {"seconds", "attempt_seconds_per_attempt", "created_utc"}),
+            {"seconds", "attempt_seconds_per_attempt", "plan_seconds", "created_utc"}),
         "experience": ([
             "experience", "build", "--spec", problems / "paper/experience.yaml", "--out", out / "experience.sqlite",
             *SMALL_DATABASE, "--quiet"], "--jobs", None,

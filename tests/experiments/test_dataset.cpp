@@ -5,10 +5,20 @@
 #include <filesystem>
 #include <fstream>
 
+#include <map>
+
+#include "tactigrasp/collision/world.hpp"
 #include "tactigrasp/core/error.hpp"
-#include "tactigrasp/hand/hand_model.hpp"
 #include "tactigrasp/experiments/dataset.hpp"
+#include "tactigrasp/geometry/families.hpp"
+#include "tactigrasp/geometry/mass_properties.hpp"
+#include "tactigrasp/geometry/surface_fit.hpp"
+#include "tactigrasp/hand/hand_model.hpp"
 #include "tactigrasp/learning/store.hpp"
+#include "tactigrasp/quality/quality.hpp"
+#include "tactigrasp/sim/autograsp.hpp"
+#include "tactigrasp/sim/grasp_quality.hpp"
+#include "tactigrasp/sim/pose_error.hpp"
 #include "test_files.hpp"
 #include "test_models.hpp"
 
@@ -142,4 +152,153 @@ TEST(DatasetSpec, ShippedSpecLoadsAndErrorsNameTheField) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("teapot"), std::string::npos) << e.what();
   }
+}
+
+namespace {
+
+// A spec whose planner is cheap: one object per family, a short global search.
+DatasetSpec planned_spec(double planned_fraction) {
+  DatasetSpec s = tiny_spec();
+  s.objects_per_family = 1;
+  s.grasps_per_object = 6;
+  s.max_attempts_per_object = 30;
+  s.planned_fraction = planned_fraction;
+  s.planned.grasps = 2;
+  s.planned.candidates = 4;
+  s.planned.max_evaluations = 240;
+  s.planned.directions = 6;
+  s.planned.rolls = 1;
+  return s;
+}
+
+// The grasp `start` executed on the dataset's object moved by `error`, labelled as the
+// generator labels: the pads' soft contacts, quality::evaluate on them.
+quality::QualityResult replay(const DatasetSpec& spec, const DatasetObject& o, const sim::GraspSpec& start,
+                              const sim::PoseError& error) {
+  const int index = std::stoi(o.source.substr(o.source.rfind(':') + 1));
+  const geometry::GeneratedObject g = geometry::make_family_object(o.family, spec.seed, index);
+  const Vec3 com = geometry::compute_mass_properties(g.mesh).center_of_mass;
+  collision::World world(barrett(), g.mesh);
+  world.set_object_pose(sim::apply_pose_error(Pose::Identity(), error, com));
+  const sim::AutograspResult r =
+      sim::autograsp(barrett(), world, world.object_pose() * start.T_object_palm, barrett().state_from_dofs(start.dofs));
+  EXPECT_EQ(r.status, sim::AutograspStatus::ok);
+  const sim::TactileSensor sensor(barrett(), spec.tactile);
+  const sim::TactileReading reading =
+      sim::read_tactile(sensor, geometry::SurfaceIndex(g.mesh, spec.tactile.soft.fit.radius), world.object_pose(), r);
+  quality::WrenchOptions wo = sim::object_wrench_options(g.mesh, com);
+  wo.type = spec.quality.gws;
+  return quality::evaluate(sim::quality_contacts(reading.soft_contacts, world.object_pose(), spec.quality.mu), wo);
+}
+
+}  // namespace
+
+TEST(Dataset, PlannedSamplerRowsArePlannedGraspsAtPoseErrors) {
+  const DatasetSpec spec = planned_spec(1.0);
+  const std::string file = temp_file("planned.sqlite");
+  const GenerateSummary sum = generate_dataset(spec, barrett(), opts(file, 2));
+  const auto rows = GraspStore(file, false).grasps();
+  const auto objects = dataset_objects(spec, {});
+  ASSERT_EQ(rows.size(), objects.size() * 6);
+  EXPECT_EQ(sum.planned.grasps, rows.size());
+  EXPECT_EQ(sum.random.attempts, 0u);
+  const sim::PoseErrorRange range;
+  for (const DatasetObject& o : objects) {
+    const PlannedGrasps planned = plan_dataset_grasps(spec, barrett(), o);
+    ASSERT_FALSE(planned.grasps.empty()) << o.name;
+    ASSERT_LE(planned.grasps.size(), 2u);
+    // Independent of the generator's choice: each planned grasp, executed again on the
+    // unmoved object, is in force closure.
+    for (const auto& g : planned.grasps) EXPECT_GT(replay(spec, o, g, {}).epsilon, 0) << o.name;
+    for (const GraspRecord& r : rows) {
+      if (r.object_id != o.id) continue;
+      SCOPED_TRACE(r.object + " #" + std::to_string(r.grasp_index));
+      EXPECT_EQ(r.sampler, GraspSampler::planned);
+      ASSERT_GE(r.planned_grasp, 0);
+      ASSERT_LT(r.planned_grasp, static_cast<int>(planned.grasps.size()));
+      const sim::GraspSpec& g = planned.grasps[r.planned_grasp];
+      EXPECT_EQ(r.start.dofs, g.dofs);
+      EXPECT_LT((r.start.T_object_palm.matrix() - g.T_object_palm.matrix()).norm(), 1e-12);  // as a quaternion
+      // A pose error of the paper's space, and the row is that execution.
+      EXPECT_LE(std::abs(r.pose_error.x), range.upper.x);
+      EXPECT_LE(std::abs(r.pose_error.y), range.upper.y);
+      EXPECT_LE(std::abs(r.pose_error.theta), range.upper.theta);
+      EXPECT_GT(std::abs(r.pose_error.x) + std::abs(r.pose_error.theta), 0);
+      EXPECT_EQ(r.pose_error.z, 0);
+      const quality::QualityResult q = replay(spec, o, g, r.pose_error);
+      EXPECT_DOUBLE_EQ(r.epsilon, q.epsilon);
+      EXPECT_DOUBLE_EQ(r.volume, q.volume);
+      EXPECT_EQ(r.label, stability_label(q.epsilon, q.volume, spec.quality));
+    }
+  }
+}
+
+TEST(Dataset, MixGivesTheRequestedCountsAndKeepsTheRandomGrasps) {
+  const DatasetSpec mix = planned_spec(0.5);  // 3 planned + 3 random per object
+  DatasetSpec random_only = mix;
+  random_only.planned_fraction = 0;
+  random_only.grasps_per_object = 3;
+  const std::string a = temp_file("mix.sqlite"), b = temp_file("mix_random.sqlite");
+  const GenerateSummary sa = generate_dataset(mix, barrett(), opts(a, 1));
+  generate_dataset(random_only, barrett(), opts(b, 1));
+  const auto mixed = GraspStore(a, false).grasps(), random = GraspStore(b, false).grasps();
+  std::map<std::pair<int, GraspSampler>, int> counts;
+  std::size_t planned_stable = 0;
+  for (const auto& g : mixed) {
+    ++counts[{g.object_id, g.sampler}];
+    if (g.sampler == GraspSampler::planned && g.label == 1) ++planned_stable;
+  }
+  for (const auto& o : dataset_objects(mix, {})) {
+    EXPECT_EQ((counts[{o.id, GraspSampler::random}]), 3) << o.name;
+    EXPECT_EQ((counts[{o.id, GraspSampler::planned}]), 3) << o.name;
+  }
+  EXPECT_EQ(sa.random.grasps + sa.planned.grasps, mixed.size());
+  EXPECT_EQ(sa.planned.stable, planned_stable);
+  // The random sampler's grasps are those of a spec without planned ones: same attempts,
+  // same draws, stored first.
+  ASSERT_EQ(random.size(), mixed.size() / 2);
+  std::size_t r = 0;
+  for (const auto& g : mixed) {
+    if (g.sampler != GraspSampler::random) continue;
+    SCOPED_TRACE(g.object + " #" + std::to_string(g.grasp_index));
+    EXPECT_EQ(g.planned_grasp, -1);
+    EXPECT_EQ(g.object_id, random[r].object_id);
+    EXPECT_EQ(g.grasp_index, random[r].grasp_index);
+    EXPECT_EQ(g.attempt, random[r].attempt);
+    EXPECT_EQ(g.epsilon, random[r].epsilon);
+    EXPECT_EQ(g.frame, random[r].frame);
+    ++r;
+  }
+  EXPECT_EQ(r, random.size());
+  // The record of a spec without planned grasps leaves the planned sampler out (files of
+  // such specs resume as before); with them, it holds its settings.
+  EXPECT_EQ(random_only.to_json().find("planned"), std::string::npos);
+  EXPECT_NE(mix.to_json().find("\"planned_fraction\":0.5"), std::string::npos);
+}
+
+TEST(DatasetSpec, BadPlannedSettingsNameTheField) {
+  const std::string bad = temp_file("bad_planned.yaml");
+  for (const auto& [text, field] : std::vector<std::pair<std::string, std::string>>{
+           {"planned_fraction: 1.5\n", "planned_fraction"},
+           {"planned_fraction: -0.1\n", "planned_fraction"},
+           {"planned_fraction: .nan\n", "planned_fraction"},
+           {"planned: {grasps: 0}\n", "planned.grasps"},
+           {"planned: {grasps: 4, candidates: 3}\n", "planned.candidates"},
+           {"planned: {algorithm: LN_NOPE}\n", "planned.algorithm"},
+           {"planned: {x_mm: [5, -5]}\n", "x_mm"}}) {
+    std::ofstream(bad) << text;
+    try {
+      load_dataset_spec(bad);
+      ADD_FAILURE() << text << " accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+    }
+  }
+  // Read in either unit, as every pose-error range.
+  std::ofstream(bad) << "planned_fraction: 0.25\nplanned: {x_mm: [-10, 10], theta: [-0.1, 0.1]}\n";
+  const DatasetSpec s = load_dataset_spec(bad);
+  EXPECT_EQ(s.planned_per_object(), 25);
+  EXPECT_DOUBLE_EQ(s.planned.pose_error.upper.x, 0.01);
+  EXPECT_DOUBLE_EQ(s.planned.pose_error.lower.theta, -0.1);
 }

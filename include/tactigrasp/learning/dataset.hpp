@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "tactigrasp/quality/wrench_set.hpp"
+#include "tactigrasp/sim/placement.hpp"
+#include "tactigrasp/sim/pose_error.hpp"
 #include "tactigrasp/sim/tactile.hpp"
 
 namespace tg::learning {
@@ -22,12 +24,25 @@ struct QualitySettings {
 /// Eq. 9: +1 (stable) iff epsilon > epsilon_threshold and volume > volume_threshold.
 int stability_label(double epsilon, double volume, const QualitySettings& q = {});
 
+/// Where a dataset grasp came from.
+enum class GraspSampler {
+  random,   ///< a palm pose and spread drawn around the object
+  planned,  ///< a planner-made grasp executed on the object moved by a pose error
+};
+const char* to_string(GraspSampler s);
+/// "random" or "planned"; tg::Error naming `field` otherwise.
+GraspSampler grasp_sampler_from_string(const std::string& name, const std::string& field = "sampler");
+
 /// One stored grasp.
 struct GraspRecord {
   int object_id = -1;
   std::string object, family;
   int grasp_index = -1;  ///< 0.. among the object's accepted grasps
-  int attempt = -1;      ///< index of the sample it came from
+  int attempt = -1;      ///< index of the sample it came from (counted per sampler)
+  GraspSampler sampler = GraspSampler::random;
+  int planned_grasp = -1;  ///< planned: which of the object's planned grasps was perturbed; random: -1
+  sim::GraspSpec start;    ///< palm start pose (object frame) and pre-shape, before the approach
+  sim::PoseError pose_error;  ///< of the object when it was grasped (random: none)
   Pose T_object_palm = Pose::Identity();  ///< final palm pose (after the approach)
   Eigen::VectorXd dofs, joints;
   std::vector<double> frame;                  ///< one force per cell, N

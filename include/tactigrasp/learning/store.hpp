@@ -1,5 +1,5 @@
 #pragma once
-// The dataset's SQLite file. Schema (version 1):
+// The dataset's SQLite file. Schema (version 2):
 //
 //   metadata(key TEXT PRIMARY KEY, value TEXT)
 //     schema_version, spec (DatasetSpec::to_json), hand, created_utc
@@ -14,7 +14,15 @@
 //          frame TEXT,       -- JSON array, one force (N) per tactile cell
 //          contacts TEXT,    -- JSON [[cell, pad, link, x, y, z, qx, qy, qz, qw, force], ...]
 //          pads INTEGER, epsilon REAL, volume REAL, label INTEGER,   -- label: +1 / -1
+//          sampler TEXT,     -- 'random' or 'planned' (GraspSampler)
+//          planned_grasp INTEGER,  -- planned: index among the object's planned grasps; random: -1
+//          start_palm TEXT,  -- JSON [x, y, z, qx, qy, qz, qw]: palm start pose, object frame
+//          start_dofs TEXT,  -- JSON array: the pre-shape
+//          pose_error TEXT,  -- JSON [x, y, z, roll, pitch, theta] (m, rad) of the object
 //          PRIMARY KEY (object_id, grasp_index))
+//
+// A version 1 file (no sampler .. pose_error) gains those columns when opened: its grasps
+// read as random ones with no start (empty dofs) and no pose error.
 //
 // An object's row and all its grasps are written in one transaction, so an interrupted
 // run leaves only whole objects and a rerun continues with the missing ones.

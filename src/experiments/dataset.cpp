@@ -118,6 +118,9 @@ const Schema<PlannedSampling>& planned_schema() {
     d.field("evaluations", &P::max_evaluations, "planner evaluations per object, over all starts");
     d.field("directions", &P::directions, "approach directions of the global search, one start each");
     d.field("rolls", &P::rolls, "palm rolls per approach direction");
+    d.field("approach", &P::approach,
+            "each perturbed execution approaches the moved object from the planned start pose (true), or closes "
+            "where the planned grasp ended on the unmoved object (false: open-loop at the planned pose)");
     sim::pose_error_distribution_key(d, &P::distribution);
     sim::pose_error_range_keys(d, &P::pose_error);
     return d;
@@ -299,14 +302,16 @@ class ObjectGrasper {
     wrench_.type = spec.quality.gws;
   }
 
-  /// `start` (palm start pose in the object frame, pre-shape) executed on the object at
-  /// T_world_object.
-  Attempt execute(const sim::GraspSpec& start, const Pose& T_world_object) {
+  /// `start` (palm start pose in the object's nominal frame, the world; pre-shape)
+  /// executed on the object at T_world_object, with or without the guarded approach.
+  Attempt execute(const sim::GraspSpec& start, const Pose& T_world_object, bool approach = true) {
     // Moved only when it moves: the random attempts' world stays as built.
     if (T_world_object.matrix() != world_.object_pose().matrix()) world_.set_object_pose(T_world_object);
     Attempt out;
-    const sim::AutograspResult g = sim::autograsp(hand_, world_, T_world_object * start.T_object_palm,
-                                                  hand_.state_from_dofs(start.dofs));
+    sim::AutograspOptions ao;
+    ao.approach = approach;
+    const sim::AutograspResult g =
+        sim::autograsp(hand_, world_, start.T_object_palm, hand_.state_from_dofs(start.dofs), ao);
     if (g.status != sim::AutograspStatus::ok) return out;
     sim::TactileReading reading = sim::read_tactile(sensor_, surface_, world_.object_pose(), g);
     if (reading.pads_in_contact < spec_.min_pads) {  // Sec. 5.1.1
@@ -374,8 +379,13 @@ PlannedGrasps choose_planned_grasps(const DatasetSpec& spec, const hand::HandMod
   };
   std::vector<Chosen> kept;
   for (const planning::PlannedGrasp& p : plan.result.best) {
-    const ObjectGrasper::Attempt a = grasper.execute(p.grasp, Pose::Identity());
-    if (a.outcome == ObjectGrasper::Outcome::accepted && a.record.epsilon > 0) kept.push_back({p.grasp, a.record.epsilon});
+    ObjectGrasper::Attempt a = grasper.execute(p.grasp, Pose::Identity());
+    sim::GraspSpec start = p.grasp;
+    if (!ps.approach && a.outcome == ObjectGrasper::Outcome::accepted) {
+      start.T_object_palm = a.record.T_object_palm;
+      a = grasper.execute(start, Pose::Identity(), false);
+    }
+    if (a.outcome == ObjectGrasper::Outcome::accepted && a.record.epsilon > 0) kept.push_back({start, a.record.epsilon});
   }
   std::stable_sort(kept.begin(), kept.end(), [](const Chosen& a, const Chosen& b) { return a.epsilon > b.epsilon; });
   PlannedGrasps out;
@@ -418,11 +428,11 @@ ObjectResult generate_object(const DatasetSpec& spec, const hand::HandModel& han
   row.size = obj.mesh.bounding_box().sizes();
   // One attempt of either sampler: counted, timed, and kept if accepted.
   const auto attempt = [&](SamplerSummary& sampler, GraspSampler kind, int a, const sim::GraspSpec& grasp,
-                           const Pose& T_world_object) -> GraspRecord* {
+                           const Pose& T_world_object, bool approach) -> GraspRecord* {
     ++row.attempts;
     ++sampler.attempts;
     const auto ga = std::chrono::steady_clock::now();
-    ObjectGrasper::Attempt e = grasper.execute(grasp, T_world_object);
+    ObjectGrasper::Attempt e = grasper.execute(grasp, T_world_object, approach);
     const double seconds = seconds_since(ga);
     out.grasp_seconds += seconds;
     sampler.seconds += seconds;
@@ -457,7 +467,7 @@ ObjectResult generate_object(const DatasetSpec& spec, const hand::HandModel& han
     if (spread) grasp.dofs[*spread] = std::clamp(spread_value, hand.dofs[*spread].lower, hand.dofs[*spread].upper);
     grasp.T_object_palm =
         sim::palm_pose_from_direction(hand, hand.state_from_dofs(grasp.dofs), obj.mesh, aim, dir, roll);
-    attempt(out.random, GraspSampler::random, a, grasp, Pose::Identity());
+    attempt(out.random, GraspSampler::random, a, grasp, Pose::Identity(), true);
   }
   const int planned_wanted = spec.planned_per_object();
   if (planned_wanted > 0) {
@@ -476,7 +486,8 @@ ObjectResult generate_object(const DatasetSpec& spec, const hand::HandModel& han
          ++a) {
       const int k = a % static_cast<int>(planned.grasps.size());
       const Pose T_world_object = sim::apply_pose_error(Pose::Identity(), errors[a], obj.com);
-      if (GraspRecord* r = attempt(out.planned, GraspSampler::planned, a, planned.grasps[k], T_world_object)) {
+      if (GraspRecord* r =
+              attempt(out.planned, GraspSampler::planned, a, planned.grasps[k], T_world_object, spec.planned.approach)) {
         r->planned_grasp = k;
         r->pose_error = errors[a];
       }

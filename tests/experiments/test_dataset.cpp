@@ -1,6 +1,7 @@
 // Dataset generation: deterministic whatever the thread count, resumable without
 // duplicates or losses, labels by Eq. 9 from the stored quality, spec errors named.
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <filesystem>
 #include <fstream>
@@ -171,22 +172,28 @@ DatasetSpec planned_spec(double planned_fraction) {
   return s;
 }
 
-// The grasp `start` executed on the dataset's object moved by `error`, labelled as the
-// generator labels: the pads' soft contacts, quality::evaluate on them.
-quality::QualityResult replay(const DatasetSpec& spec, const DatasetObject& o, const sim::GraspSpec& start,
-                              const sim::PoseError& error) {
+// A procedural object of the dataset and its centre of mass.
+std::pair<geometry::TriMesh, Vec3> family_object(const DatasetSpec& spec, const DatasetObject& o) {
   const int index = std::stoi(o.source.substr(o.source.rfind(':') + 1));
   const geometry::GeneratedObject g = geometry::make_family_object(o.family, spec.seed, index);
-  const Vec3 com = geometry::compute_mass_properties(g.mesh).center_of_mass;
-  collision::World world(barrett(), g.mesh);
+  return {g.mesh, geometry::compute_mass_properties(g.mesh).center_of_mass};
+}
+
+// The grasp `start`, planned on the object at its nominal pose (the world frame), executed
+// on the object moved by `error` and labelled as the generator labels: the pads' soft
+// contacts, quality::evaluate on them.
+quality::QualityResult replay(const DatasetSpec& spec, const DatasetObject& o, const sim::GraspSpec& start,
+                              const sim::PoseError& error) {
+  const auto [mesh, com] = family_object(spec, o);
+  collision::World world(barrett(), mesh);
   world.set_object_pose(sim::apply_pose_error(Pose::Identity(), error, com));
   const sim::AutograspResult r =
-      sim::autograsp(barrett(), world, world.object_pose() * start.T_object_palm, barrett().state_from_dofs(start.dofs));
+      sim::autograsp(barrett(), world, start.T_object_palm, barrett().state_from_dofs(start.dofs));
   EXPECT_EQ(r.status, sim::AutograspStatus::ok);
   const sim::TactileSensor sensor(barrett(), spec.tactile);
   const sim::TactileReading reading =
-      sim::read_tactile(sensor, geometry::SurfaceIndex(g.mesh, spec.tactile.soft.fit.radius), world.object_pose(), r);
-  quality::WrenchOptions wo = sim::object_wrench_options(g.mesh, com);
+      sim::read_tactile(sensor, geometry::SurfaceIndex(mesh, spec.tactile.soft.fit.radius), world.object_pose(), r);
+  quality::WrenchOptions wo = sim::object_wrench_options(mesh, com);
   wo.type = spec.quality.gws;
   return quality::evaluate(sim::quality_contacts(reading.soft_contacts, world.object_pose(), spec.quality.mu), wo);
 }
@@ -210,6 +217,7 @@ TEST(Dataset, PlannedSamplerRowsArePlannedGraspsAtPoseErrors) {
     // Independent of the generator's choice: each planned grasp, executed again on the
     // unmoved object, is in force closure.
     for (const auto& g : planned.grasps) EXPECT_GT(replay(spec, o, g, {}).epsilon, 0) << o.name;
+    const Vec3 com = family_object(spec, o).second;
     for (const GraspRecord& r : rows) {
       if (r.object_id != o.id) continue;
       SCOPED_TRACE(r.object + " #" + std::to_string(r.grasp_index));
@@ -225,6 +233,10 @@ TEST(Dataset, PlannedSamplerRowsArePlannedGraspsAtPoseErrors) {
       EXPECT_LE(std::abs(r.pose_error.theta), range.upper.theta);
       EXPECT_GT(std::abs(r.pose_error.x) + std::abs(r.pose_error.theta), 0);
       EXPECT_EQ(r.pose_error.z, 0);
+      // The hand kept its planned orientation in the world (the approach only translates
+      // it) while the object turned under it.
+      const Pose T_world_object = sim::apply_pose_error(Pose::Identity(), r.pose_error, com);
+      EXPECT_LT(((T_world_object * r.T_object_palm).linear() - g.T_object_palm.linear()).norm(), 1e-9);
       const quality::QualityResult q = replay(spec, o, g, r.pose_error);
       EXPECT_DOUBLE_EQ(r.epsilon, q.epsilon);
       EXPECT_DOUBLE_EQ(r.volume, q.volume);
@@ -301,4 +313,53 @@ TEST(DatasetSpec, BadPlannedSettingsNameTheField) {
   EXPECT_EQ(s.planned_per_object(), 25);
   EXPECT_DOUBLE_EQ(s.planned.pose_error.upper.x, 0.01);
   EXPECT_DOUBLE_EQ(s.planned.pose_error.lower.theta, -0.1);
+}
+
+TEST(GraspStore, VersionOneFileReadsAsRandomGrasps) {
+  const std::string file = temp_file("version1.sqlite");
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
+    // The version 1 tables, as a file written before the samplers holds them.
+    ASSERT_EQ(sqlite3_exec(db,
+                           "CREATE TABLE metadata(key TEXT PRIMARY KEY, value TEXT);"
+                           "CREATE TABLE objects(id INTEGER PRIMARY KEY, name TEXT UNIQUE, family TEXT, source TEXT,"
+                           " mass_kg REAL, size_x REAL, size_y REAL, size_z REAL, attempts INTEGER, grasps INTEGER,"
+                           " rejected_pads INTEGER, rejected_failed INTEGER, seconds REAL);"
+                           "CREATE TABLE grasps(object_id INTEGER, grasp_index INTEGER, attempt INTEGER, palm TEXT,"
+                           " dofs TEXT, joints TEXT, frame TEXT, contacts TEXT, pads INTEGER, epsilon REAL,"
+                           " volume REAL, label INTEGER, PRIMARY KEY (object_id, grasp_index));"
+                           "INSERT INTO objects VALUES (0, 'box_000', 'box', 'family:box:0', 0.2, 0.1, 0.1, 0.1, 3,"
+                           " 1, 2, 0, 0.5);"
+                           "INSERT INTO grasps VALUES (0, 0, 2, '[0,0,0.2,0,0,0,1]', '[0,0,0,0]', '[0]', '[0.5]', '[]',"
+                           " 2, 0.11, 0.3, 1);",
+                           nullptr, nullptr, nullptr),
+              SQLITE_OK);
+    sqlite3_close(db);
+  }
+  GraspStore store(file, false);
+  const auto grasps = store.grasps();
+  ASSERT_EQ(grasps.size(), 1u);
+  EXPECT_EQ(grasps[0].sampler, GraspSampler::random);
+  EXPECT_EQ(grasps[0].planned_grasp, -1);
+  EXPECT_EQ(grasps[0].start.dofs.size(), 0);
+  EXPECT_EQ(grasps[0].attempt, 2);
+  EXPECT_DOUBLE_EQ(grasps[0].epsilon, 0.11);
+  // The migrated file takes grasps of either sampler.
+  GraspRecord planned = grasps[0];
+  planned.grasp_index = 0;
+  planned.sampler = GraspSampler::planned;
+  planned.planned_grasp = 1;
+  planned.start = {Pose::Identity(), Eigen::VectorXd::Zero(4)};
+  planned.pose_error.theta = 0.1;
+  ObjectRow row = store.objects()[0];
+  row.id = 1;
+  row.name = "box_001";
+  store.insert_object(row, {planned});
+  const auto back = store.grasps();
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[1].sampler, GraspSampler::planned);
+  EXPECT_EQ(back[1].planned_grasp, 1);
+  EXPECT_EQ(back[1].pose_error.theta, 0.1);
+  EXPECT_EQ(back[1].start.dofs.size(), 4);
 }

@@ -42,6 +42,11 @@ struct PlannedSampling {
   int max_evaluations = 2400;  ///< per object, over all starts
   int directions = 12;         ///< approach directions of the global search (one start each)
   int rolls = 2;               ///< palm rolls per direction
+  /// true: each perturbed execution starts at the planned start pose and approaches the
+  /// moved object (a guarded move finds it again); false: the hand is placed where the
+  /// planned grasp ended on the unmoved object and closes there, as a grasp executed
+  /// open-loop at its planned pose.
+  bool approach = true;
   sim::PoseErrorDistribution distribution = sim::PoseErrorDistribution::uniform;
   sim::PoseErrorRange pose_error;  ///< default: the paper's <x, y, theta> space
   void validate() const;           ///< throws tg::Error naming the field
@@ -113,11 +118,14 @@ struct GenerateSummary {
 };
 
 /// An object's planned grasps, as the planned sampler chooses them: the planner's best
-/// `planned.candidates` grasps, each executed on the unmoved object and read by the pads,
-/// those in force closure (epsilon > 0 by the spec's labels) with at least min_pads pads,
-/// best epsilon first, at most `planned.grasps`. Deterministic in (spec.seed, o.id).
+/// `planned.candidates` grasps, each executed on the unmoved object as the perturbed ones
+/// will be (planned.approach) and read by the pads, those in force closure (epsilon > 0
+/// by the spec's labels) with at least min_pads pads, best epsilon first, at most
+/// `planned.grasps`. Deterministic in (spec.seed, o.id).
 struct PlannedGrasps {
-  std::vector<sim::GraspSpec> grasps;  ///< palm start poses (object frame) and pre-shapes
+  /// Palm start poses (object frame) and pre-shapes; without the approach, the palm
+  /// where the planned grasp ended on the unmoved object.
+  std::vector<sim::GraspSpec> grasps;
   std::vector<double> epsilons;        ///< of each on the unmoved object
   int candidates = 0;                  ///< the planner returned
   long evaluations = 0;                ///< the planner spent

@@ -250,10 +250,21 @@ TEST(Dataset, MixGivesTheRequestedCountsAndKeepsTheRandomGrasps) {
   DatasetSpec random_only = mix;
   random_only.planned_fraction = 0;
   random_only.grasps_per_object = 3;
-  const std::string a = temp_file("mix.sqlite"), b = temp_file("mix_random.sqlite");
+  const std::string a = temp_file("mix.sqlite"), b = temp_file("mix_random.sqlite"), c = temp_file("mix_2.sqlite");
   const GenerateSummary sa = generate_dataset(mix, barrett(), opts(a, 1));
   generate_dataset(random_only, barrett(), opts(b, 1));
+  generate_dataset(mix, barrett(), opts(c, 2));
   const auto mixed = GraspStore(a, false).grasps(), random = GraspStore(b, false).grasps();
+  // The planned grasps, too, whatever the thread count.
+  const auto mixed_2 = GraspStore(c, false).grasps();
+  ASSERT_EQ(mixed_2.size(), mixed.size());
+  for (std::size_t i = 0; i < mixed.size(); ++i) {
+    EXPECT_EQ(mixed[i].sampler, mixed_2[i].sampler);
+    EXPECT_EQ(mixed[i].planned_grasp, mixed_2[i].planned_grasp);
+    EXPECT_EQ(mixed[i].pose_error.theta, mixed_2[i].pose_error.theta);
+    EXPECT_EQ(mixed[i].epsilon, mixed_2[i].epsilon);
+    EXPECT_EQ(mixed[i].frame, mixed_2[i].frame);
+  }
   std::map<std::pair<int, GraspSampler>, int> counts;
   std::size_t planned_stable = 0;
   for (const auto& g : mixed) {

@@ -297,8 +297,8 @@ class ObjectGrasper {
 
   ObjectGrasper(const DatasetSpec& spec, const hand::HandModel& hand, const sim::TactileSensor& sensor,
                 const LoadedObject& obj)
-      : spec_(spec), hand_(hand), sensor_(sensor), world_(hand, obj.mesh), surface_(obj.mesh, spec.tactile.soft.fit.radius),
-        wrench_(sim::object_wrench_options(obj.mesh, obj.com)) {
+      : spec_(spec), hand_(hand), sensor_(sensor), world_(hand, obj.mesh),
+        surface_(obj.mesh, spec.tactile.soft.fit.radius), wrench_(sim::object_wrench_options(obj.mesh, obj.com)) {
     wrench_.type = spec.quality.gws;
   }
 
@@ -385,7 +385,8 @@ PlannedGrasps choose_planned_grasps(const DatasetSpec& spec, const hand::HandMod
       start.T_object_palm = a.record.T_object_palm;
       a = grasper.execute(start, Pose::Identity(), false);
     }
-    if (a.outcome == ObjectGrasper::Outcome::accepted && a.record.epsilon > 0) kept.push_back({start, a.record.epsilon});
+    if (a.outcome == ObjectGrasper::Outcome::accepted && a.record.epsilon > 0)
+      kept.push_back({start, a.record.epsilon});
   }
   std::stable_sort(kept.begin(), kept.end(), [](const Chosen& a, const Chosen& b) { return a.epsilon > b.epsilon; });
   PlannedGrasps out;
@@ -478,16 +479,18 @@ ObjectResult generate_object(const DatasetSpec& spec, const hand::HandModel& han
     if (planned.grasps.empty())
       std::fprintf(stderr, "warning: %s: none of the planner's %d grasps is in force closure with %d pads; no planned "
                    "grasps (raise planned.evaluations)\n", o.name.c_str(), planned.candidates, spec.min_pads);
-    const std::vector<sim::PoseError> errors = sim::sample_pose_errors(
-        spec.planned.pose_error, spec.planned.distribution, spec.max_attempts_per_object, planned_seeds(spec.seed, o.id).second);
+    const std::vector<sim::PoseError> errors =
+        sim::sample_pose_errors(spec.planned.pose_error, spec.planned.distribution, spec.max_attempts_per_object,
+                                planned_seeds(spec.seed, o.id).second);
     const int accepted_before = row.grasps;
     for (int a = 0; a < spec.max_attempts_per_object && row.grasps - accepted_before < planned_wanted &&
                     !planned.grasps.empty();
          ++a) {
       const int k = a % static_cast<int>(planned.grasps.size());
       const Pose T_world_object = sim::apply_pose_error(Pose::Identity(), errors[a], obj.com);
-      if (GraspRecord* r =
-              attempt(out.planned, GraspSampler::planned, a, planned.grasps[k], T_world_object, spec.planned.approach)) {
+      const sim::GraspSpec& grasp = planned.grasps[k];
+      GraspRecord* r = attempt(out.planned, GraspSampler::planned, a, grasp, T_world_object, spec.planned.approach);
+      if (r) {
         r->planned_grasp = k;
         r->pose_error = errors[a];
       }

@@ -60,8 +60,10 @@ void pose_error_axis_key(Schema<S>& schema, PoseErrorRange S::*range, const char
 /// theta_deg; or in metres and radians) of a block that draws pose errors.
 template <class S>
 void pose_error_range_keys(Schema<S>& schema, PoseErrorRange S::*range) {
-  detail::pose_error_axis_key<&PoseError::x>(schema, range, "x_mm", unit::mm, "object displacement along the world's x");
-  detail::pose_error_axis_key<&PoseError::y>(schema, range, "y_mm", unit::mm, "object displacement along the world's y");
+  detail::pose_error_axis_key<&PoseError::x>(schema, range, "x_mm", unit::mm,
+                                             "object displacement along the world's x");
+  detail::pose_error_axis_key<&PoseError::y>(schema, range, "y_mm", unit::mm,
+                                             "object displacement along the world's y");
   detail::pose_error_axis_key<&PoseError::z>(schema, range, "z_mm", unit::mm,
                                              "object displacement along the world's z (table normal)");
   detail::pose_error_axis_key<&PoseError::roll>(schema, range, "roll_deg", unit::deg,

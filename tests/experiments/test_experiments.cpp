@@ -332,6 +332,7 @@ TEST(ShippedProblems, EveryFileLoads) {
       {"paper/simulation.yaml", [](const std::string& p) { load_adjust_experiment_spec(p); }},
       {"physics/lift_fidelity.yaml", [&](const std::string& p) { load_lift_batch_spec(p, catalog); }},
       {"physics/lift_drops.yaml", [&](const std::string& p) { load_lift_batch_spec(p, catalog); }},
+      {"physics/lift_crosscheck.yaml", [&](const std::string& p) { load_lift_batch_spec(p, catalog); }},
       {"planning/convergence.yaml", [](const std::string& p) { load_planner_benchmark_spec(p); }},
       {"planning/convergence_eps03.yaml", [](const std::string& p) { load_planner_benchmark_spec(p); }},
       {"planning/convergence_hard.yaml", [](const std::string& p) { load_planner_benchmark_spec(p); }},
